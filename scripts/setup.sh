@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Installs every build and test dependency of framefield from Debian packages.
+# Idempotent: packages that are already installed are not touched, and nothing
+# is fetched when nothing is missing. Run as root (or with sudo available).
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config
+  libeigen3-dev
+  libcgal-dev libgmp-dev libmpfr-dev libboost-dev
+  libopenimageio-dev openimageio-tools
+  libopencv-imgproc-dev libopencv-core-dev
+  libsuitesparse-dev
+  libcli11-dev nlohmann-json3-dev
+  libgtest-dev
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all ${#packages[@]} packages already installed"
+  exit 0
+fi
+
+echo "setup: installing ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,10 @@
+# One target per module; a module is built once its folder has a CMakeLists.txt.
+add_subdirectory(core)
+foreach(module field deform render quad)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
+if(FRAMEFIELD_BUILD_IMAGE AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/image/CMakeLists.txt)
+  add_subdirectory(image)
+endif()
