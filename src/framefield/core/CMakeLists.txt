@@ -6,4 +6,11 @@ framefield_add_module(core
     frame_field.cpp
     mesh_io.cpp
     primitives.cpp
+    sparse_solver.cpp
   PUBLIC_DEPS Eigen3::Eigen)
+
+find_package(CHOLMOD)
+if(CHOLMOD_FOUND)
+  target_link_libraries(framefield_core PRIVATE SuiteSparse::CHOLMOD)
+  target_compile_definitions(framefield_core PRIVATE FRAMEFIELD_HAVE_CHOLMOD)
+endif()

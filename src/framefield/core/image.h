@@ -1,0 +1,45 @@
+#pragma once
+/// \file image.h
+/// Plain interleaved image data shared by the image, render and viewer modules.
+/// Reading and writing files lives in the image module (image/image_io.h).
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace framefield {
+
+/// Storage type of one channel.
+enum class PixelType { u8, u16, f32 };
+
+/// Bytes per channel of a pixel type.
+inline int bytes_per_channel(PixelType t) { return t == PixelType::u8 ? 1 : t == PixelType::u16 ? 2 : 4; }
+
+/// An interleaved image: pixel (x, y) channel c is at ((y * width + x) * channels + c).
+/// x runs right, y runs down, pixel centres are at integer + 0.5 (docs/conventions.md).
+/// 1 channel = grey, 2 = grey + alpha, 3 = RGB, 4 = RGBA. Integer types are
+/// normalised to [0, 1] by their maximum value when interpreted as colour.
+struct Image {
+  std::int64_t width = 0;
+  std::int64_t height = 0;
+  int channels = 0;
+  PixelType type = PixelType::u8;
+  std::vector<std::uint8_t> data;  ///< width * height * channels * bytes_per_channel(type) bytes
+
+  Image() = default;
+  Image(std::int64_t w, std::int64_t h, int c, PixelType t)
+      : width(w), height(h), channels(c), type(t),
+        data(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * c * bytes_per_channel(t)) {}
+
+  bool empty() const { return width == 0 || height == 0; }
+  bool has_alpha() const { return channels == 2 || channels == 4; }
+  std::size_t pixel_count() const { return static_cast<std::size_t>(width) * static_cast<std::size_t>(height); }
+
+  template <class T>
+  T* pixels() { return reinterpret_cast<T*>(data.data()); }
+  template <class T>
+  const T* pixels() const { return reinterpret_cast<const T*>(data.data()); }
+};
+
+}  // namespace framefield

@@ -1,0 +1,38 @@
+#pragma once
+/// \file sparse_solver.h
+/// One sparse symmetric positive definite solver for the whole library:
+/// CHOLMOD's supernodal Cholesky where available, Eigen's SimplicialLDLT otherwise.
+
+#include <memory>
+#include <string>
+
+#include "framefield/core/types.h"
+
+namespace framefield {
+
+/// Factor once, solve many times.
+class SpdSolver {
+ public:
+  SpdSolver();
+  ~SpdSolver();
+  SpdSolver(SpdSolver&&) noexcept;
+  SpdSolver& operator=(SpdSolver&&) noexcept;
+
+  /// Factors the symmetric positive definite matrix A (only its lower triangle is read).
+  /// \param what names the system in the error message.
+  /// \throw SolverError if A is not positive definite or the factorisation fails.
+  void factor(const SpMat& A, const std::string& what);
+
+  /// Solves A X = B for every column of B. \throw SolverError
+  MatXd solve(const MatXd& B) const;
+
+  /// Name of the backend in use ("cholmod" or "eigen-ldlt").
+  static const char* backend();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::string what_;
+};
+
+}  // namespace framefield

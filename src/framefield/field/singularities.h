@@ -1,0 +1,21 @@
+#pragma once
+/// \file singularities.h
+/// Singularities of a per-face cross field.
+
+#include "framefield/core/tri_mesh.h"
+
+namespace framefield {
+
+struct Singularities {
+  VecXd index;    ///< #V index of every vertex (multiples of 1/4; 0 on boundary vertices)
+  int positive = 0;  ///< number of interior vertices with index > 0
+  int negative = 0;  ///< number of interior vertices with index < 0
+  double index_sum = 0.0;  ///< sum over interior vertices
+};
+
+/// Index of the cross field `theta` (#F angles in face bases) at every interior
+/// vertex: (angle defect + sum of the field's turning across the ring) / 2 pi.
+/// On a closed mesh the indices sum to the Euler characteristic.
+Singularities cross_field_singularities(const TriMesh& mesh, const VecXd& theta);
+
+}  // namespace framefield

@@ -1,0 +1,21 @@
+# The image module: triangulating an image (CGAL), constraints files (JSON),
+# image IO (OpenImageIO) and resampling. Every third-party type stays in .cpp files.
+find_package(CGAL REQUIRED)
+find_package(OpenImageIO REQUIRED)
+find_package(nlohmann_json REQUIRED)
+
+set(image_sources)
+foreach(source constraints.cpp triangulate.cpp image_io.cpp resample.cpp warp_map_io.cpp frame_warp.cpp)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${source})
+    list(APPEND image_sources ${source})
+  endif()
+endforeach()
+
+if(NOT image_sources)
+  return()
+endif()
+
+framefield_add_module(image
+  SOURCES ${image_sources}
+  PUBLIC_DEPS framefield::core
+  PRIVATE_DEPS CGAL::CGAL OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json Threads::Threads)
