@@ -5,7 +5,7 @@ find_package(OpenImageIO REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
 set(image_sources)
-foreach(source constraints.cpp triangulate.cpp image_io.cpp resample.cpp warp_map_io.cpp frame_warp.cpp)
+foreach(source constraints.cpp triangulate.cpp image_io.cpp resample.cpp warp_map_io.cpp)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${source})
     list(APPEND image_sources ${source})
   endif()
@@ -19,3 +19,12 @@ framefield_add_module(image
   SOURCES ${image_sources}
   PUBLIC_DEPS framefield::core
   PRIVATE_DEPS CGAL::CGAL OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json Threads::Threads)
+
+# The 2D pipeline (triangulate -> interpolate -> deform -> resample) shared by
+# framewarp and frameview.
+if(TARGET framefield_field AND TARGET framefield_deform)
+  framefield_add_module(warp
+    SOURCES frame_warp.cpp
+    PUBLIC_DEPS framefield::image framefield::field framefield::deform
+    PRIVATE_DEPS nlohmann_json::nlohmann_json)
+endif()

@@ -1,0 +1,208 @@
+// framewarp: warp an image from the command line with sparse frame constraints.
+// Parses flags into the library's options, runs the pipeline, writes the outputs.
+// Exit codes: 0 ok, 1 usage, 2 bad input or I/O error, 3 solver failure.
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <string>
+
+#include "framefield/core/error.h"
+#include "framefield/deform/frame_deformer.h"
+#include "framefield/image/frame_warp.h"
+#include "framefield/image/image_io.h"
+#include "framefield/render/hatch.h"
+
+namespace ff = framefield;
+
+namespace {
+
+constexpr int kExitUsage = 1;
+constexpr int kExitInput = 2;
+constexpr int kExitSolver = 3;
+
+struct Args {
+  std::string input, constraints, output, mesh_out, stats, hatch, map_out, map_in;
+  ff::WarpOptions options;
+  bool quiet = false, verbose = false;
+};
+
+double now_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+/// "dir/name.png" -> "dir/name_warped.png"
+std::string with_suffix(const std::string& path, const std::string& suffix) {
+  const auto dot = path.find_last_of('.');
+  const auto slash = path.find_last_of('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash))
+    return path + suffix;
+  return path.substr(0, dot) + suffix + path.substr(dot);
+}
+
+void add_flags(CLI::App& app, Args& a) {
+  ff::WarpOptions& o = a.options;
+  app.add_option("image", a.input, "Source image (PNG, JPEG, TIFF, EXR, PPM, ...)")->required();
+  app.add_option("-c,--constraints", a.constraints, "Constraints file (JSON, version 1)");
+  app.add_option("-o,--output", a.output, "Warped image to write (alpha outside the warp)")
+      ->required();
+  app.add_option("--mesh-out", a.mesh_out, "Write the deformed mesh as OBJ (+ .mtl naming the image)");
+  app.add_option("--stats", a.stats, "Write sizes, errors and timings as JSON");
+  app.add_option("--hatch", a.hatch,
+                 "Write the frame field as cross-hatching over the source (FILE) and over the "
+                 "warped image (FILE with _warped before the extension)");
+  app.add_option("--map-out", a.map_out, "Save the warp (output pixel -> source position, EXR)");
+  app.add_option("--map-in", a.map_in,
+                 "Apply a saved warp instead of solving (no constraints needed)");
+  app.add_option("--triangles", o.triangulate.target_triangles,
+                 "Target number of triangles (0: from the image size)")
+      ->check(CLI::Range(0, 5000000));
+  app.add_option("--min-angle", o.triangulate.min_angle_deg,
+                 "Minimum triangle angle of the refinement, degrees")
+      ->check(CLI::Range(1.0, 20.7));
+  const std::map<std::string, ff::Interpolation> interp = {
+      {"nearest", ff::Interpolation::nearest},
+      {"linear", ff::Interpolation::linear},
+      {"cubic", ff::Interpolation::cubic},
+      {"lanczos", ff::Interpolation::lanczos}};
+  app.add_option("--interp", o.resample.interpolation, "Resampling filter")
+      ->transform(CLI::CheckedTransformer(interp, CLI::ignore_case))
+      ->default_str("linear");
+  const std::map<std::string, ff::WarpOptions::CanvasMode> canvas = {
+      {"bbox", ff::WarpOptions::CanvasMode::bbox},
+      {"source", ff::WarpOptions::CanvasMode::source}};
+  app.add_option("--canvas", o.canvas,
+                 "Output frame: the warped mesh's bounding box, or the source's size and place")
+      ->transform(CLI::CheckedTransformer(canvas, CLI::ignore_case))
+      ->default_str("bbox");
+  app.add_flag("!--no-antialias", o.resample.antialias,
+               "Do not filter shrunk regions (faster, aliases)");
+  app.add_option("--lambda", o.deform.lambda, "Weight of the smoothness regulariser (paper Eq. 8)")
+      ->check(CLI::Range(0.0, 1e6));
+  app.add_option("--fidelity", o.deform.fidelity,
+                 "Weight of the constrained faces in the deformation (1: the paper's energy)")
+      ->check(CLI::Range(1e-3, 1e6));
+  app.add_option("--iterations", o.deform.max_iterations, "Iteration cap of the deformation")
+      ->check(CLI::Range(0, 1000000));
+  app.add_option("--tolerance", o.deform.tolerance,
+                 "Stop when the relative energy decrease falls below this")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--seed", o.deform.seed, "Seed of the initial rotation perturbation");
+  app.add_flag("!--allow-flips", o.deform.prevent_flips,
+               "Do not limit the deformation steps that would invert triangles");
+  app.add_option("--threads", o.resample.threads, "Resampling threads (0: all cores)")
+      ->check(CLI::Range(0, 1024));
+  app.add_flag("-q,--quiet", a.quiet, "Print nothing but errors");
+  app.add_flag("-v,--verbose", a.verbose, "Print every stage and every constraint's error");
+}
+
+void print_report(const Args& a, const ff::WarpSolution& s, const ff::Canvas& canvas,
+                  double io_seconds) {
+  if (a.quiet) return;
+  double worst = 0.0;
+  for (const auto& r : s.reports) worst = std::max(worst, r.error);
+  std::fprintf(stderr,
+               "%s: %lld x %lld, %d triangles, E_d %.4f, %d flipped, worst constraint error "
+               "%.1f%%\n",
+               a.output.c_str(), static_cast<long long>(canvas.width),
+               static_cast<long long>(canvas.height), s.mesh.num_faces(), s.deformation.E_d,
+               s.deformation.flipped_triangles, 100.0 * worst);
+  if (!a.verbose) return;
+  std::fprintf(stderr,
+               "  triangulate %.3f s, interpolate %.3f s, deform %.3f s (%d iterations%s), "
+               "resample %.3f s, io %.3f s\n",
+               s.timings.triangulate, s.timings.interpolate, s.timings.deform,
+               s.deformation.iterations, s.deformation.converged ? ", converged" : "",
+               s.timings.resample, io_seconds);
+  for (const auto& r : s.reports)
+    std::fprintf(stderr, "  constraint %d: %d faces, stretch error %.2f%%\n", r.item, r.faces,
+                 100.0 * r.error);
+  for (size_t i = 0; i < s.pin_error.size(); ++i)
+    std::fprintf(stderr, "  pin %zu: %.3g px from its source position\n", i, s.pin_error[i]);
+}
+
+int run(const Args& a) {
+  double io = 0.0;
+  double t = now_seconds();
+  const ff::Image source = ff::read_image(a.input);
+  io += now_seconds() - t;
+
+  if (!a.map_in.empty()) {
+    const ff::WarpMap map = ff::read_warp_map(a.map_in);
+    const ff::Image out = ff::apply_warp_map(source, map, a.options.resample);
+    ff::write_image(a.output, out);
+    if (!a.quiet)
+      std::fprintf(stderr, "%s: %lld x %lld, applied %s\n", a.output.c_str(),
+                   static_cast<long long>(out.width), static_cast<long long>(out.height),
+                   a.map_in.c_str());
+    return 0;
+  }
+
+  const double w = static_cast<double>(source.width), h = static_cast<double>(source.height);
+  const ff::ConstraintSet constraints = ff::read_constraints(a.constraints, w, h);
+  ff::WarpSolution solution = ff::solve_warp(w, h, constraints, a.options);
+  const ff::Canvas canvas = ff::warp_canvas(solution, a.options.canvas);
+  const ff::Image warped = ff::render_warp(source, solution, canvas, a.options.resample);
+
+  t = now_seconds();
+  ff::write_image(a.output, warped);
+  if (!a.mesh_out.empty()) ff::write_warp_obj(a.mesh_out, solution, a.input);
+  if (!a.map_out.empty()) ff::write_warp_map(a.map_out, ff::warp_map(solution, canvas));
+  if (!a.hatch.empty()) {
+    ff::write_image(a.hatch, ff::hatch_image(source, solution.mesh, solution.field));
+    ff::TriMesh deformed = solution.mesh;
+    deformed.V = solution.deformation.V;
+    deformed.V.col(0).array() -= canvas.origin_x;
+    deformed.V.col(1).array() -= canvas.origin_y;
+    ff::update_geometry(deformed, "deformed mesh");
+    const ff::DeformedField moved = ff::deformed_frame_field(solution.mesh, deformed, solution.field);
+    ff::write_image(with_suffix(a.hatch, "_warped"), ff::hatch_image(warped, deformed, moved.frames));
+  }
+  io += now_seconds() - t;
+  if (!a.stats.empty()) ff::write_warp_stats(a.stats, solution, canvas, io);
+  print_report(a, solution, canvas, io);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "framewarp " FRAMEFIELD_VERSION
+      ": warp an image with sparse frame constraints (local scale, anisotropy, skew, "
+      "orientation).\nThe constraints are interpolated into a smooth frame field, the image mesh "
+      "is deformed so that\nevery constrained region gets its requested stretch, and the image is "
+      "resampled through it."};
+  app.footer(
+      "Examples:\n"
+      "  framewarp images/astronaut.png -c images/astronaut_magnify.json -o warped.png\n"
+      "  framewarp photo.jpg -c c.json -o out.png --stats stats.json --hatch field.png -v\n"
+      "  framewarp labels.png --map-in warp.exr --interp nearest -o labels_warped.png\n\n"
+      "Exit codes: 0 ok, 1 usage error, 2 bad input or I/O error, 3 solver failure.");
+  app.option_defaults()->always_capture_default();
+  app.set_version_flag("--version", "framewarp " FRAMEFIELD_VERSION);
+  Args args;
+  add_flags(app, args);
+  try {
+    app.parse(argc, argv);
+    if (args.constraints.empty() && args.map_in.empty())
+      throw CLI::ValidationError("--constraints", "one of --constraints or --map-in is required");
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitUsage;
+  }
+  try {
+    return run(args);
+  } catch (const ff::SolverError& e) {
+    std::fprintf(stderr, "framewarp: error: %s\n", e.what());
+    return kExitSolver;
+  } catch (const ff::Error& e) {
+    std::fprintf(stderr, "framewarp: error: %s\n", e.what());
+    return kExitInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "framewarp: error: %s\n", e.what());
+    return kExitInput;
+  }
+}

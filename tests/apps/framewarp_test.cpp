@@ -1,0 +1,245 @@
+// End-to-end tests of the framewarp command line: exit codes, messages, outputs,
+// and the accuracy promised for the bundled samples.
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "framefield/image/image_io.h"
+
+namespace fs = std::filesystem;
+namespace ff = framefield;
+
+namespace {
+
+const std::string kBin = std::string(FRAMEFIELD_BIN_DIR) + "/framewarp";
+const std::string kImages = std::string(FRAMEFIELD_SOURCE_DIR) + "/images";
+
+struct Run {
+  int code = -1;
+  std::string err;
+};
+
+/// Runs framewarp with the given arguments; returns its exit code and stderr.
+Run framewarp(const std::string& args) {
+  const std::string err_file = "framewarp_stderr.txt";
+  const std::string cmd = kBin + " " + args + " 2> " + err_file + " > /dev/null";
+  const int status = std::system(cmd.c_str());
+  Run r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(err_file);
+  std::stringstream s;
+  s << in.rdbuf();
+  r.err = s.str();
+  return r;
+}
+
+std::string write_file(const std::string& name, const std::string& text) {
+  std::ofstream(name) << text;
+  return name;
+}
+
+/// A small RGB test image (a gradient), written once.
+std::string small_image() {
+  const std::string path = "small.png";
+  if (!fs::exists(path)) {
+    ff::Image img(64, 48, 3, ff::PixelType::u8);
+    for (int y = 0; y < 48; ++y)
+      for (int x = 0; x < 64; ++x) {
+        std::uint8_t* p = img.pixels<std::uint8_t>() + (y * 64 + x) * 3;
+        p[0] = static_cast<std::uint8_t>(4 * x);
+        p[1] = static_cast<std::uint8_t>(5 * y);
+        p[2] = static_cast<std::uint8_t>((x * y) % 256);
+      }
+    ff::write_image(path, img);
+  }
+  return path;
+}
+
+/// Runs a constraints document that must fail with exit code 2, a message that
+/// contains every `expected` fragment, and no output file.
+void expect_bad_constraints(const std::string& json, std::initializer_list<std::string> expected) {
+  const std::string c = write_file("bad.json", json);
+  fs::remove("bad_out.png");
+  const Run r = framewarp(small_image() + " -c " + c + " -o bad_out.png");
+  EXPECT_EQ(r.code, 2) << r.err;
+  for (const std::string& e : expected) EXPECT_NE(r.err.find(e), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists("bad_out.png"));
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
+}
+
+}  // namespace
+
+TEST(Framewarp, HelpAndVersion) {
+  Run r = framewarp("--help");
+  EXPECT_EQ(r.code, 0);
+  r = framewarp("--version");
+  EXPECT_EQ(r.code, 0);
+}
+
+TEST(Framewarp, HelpListsEveryFlagWithItsDefault) {
+  const std::string out = "help.txt";
+  ASSERT_EQ(std::system((kBin + " --help > " + out).c_str()), 0);
+  std::ifstream in(out);
+  std::stringstream s;
+  s << in.rdbuf();
+  for (const char* flag : {"--constraints", "--output", "--mesh-out", "--stats", "--hatch",
+                           "--triangles", "--interp", "--canvas", "--lambda", "--iterations",
+                           "--threads", "--fidelity", "--map-out", "--map-in", "Example"})
+    EXPECT_NE(s.str().find(flag), std::string::npos) << flag;
+  EXPECT_NE(s.str().find("0.1"), std::string::npos);  // the default lambda
+}
+
+TEST(Framewarp, UsageErrorsExitWithOne) {
+  EXPECT_EQ(framewarp(small_image() + " -c x.json").code, 1);             // no -o
+  EXPECT_EQ(framewarp(small_image() + " -o out.png").code, 1);            // no -c / --map-in
+  EXPECT_EQ(framewarp(small_image() + " -c x.json -o o.png --interp bogus").code, 1);
+  EXPECT_EQ(framewarp(small_image() + " -c x.json -o o.png --lambda -1").code, 1);
+  EXPECT_EQ(framewarp(small_image() + " -c x.json -o o.png --canvas nowhere").code, 1);
+  EXPECT_EQ(framewarp(small_image() + " -c x.json -o o.png --iterations -3").code, 1);
+  EXPECT_EQ(framewarp(small_image() + " -c x.json -o o.png --frobnicate").code, 1);
+}
+
+TEST(Framewarp, MissingOrUnreadableImage) {
+  const std::string c = write_file("empty.json", R"({"version": 1, "constraints": []})");
+  Run r = framewarp("no_such_image.png -c " + c + " -o out_missing.png");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("no_such_image.png"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists("out_missing.png"));
+  write_file("garbage.png", "this is not a png file at all");
+  r = framewarp("garbage.png -c " + c + " -o out_garbage.png");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("garbage.png"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists("out_garbage.png"));
+}
+
+TEST(Framewarp, MissingConstraintsFile) {
+  const Run r = framewarp(small_image() + " -c no_such.json -o out.png");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("no_such.json"), std::string::npos) << r.err;
+}
+
+TEST(Framewarp, MalformedJson) {
+  expect_bad_constraints(R"({"version": 1, "constraints": [ {"point": [1, 2], )", {"bad.json"});
+}
+
+TEST(Framewarp, NotANumber) {
+  expect_bad_constraints(R"({"version": 1, "constraints": [{"point": [10, 10], "radius": 5,
+                             "scale": [NaN, 1]}]})",
+                         {"bad.json"});
+  expect_bad_constraints(R"({"version": 1, "constraints": [{"point": [10, 10], "radius": 5,
+                             "scale": [1e999, 1]}]})",
+                         {"bad.json", "constraints[0]", "scale"});
+  expect_bad_constraints(R"({"version": 1, "constraints": [{"point": [10, 10], "radius": "five",
+                             "scale": [1, 1]}]})",
+                         {"bad.json", "constraints[0]", "radius"});
+}
+
+TEST(Framewarp, ConstraintOutsideTheImage) {
+  expect_bad_constraints(R"({"version": 1, "constraints": [{"point": [500, 10], "radius": 5,
+                             "scale": [2, 2]}]})",
+                         {"bad.json", "constraints[0]", "point"});
+}
+
+TEST(Framewarp, ZeroOrNegativeScale) {
+  expect_bad_constraints(R"({"version": 1, "constraints": [{"point": [10, 10], "radius": 5,
+                             "scale": [0, 1]}]})",
+                         {"bad.json", "constraints[0]", "scale"});
+  expect_bad_constraints(R"({"version": 1, "constraints": [{"point": [10, 10], "radius": 5,
+                             "scale": [1, -2]}]})",
+                         {"bad.json", "constraints[0]", "scale"});
+}
+
+TEST(Framewarp, DeterminantNotPositive) {
+  expect_bad_constraints(R"({"version": 1, "constraints": [{"point": [10, 10], "radius": 5,
+                             "stretch": [[1, 0], [0, -1]]}]})",
+                         {"bad.json", "constraints[0]", "stretch"});
+  expect_bad_constraints(R"({"version": 1, "constraints": [{"point": [10, 10], "radius": 5,
+                             "frame": [[1, 2], [2, 4]]}]})",
+                         {"bad.json", "constraints[0]", "frame"});
+}
+
+TEST(Framewarp, UnknownKey) {
+  expect_bad_constraints(R"({"version": 1, "constraints": [{"point": [10, 10], "radius": 5,
+                             "scale": [1, 1], "colour": "red"}]})",
+                         {"bad.json", "constraints[0]", "colour"});
+  expect_bad_constraints(R"({"version": 1, "constrains": []})", {"bad.json", "constrains"});
+}
+
+TEST(Framewarp, BadPolygons) {
+  expect_bad_constraints(R"({"version": 1, "constraints": [{"polygon": [], "scale": [1, 1]}]})",
+                         {"bad.json", "constraints[0]", "polygon"});
+  expect_bad_constraints(R"({"version": 1, "constraints": [{"polygon": [[5, 5], [40, 40],
+                             [40, 5], [5, 40]], "scale": [1.5, 1]}]})",
+                         {"bad.json", "constraints[0]", "polygon"});
+}
+
+TEST(Framewarp, ContradictingPins) {
+  expect_bad_constraints(R"({"version": 1, "constraints": [{"polygon": [[5, 5], [50, 5],
+                             [50, 40], [5, 40]], "scale": [2, 1],
+                             "pins": [[10, 20], [45, 20]]}]})",
+                         {"bad.json", "pins"});
+}
+
+TEST(Framewarp, WrongVersion) {
+  expect_bad_constraints(R"({"version": 7, "constraints": []})", {"bad.json", "version"});
+}
+
+TEST(Framewarp, IdentityWarpIsPixelExact) {
+  const std::string c = write_file("identity.json", R"({"version": 1, "constraints": []})");
+  const Run r = framewarp(small_image() + " -c " + c + " -o identity_out.png --canvas source");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const ff::Image in = ff::read_image(small_image());
+  const ff::Image out = ff::read_image("identity_out.png");
+  ASSERT_EQ(out.width, in.width);
+  ASSERT_EQ(out.height, in.height);
+  ASSERT_EQ(out.channels, 4);
+  for (std::size_t p = 0; p < in.pixel_count(); ++p) {
+    for (int k = 0; k < 3; ++k)
+      ASSERT_EQ(out.pixels<std::uint8_t>()[4 * p + k], in.pixels<std::uint8_t>()[3 * p + k])
+          << "pixel " << p;
+    ASSERT_EQ(out.pixels<std::uint8_t>()[4 * p + 3], 255);
+  }
+}
+
+/// Every bundled sample: each constrained region within 6% of its request, pins
+/// within 0.2 px, no flipped triangle, and every output written.
+class Samples : public ::testing::TestWithParam<std::pair<const char*, const char*>> {};
+
+TEST_P(Samples, MeetTheAccuracyPromise) {
+  const std::string image = kImages + "/" + GetParam().first;
+  const std::string constraints = kImages + "/" + GetParam().second;
+  const std::string stem = fs::path(GetParam().second).stem().string();
+  const Run r = framewarp(image + " -c " + constraints + " -o " + stem + ".png --stats " + stem +
+                          ".json --mesh-out " + stem + ".obj --hatch " + stem + "_hatch.png");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream in(stem + ".json");
+  const nlohmann::json stats = nlohmann::json::parse(in);
+  EXPECT_EQ(stats["flipped_triangles"].get<int>(), 0);
+  ASSERT_FALSE(stats["constraints"].empty());
+  for (const auto& item : stats["constraints"]) {
+    EXPECT_GT(item["faces"].get<int>(), 0);
+    EXPECT_LT(item["error"].get<double>(), 0.06) << "item " << item["item"];
+  }
+  for (const auto& e : stats["pin_error"]) EXPECT_LT(e.get<double>(), 0.2);
+  for (const char* key : {"triangulate", "interpolate", "deform", "resample", "io"})
+    EXPECT_GE(stats["timings"][key].get<double>(), 0.0) << key;
+  EXPECT_TRUE(fs::exists(stem + ".obj"));
+  EXPECT_TRUE(fs::exists(stem + ".mtl"));
+  EXPECT_TRUE(fs::exists(stem + "_hatch.png"));
+  EXPECT_TRUE(fs::exists(stem + "_hatch_warped.png"));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Bundled, Samples,
+    ::testing::Values(std::make_pair("astronaut.png", "astronaut_magnify.json"),
+                      std::make_pair("rocket.jpg", "rocket_wider_shorter.json"),
+                      std::make_pair("coffee.png", "coffee_spoon_stroke.json"),
+                      std::make_pair("coffee.png", "coffee_anisotropic.json"),
+                      std::make_pair("camera.png", "camera_shear_band.json")));
