@@ -1,6 +1,18 @@
 #pragma once
 /// \file mesh_io.h
-/// Reading and writing triangle meshes (OFF, OBJ).
+/// Reading and writing triangle meshes: OFF (ASCII and binary), OBJ and PLY (ASCII,
+/// binary little endian, binary big endian), with validation (DESIGN §4).
+///
+/// Two levels:
+/// * read_mesh_data() parses a file into raw arrays. It refuses what it cannot parse
+///   (a bad header, a bad number, a truncated file, a count that exceeds the data, an
+///   index out of range) but keeps NaN coordinates, unused vertices, degenerate faces
+///   and bad topology, so a caller can inspect them.
+/// * read_mesh() parses, validates and performs the documented safe repairs, and returns
+///   a TriMesh plus a MeshReport of what was changed.
+///
+/// Every message starts with the file name and names the line (text formats) or the
+/// element index (binary formats) and the field that is wrong.
 
 #include <string>
 
@@ -8,28 +20,120 @@
 
 namespace framefield {
 
+/// What to do with faces that have more than three vertices.
+enum class PolygonMode {
+  /// Split into triangles: a fan from the first corner when the polygon is convex in its
+  /// best-fit plane (Newell normal), else ear clipping of the polygon projected to that
+  /// plane. A polygon that is degenerate in that plane (zero area, all corners collinear)
+  /// is refused with an IoError naming the face.
+  kTriangulate,
+  /// Refuse the file with an IoError naming the first such face and its vertex count.
+  kRefuse,
+};
+
+/// What read_mesh() does when the faces form several edge-connected components.
+enum class ComponentMode {
+  /// Throw InvalidInput naming the number of components and their sizes in faces.
+  kRefuse,
+  /// Keep only the component with the most faces (the first one in file order on a tie);
+  /// the others are dropped and counted in MeshReport. Their vertices become unused and
+  /// are removed.
+  kKeepLargest,
+  /// Keep every component.
+  kKeepAll,
+};
+
+/// Options of read_mesh_data() and read_mesh().
+struct MeshReadOptions {
+  PolygonMode polygons = PolygonMode::kTriangulate;   ///< faces with > 3 vertices
+  ComponentMode components = ComponentMode::kRefuse;  ///< several components (read_mesh only)
+  /// read_mesh only. true: vertices referenced by no face are removed (a safe repair: no
+  /// face changes; vertex ids are compacted in file order, see MeshReport::vertex_source).
+  /// false: the first unused vertex is refused with InvalidInput.
+  bool remove_unused_vertices = true;
+};
+
 /// Raw mesh arrays as read from a file, before validation.
 struct MeshData {
   MatXd V;    ///< #V x 3 positions
-  MatXi F;    ///< #F x 3 triangles
-  MatXd TC;   ///< #TC x 2 texture coordinates (OBJ `vt`), may be empty
-  MatXi FTC;  ///< #F x 3 texture coordinate ids per corner, empty if none
+  MatXi F;    ///< #F x 3 triangles (polygons already split, see face_source)
+  MatXd TC;   ///< #TC x 2 texture coordinates (OBJ `vt`, PLY `u v` / `s t`, OFF `ST`), may be empty
+  MatXi FTC;  ///< #F x 3 texture coordinate ids per corner, empty if not every face has them
+  VecXi face_source;           ///< #F index of the face in the file that each triangle comes from
+  int num_file_faces = 0;      ///< faces (polygons) in the file
+  int num_polygons_split = 0;  ///< file faces with more than three vertices that were split
+  std::string format;  ///< "OFF", "OFF binary", "OBJ", "PLY ascii", "PLY binary_little_endian", ...
 };
 
-/// Reads OFF or OBJ (chosen by extension). Polygons are split into fans.
-/// \throw IoError if the file cannot be opened or parsed; the message names the
-///   file and the line.
-MeshData read_mesh_data(const std::string& path);
+/// What read_mesh() found and repaired.
+struct MeshReport {
+  std::string format;                   ///< as MeshData::format
+  int num_file_vertices = 0;            ///< vertices in the file
+  int num_file_faces = 0;               ///< faces (polygons) in the file
+  int num_polygons_split = 0;           ///< file faces with more than three vertices, triangulated
+  int num_unused_vertices_removed = 0;  ///< vertices referenced by no face in the file, removed
+  int num_components = 0;               ///< edge-connected components in the file
+  int num_components_dropped = 0;       ///< removed by ComponentMode::kKeepLargest
+  int num_faces_dropped = 0;            ///< triangles of the dropped components
+  int num_vertices_dropped = 0;         ///< vertices used only by the dropped components
+  VecXi vertex_source;                  ///< #V (of the result) index of each vertex in the file
+  VecXi face_source;  ///< #F (of the result) index of the file face each triangle comes from
+};
 
-/// Reads and validates a mesh (see make_tri_mesh).
-/// \throw IoError, InvalidInput
-TriMesh read_mesh(const std::string& path);
+/// Reads OFF, OBJ or PLY (chosen by the extension, case-insensitive) into raw arrays.
+/// OBJ: `v` (extra components ignored), `vt`, `f` with `v`, `v/t`, `v/t/n`, `v//n`
+/// corners, negative (relative) indices, `#` comments and `\` line continuation (an index
+/// must refer to an element defined earlier in the file, as the format requires); `vn`,
+/// `l`, `p`, groups, materials and unknown statements are ignored.
+/// OFF: `OFF` with the optional `ST`, `C`, `N` prefixes (extra vertex fields ignored,
+/// `ST` gives texture coordinates), comments, and the binary variant `OFF BINARY`
+/// (32-bit big-endian); the `4OFF` and `nOFF` variants are refused by name.
+/// PLY: ASCII and binary (both endiannesses); `vertex` with `x y z` of any numeric type
+/// and optional `u v` / `s t` / `texture_u texture_v`; `face` with a list property
+/// `vertex_indices` or `vertex_index` of any count and index type; other properties and
+/// elements are skipped.
+/// Memory grows with the data actually present: counts in a header are never trusted for
+/// allocation.
+/// \throw IoError if the file cannot be opened or parsed, is truncated, has a count that
+///   exceeds the data, an index out of range, a face with fewer than three vertices, or
+///   (PolygonMode::kRefuse) a face with more than three. The message names the file and
+///   the line or element index and the field.
+MeshData read_mesh_data(const std::string& path, const MeshReadOptions& options = {});
+
+/// Reads, validates and repairs a mesh.
+///
+/// Refused, with a message naming the file and the first offending vertex or face (in
+/// file numbering, with its line for text formats): non-finite coordinates (checked for
+/// every vertex, used or not), a face that repeats a vertex, a zero-area face (threshold
+/// of make_tri_mesh), and everything else make_tri_mesh() checks (non-manifold edges,
+/// inconsistent orientation, non-manifold vertices). Several components are refused
+/// unless options.components says otherwise. Unused vertices are removed (see
+/// MeshReadOptions::remove_unused_vertices) and counted in `report`.
+/// Texture coordinates are not part of TriMesh; use read_mesh_data() for them.
+/// \param report if not null, receives what was read and repaired.
+/// \throw IoError (as read_mesh_data), InvalidInput for the validation failures above.
+TriMesh read_mesh(const std::string& path, const MeshReadOptions& options = {},
+                  MeshReport* report = nullptr);
 
 /// Writes a triangle mesh as OBJ, with texture coordinates when TC is not empty
 /// (one `vt` per vertex, same indexing as V) and an optional `mtllib` line.
 /// The file is written to a temporary name and renamed, so it is never half-written.
-/// \throw IoError
+/// F may have any number of columns >= 3 (quads for framequad).
+/// \throw IoError if the file cannot be written; InvalidInput if V is not #V x 2 or
+///   #V x 3 or F refers to a vertex out of range.
 void write_obj(const std::string& path, const MatXd& V, const MatXi& F, const MatXd& TC = MatXd(),
                const std::string& mtllib = "", const std::string& material = "");
+
+/// Writes an ASCII OFF file (17 significant digits, so doubles round-trip exactly).
+/// F may have any number of columns >= 3. Written via a temporary file and a rename.
+/// \throw IoError if the file cannot be written; InvalidInput as write_obj.
+void write_off(const std::string& path, const MatXd& V, const MatXi& F);
+
+/// Writes a binary little-endian PLY file: `vertex` with `double x y z` (and `double u v`
+/// when TC is #V x 2), `face` with `list uchar int vertex_indices`. Doubles round-trip
+/// exactly. F may have 3 to 255 columns. Written via a temporary file and a rename.
+/// \throw IoError if the file cannot be written; InvalidInput as write_obj, or if TC is
+///   neither empty nor #V x 2.
+void write_ply(const std::string& path, const MatXd& V, const MatXi& F, const MatXd& TC = MatXd());
 
 }  // namespace framefield
