@@ -2,7 +2,11 @@
 /// \file hatch.h
 /// Cross-hatching pictures of a frame field (paper §4): two hatchings along the
 /// two frame directions, the spacing of each family given by the length of the
-/// other frame vector; a thick black layer and a thin light-blue layer at 0.2x.
+/// other frame vector (its part normal to the lines); a thick black layer and a thin
+/// light-blue layer at 0.2x the spacing.
+
+#include <array>
+#include <cstdint>
 
 #include "framefield/core/frame_field.h"
 #include "framefield/core/image.h"
@@ -10,19 +14,49 @@
 
 namespace framefield {
 
-struct HatchOptions {
-  double spacing = 16.0;        ///< pixels between lines of the coarse layer for a unit frame
-  double fine_ratio = 0.2;      ///< spacing of the light-blue layer relative to the coarse one
-  double thick_width = 1.6;     ///< pixels
-  double thin_width = 0.8;      ///< pixels
-  bool draw_fine = true;
+/// How a hatching family is drawn.
+/// Lines are exact and seamless on constant (integrable) fields, e.g. a deformed
+/// field that became a cross field; on fields that turn or change spacing their seams
+/// show as bunched and broken lines, which strokes hide.
+enum class HatchStyle {
+  lines,   ///< continuous anti-aliased iso-lines of the hatch coordinates
+  strokes  ///< a blue-noise texture of short strokes (dart throwing), which hides seams
 };
 
-/// Draws the hatching of `field` over `background` (RGB or RGBA u8 output of the
-/// background's size). `mesh` is a planar mesh in the background's pixel frame
-/// (x right, y down, z = 0); `field` lives on its faces (face bases).
-/// \throw InvalidInput on mismatched sizes.
+struct HatchOptions {
+  double spacing = 16.0;     ///< pixels between lines of the coarse layer for a unit frame
+  double fine_ratio = 0.2;   ///< spacing of the light-blue layer relative to the coarse one
+  double thick_width = 1.6;  ///< pixels
+  double thin_width = 0.8;   ///< pixels
+  bool draw_fine = true;
+  HatchStyle style = HatchStyle::strokes;
+  std::array<std::uint8_t, 3> thick_color{0, 0, 0};      ///< RGB of the coarse layer
+  std::array<std::uint8_t, 3> thin_color{90, 160, 230};  ///< RGB of the fine layer
+  double stroke_length = 1.5;  ///< strokes style: mean stroke length in units of the spacing
+  unsigned seed = 1;           ///< strokes style: seed of the dart throwing
+};
+
+/// Draws the hatching of `field` over `background`.
+///
+/// `mesh` is a planar mesh in the background's pixel frame (x right, y down, z = 0,
+/// either orientation); `field` lives on its faces (face bases). Inside face t the
+/// hatch coordinates are u = (s F_t)^{-1} (x - x_t) with s = options.spacing and
+/// F_t = [v w] the face's frame, joined across faces as in hatch_uv.h: the lines
+/// along v are s |w_perp| pixels apart and those along w are s |v_perp| apart.
+/// Pixels not covered by the mesh keep the background.
+///
+/// \param background grey, grey + alpha, RGB or RGBA; u8, u16 or f32 (f32 is clamped
+///   to [0, 1], NaN reads as 0).
+/// \return an RGB u8 image (RGBA u8 if the background has alpha) of the background's size.
+/// \throw InvalidInput naming the argument: empty background or a data size that does
+///   not match its header, a mesh that is not planar (z != 0), a field whose size is
+///   not #F or with a non-finite or non-SPD face, or options out of range.
 Image hatch_image(const Image& background, const TriMesh& mesh, const FrameField& field,
                   const HatchOptions& options = {});
+
+/// Checks the options (positive finite spacing and widths, fine_ratio in (0, 1],
+/// stroke_length in (0, 8]). `who` names the calling function in the message.
+/// \throw InvalidInput naming the option.
+void check_hatch_options(const HatchOptions& options, const char* who);
 
 }  // namespace framefield

@@ -1,0 +1,18 @@
+#pragma once
+/// \file png_io.h
+/// A minimal PNG writer for the render module's pictures (libpng), so that the
+/// render module does not need the image module's OpenImageIO.
+
+#include <string>
+
+#include "framefield/core/image.h"
+
+namespace framefield {
+
+/// Writes a u8 or u16 image with 1 to 4 channels as PNG. The file is written under
+/// a temporary name and renamed, so a failure never leaves a half-written file.
+/// \throw InvalidInput if the image is empty, f32, or its data size is wrong;
+///   IoError naming the file if it cannot be written.
+void write_png(const std::string& path, const Image& image);
+
+}  // namespace framefield

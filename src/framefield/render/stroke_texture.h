@@ -1,0 +1,61 @@
+#pragma once
+/// \file stroke_texture.h
+/// A periodic texture of short, nearly horizontal strokes placed by dart throwing
+/// (blue noise), used to draw one hatching family (paper §4). Strokes are
+/// evaluated analytically, so a picture is anti-aliased at any scale.
+
+#include <vector>
+
+#include "framefield/core/types.h"
+
+namespace framefield {
+
+struct StrokeTextureOptions {
+  int tile = 16;                  ///< period of the texture in hatch units (both axes)
+  double length = 2.0;            ///< mean stroke length in hatch units
+  double length_jitter = 0.25;    ///< relative spread of the lengths (uniform)
+  double angle_jitter_deg = 3.0;  ///< spread of the stroke angles around the x axis
+  int max_failures = 3000;        ///< dart throwing stops after this many rejections in a row
+  unsigned seed = 1;
+};
+
+/// Strokes along texture x whose total length per unit area is 1, so that the
+/// texture reads as a hatching with one line per hatch unit along y. Centres keep an
+/// anisotropic blue-noise distance: (dx / length)^2 + (dy / gap)^2 >= 1 (periodic).
+class StrokeTexture {
+ public:
+  /// \throw InvalidInput on out-of-range options (tile < 1, length <= 0, ...).
+  explicit StrokeTexture(const StrokeTextureOptions& options = {});
+
+  struct Stroke {
+    Vec2 centre;  ///< in [0, tile)^2
+    Vec2 half;    ///< half of the stroke vector (centre +- half are the end points)
+  };
+  const std::vector<Stroke>& strokes() const { return strokes_; }
+  int tile() const { return tile_; }
+  /// Minimum distance along y of two stroke centres that overlap in x (the dart radius).
+  double gap() const { return gap_; }
+
+  /// Ink coverage in [0, 1] of a pixel whose centre has texture coordinates `p`.
+  /// \param to_pixel maps a texture displacement to a pixel displacement (2 x 2).
+  /// \param to_texture its inverse (pixel -> texture).
+  /// \param width stroke width in pixels.
+  double coverage(const Vec2& p, const Mat2& to_pixel, const Mat2& to_texture, double width) const;
+
+ private:
+  int tile_ = 8;
+  double gap_ = 1.0;
+  double reach_ = 1.0;  // longest half stroke
+  std::vector<Stroke> strokes_;
+  std::vector<std::vector<int>> cells_;  // tile x tile cells of unit size, stroke ids by centre
+};
+
+/// Area-exact coverage of a pixel (a unit box, 1D profile) by a band of `width`
+/// pixels whose centre line is at distance `d` from the pixel centre.
+inline double band_coverage(double d, double width) {
+  const double lo = d - 0.5 > -0.5 * width ? d - 0.5 : -0.5 * width;
+  const double hi = d + 0.5 < 0.5 * width ? d + 0.5 : 0.5 * width;
+  return hi > lo ? (hi - lo > 1.0 ? 1.0 : hi - lo) : 0.0;
+}
+
+}  // namespace framefield
