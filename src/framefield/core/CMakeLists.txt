@@ -7,6 +7,7 @@ framefield_add_module(core
     mesh_io.cpp
     primitives.cpp
     sparse_solver.cpp
+    atomic_file.cpp
   PUBLIC_DEPS Eigen3::Eigen)
 
 find_package(CHOLMOD)

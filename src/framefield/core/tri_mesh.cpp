@@ -124,6 +124,17 @@ void build_connectivity(TriMesh& m, const std::string& name) {
     }
 }
 
+void compute_transport(TriMesh& m) {
+  m.transport.setZero(m.num_edges());
+  for (int e = 0; e < m.num_edges(); ++e) {
+    const int f0 = m.EF(e, 0), f1 = m.EF(e, 1);
+    if (f1 < 0) continue;
+    const Vec3 d = (m.V.row(m.EV(e, 1)) - m.V.row(m.EV(e, 0))).transpose();
+    const Vec2 d0 = m.to_local(f0, d), d1 = m.to_local(f1, d);
+    m.transport(e) = wrap_angle(std::atan2(d0(1), d0(0)) - std::atan2(d1(1), d1(0)));
+  }
+}
+
 }  // namespace
 
 double TriMesh::bbox_diagonal() const {
@@ -175,14 +186,23 @@ void update_geometry(TriMesh& m, const std::string& name) {
     m.B2.row(f) = n.cross(e1);
     m.area(f) = 0.5 * twice_area;
   }
-  m.transport.setZero(m.num_edges());
-  for (int e = 0; e < m.num_edges(); ++e) {
-    const int f0 = m.EF(e, 0), f1 = m.EF(e, 1);
-    if (f1 < 0) continue;
-    const Vec3 d = (m.V.row(m.EV(e, 1)) - m.V.row(m.EV(e, 0))).transpose();
-    const Vec2 d0 = m.to_local(f0, d), d1 = m.to_local(f1, d);
-    m.transport(e) = wrap_angle(std::atan2(d0(1), d0(0)) - std::atan2(d1(1), d1(0)));
+  compute_transport(m);
+}
+
+void rotate_face_bases(TriMesh& m, const VecXd& angles) {
+  if (angles.size() != m.num_faces())
+    throw InvalidInput("rotate_face_bases: angles must have #F = " + std::to_string(m.num_faces()) +
+                       " entries, got " + std::to_string(angles.size()));
+  for (int f = 0; f < m.num_faces(); ++f)
+    if (!std::isfinite(angles(f)))
+      throw InvalidInput("rotate_face_bases: angles(" + std::to_string(f) + ") is not finite");
+  for (int f = 0; f < m.num_faces(); ++f) {
+    const Vec3 b1 = m.B1.row(f), b2 = m.B2.row(f), n = m.N.row(f);
+    const Vec3 r1 = (std::cos(angles(f)) * b1 + std::sin(angles(f)) * b2).normalized();
+    m.B1.row(f) = r1;
+    m.B2.row(f) = n.cross(r1);
   }
+  compute_transport(m);
 }
 
 TriMesh make_tri_mesh(const MatXd& V, const MatXi& F, const std::string& name) {

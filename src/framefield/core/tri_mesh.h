@@ -68,6 +68,15 @@ TriMesh make_tri_mesh(const MatXd& V, const MatXi& F, const std::string& name = 
 /// \throw InvalidInput if a face became degenerate.
 void update_geometry(TriMesh& mesh, const std::string& name = "mesh");
 
+/// Rotates the basis (B1, B2) of every face in its own plane by `angles(f)`
+/// (counter-clockwise about N) and recomputes `transport`. Afterwards B1 is no
+/// longer the first edge; everything else (N, areas, connectivity) is unchanged.
+/// Quantities stored in face bases (cross angles, tensors) must be re-expressed
+/// by the caller. Used to test that results do not depend on the choice of bases.
+/// \param angles #F rotation angles in radians.
+/// \throw InvalidInput if `angles` does not have #F entries or one is not finite.
+void rotate_face_bases(TriMesh& mesh, const VecXd& angles);
+
 /// Number of connected components (through shared edges).
 int count_components(const TriMesh& mesh);
 

@@ -1,0 +1,424 @@
+#include "framefield/field/constraint_sources.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "framefield/core/error.h"
+#include "framefield/core/frame.h"
+
+namespace framefield {
+namespace {
+
+// Frame (columns in the face basis) from two world vectors; det > 0 after flipping v.
+// Returns false if the projected vectors are zero or parallel.
+bool frame_from_world(const TriMesh& mesh, int f, const Vec3& u, const Vec3& v, Mat2& frame) {
+  frame.col(0) = mesh.to_local(f, u);
+  frame.col(1) = mesh.to_local(f, v);
+  const double scale = frame.col(0).norm() * frame.col(1).norm();
+  const double det = frame.determinant();
+  if (!(scale > 0.0) || !(std::abs(det) > 1e-10 * scale)) return false;
+  if (det < 0) frame.col(1) = -frame.col(1);
+  return true;
+}
+
+bool parse_double(const std::string& token, double& value) {
+  const char* begin = token.c_str();
+  char* end = nullptr;
+  errno = 0;
+  value = std::strtod(begin, &end);
+  return end != begin && *end == '\0';
+}
+
+bool parse_int(const std::string& token, long& value) {
+  const char* begin = token.c_str();
+  char* end = nullptr;
+  errno = 0;
+  value = std::strtol(begin, &end, 10);
+  return end != begin && *end == '\0' && errno == 0;
+}
+
+}  // namespace
+
+FrameConstraints read_face_constraints_text(const std::string& path, const TriMesh& mesh) {
+  std::ifstream in(path);
+  if (!in) throw IoError(path + ": cannot open constraint file");
+  static const char* kFields[7] = {"face", "v1x", "v1y", "v1z", "v2x", "v2y", "v2z"};
+  const int nf = mesh.num_faces();
+  std::vector<int> line_of_face(nf, 0);
+  FrameConstraints c;
+  std::string line;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    const std::string where = path + ":" + std::to_string(line_no) + ": ";
+    std::istringstream s(line);
+    std::vector<std::string> tokens;
+    std::string tok;
+    while (s >> tok) tokens.push_back(tok);
+    if (tokens.empty() || tokens[0][0] == '#') continue;
+    if (tokens.size() < 7) throw IoError(where + "missing field '" + kFields[tokens.size()] + "'");
+    if (tokens.size() > 7 && tokens[7][0] != '#')
+      throw IoError(where + "extra field after 'v2z': '" + tokens[7] + "'");
+    long face = 0;
+    if (!parse_int(tokens[0], face))
+      throw IoError(where + "field 'face': not an integer: '" + tokens[0] + "'");
+    double x[6];
+    for (int k = 0; k < 6; ++k) {
+      if (!parse_double(tokens[k + 1], x[k]))
+        throw IoError(where + "field '" + kFields[k + 1] + "': not a number: '" + tokens[k + 1] +
+                      "'");
+      if (!std::isfinite(x[k]))
+        throw InvalidInput(where + "field '" + kFields[k + 1] + "' is not finite");
+    }
+    if (face < 0 || face >= nf)
+      throw InvalidInput(where + "field 'face': " + tokens[0] + " is out of range [0, " +
+                         std::to_string(nf) + ")");
+    const int f = static_cast<int>(face);
+    if (line_of_face[f] > 0)
+      throw InvalidInput(where + "field 'face': face " + std::to_string(f) +
+                         " already constrained on line " + std::to_string(line_of_face[f]));
+    line_of_face[f] = line_no;
+    Mat2 frame;
+    if (!frame_from_world(mesh, f, Vec3(x[0], x[1], x[2]), Vec3(x[3], x[4], x[5]), frame))
+      throw InvalidInput(where + "fields 'v1'/'v2': vectors are zero or parallel in face " +
+                         std::to_string(f));
+    c.faces.push_back(f);
+    c.frames.push_back(frame);
+  }
+  return c;
+}
+
+FrameConstraints parse_face_constraints_json(const std::string& text, const TriMesh& mesh,
+                                             const std::string& name) {
+  using nlohmann::json;
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::exception& e) {
+    throw IoError(name + ": malformed JSON: " + e.what());
+  }
+  if (!doc.is_object()) throw InvalidInput(name + ": top level must be an object");
+  if (!doc.contains("version") || !doc["version"].is_number_integer())
+    throw InvalidInput(name + ": field 'version' is missing or not an integer");
+  if (doc["version"].get<long>() != 1)
+    throw InvalidInput(name + ": field 'version': unsupported version " +
+                       std::to_string(doc["version"].get<long>()) + " (expected 1)");
+  if (!doc.contains("faces") || !doc["faces"].is_array())
+    throw InvalidInput(name + ": field 'faces' is missing or not an array");
+  const int nf = mesh.num_faces();
+  std::vector<int> item_of_face(nf, -1);
+  FrameConstraints c;
+  const json& items = doc["faces"];
+  for (size_t i = 0; i < items.size(); ++i) {
+    const std::string where = name + ": faces[" + std::to_string(i) + "]";
+    const json& item = items[i];
+    if (!item.is_object()) throw InvalidInput(where + " is not an object");
+    if (!item.contains("face") || !item["face"].is_number_integer())
+      throw InvalidInput(where + ": field 'face' is missing or not an integer");
+    const long face = item["face"].get<long>();
+    if (face < 0 || face >= nf)
+      throw InvalidInput(where + ": field 'face': " + std::to_string(face) +
+                         " is out of range [0, " + std::to_string(nf) + ")");
+    Vec3 uv[2];
+    const char* keys[2] = {"u", "v"};
+    for (int k = 0; k < 2; ++k) {
+      if (!item.contains(keys[k]) || !item[keys[k]].is_array() || item[keys[k]].size() != 3)
+        throw InvalidInput(where + ": field '" + keys[k] + "' must be an array of 3 numbers");
+      for (int d = 0; d < 3; ++d) {
+        const json& x = item[keys[k]][d];
+        if (!x.is_number())
+          throw InvalidInput(where + ": field '" + keys[k] + "'[" + std::to_string(d) +
+                             "] is not a number");
+        uv[k](d) = x.get<double>();
+        if (!std::isfinite(uv[k](d)))
+          throw InvalidInput(where + ": field '" + keys[k] + "'[" + std::to_string(d) +
+                             "] is not finite");
+      }
+    }
+    const int f = static_cast<int>(face);
+    if (item_of_face[f] >= 0)
+      throw InvalidInput(where + ": field 'face': face " + std::to_string(f) + " repeats faces[" +
+                         std::to_string(item_of_face[f]) + "]");
+    item_of_face[f] = static_cast<int>(i);
+    Mat2 frame;
+    if (!frame_from_world(mesh, f, uv[0], uv[1], frame))
+      throw InvalidInput(where + ": fields 'u'/'v': vectors are zero or parallel in face " +
+                         std::to_string(f));
+    c.faces.push_back(f);
+    c.frames.push_back(frame);
+  }
+  return c;
+}
+
+FrameConstraints read_face_constraints_json(const std::string& path, const TriMesh& mesh) {
+  std::ifstream in(path);
+  if (!in) throw IoError(path + ": cannot open constraint file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return parse_face_constraints_json(buffer.str(), mesh, path);
+}
+
+void write_face_constraints_json(const std::string& path, const TriMesh& mesh,
+                                 const FrameConstraints& constraints) {
+  const char* fn = "write_face_constraints_json";
+  if (constraints.faces.size() != constraints.frames.size())
+    throw InvalidInput(std::string(fn) +
+                       ": constraints.faces and constraints.frames differ in size");
+  nlohmann::json items = nlohmann::json::array();
+  for (size_t i = 0; i < constraints.faces.size(); ++i) {
+    const int f = constraints.faces[i];
+    if (f < 0 || f >= mesh.num_faces())
+      throw InvalidInput(std::string(fn) + ": constraints.faces[" + std::to_string(i) +
+                         "] = " + std::to_string(f) + " is out of range");
+    const Vec3 u = mesh.to_world(f, constraints.frames[i].col(0));
+    const Vec3 v = mesh.to_world(f, constraints.frames[i].col(1));
+    items.push_back({{"face", f}, {"u", {u(0), u(1), u(2)}}, {"v", {v(0), v(1), v(2)}}});
+  }
+  const nlohmann::json doc = {{"version", 1}, {"faces", items}};
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw IoError(path + ": cannot write constraint file");
+    out << doc.dump(1) << "\n";
+    if (!out) throw IoError(path + ": write failed");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw IoError(path + ": cannot rename temporary file");
+  }
+}
+
+FaceCurvature face_curvature(const TriMesh& mesh, int smoothing) {
+  if (smoothing < 0) throw InvalidInput("face_curvature: smoothing must be >= 0");
+  const int nf = mesh.num_faces(), nv = mesh.num_vertices();
+  MatXd VN = MatXd::Zero(nv, 3);
+  for (int f = 0; f < nf; ++f)
+    for (int i = 0; i < 3; ++i) VN.row(mesh.F(f, i)) += mesh.area(f) * mesh.N.row(f);
+  for (int v = 0; v < nv; ++v) {
+    const double n = VN.row(v).norm();
+    if (n > 0) VN.row(v) /= n;
+  }
+  // Tensor coordinates (a, sqrt2 b, c) of S per face, so that transport is orthogonal.
+  const double r2 = std::sqrt(2.0);
+  MatXd X(nf, 3);
+  for (int f = 0; f < nf; ++f) {
+    Eigen::Matrix3d AtA = Eigen::Matrix3d::Zero();
+    Vec3 Atb = Vec3::Zero();
+    for (int i = 0; i < 3; ++i) {
+      const int a = mesh.F(f, i), b = mesh.F(f, (i + 1) % 3);
+      const Vec2 e = mesh.to_local(f, (mesh.V.row(b) - mesh.V.row(a)).transpose());
+      const Vec2 dn = mesh.to_local(f, (VN.row(b) - VN.row(a)).transpose());
+      const Vec3 r0(e(0), e(1), 0.0), r1(0.0, e(0), e(1));  // rows for (a, b, c)
+      AtA += r0 * r0.transpose() + r1 * r1.transpose();
+      Atb += r0 * dn(0) + r1 * dn(1);
+    }
+    const Vec3 abc = AtA.ldlt().solve(Atb);
+    X.row(f) << abc(0), r2 * abc(1), abc(2);
+  }
+  for (int it = 0; it < smoothing; ++it) {
+    MatXd Y = X.array().colwise() * mesh.area.array();
+    VecXd wsum = mesh.area;
+    for (int e = 0; e < mesh.num_edges(); ++e) {
+      const int f0 = mesh.EF(e, 0), f1 = mesh.EF(e, 1);
+      if (f1 < 0) continue;
+      // angle in f0 = angle in f1 + k: a tensor of f1 reads T(k) x in f0.
+      const Mat3 T = tensor_transport(mesh.transport(e));
+      Y.row(f0) += mesh.area(f1) * (T * X.row(f1).transpose()).transpose();
+      Y.row(f1) += mesh.area(f0) * (T.transpose() * X.row(f0).transpose()).transpose();
+      wsum(f0) += mesh.area(f1);
+      wsum(f1) += mesh.area(f0);
+    }
+    X = Y.array().colwise() / wsum.array();
+  }
+  FaceCurvature out;
+  out.d1.resize(nf, 2);
+  out.k1.resize(nf);
+  out.k2.resize(nf);
+  for (int f = 0; f < nf; ++f) {
+    const Mat2 S = coords_to_tensor(X.row(f).transpose());
+    Eigen::SelfAdjointEigenSolver<Mat2> es(S);
+    const Vec2 lambda = es.eigenvalues();
+    const int i = std::abs(lambda(1)) >= std::abs(lambda(0)) ? 1 : 0;
+    const Vec2 d = es.eigenvectors().col(i).normalized();
+    out.d1.row(f) = d.transpose();
+    out.k1(f) = lambda(i);
+    out.k2(f) = lambda(1 - i);
+  }
+  return out;
+}
+
+FrameConstraints curvature_constraints(const TriMesh& mesh,
+                                       const CurvatureConstraintOptions& options) {
+  const char* fn = "curvature_constraints";
+  if (!(options.anisotropy >= 0.0 && options.anisotropy <= 1.0))
+    throw InvalidInput(std::string(fn) + ": options.anisotropy must be in [0, 1]");
+  if (!(options.min_curvature >= 0.0) || !std::isfinite(options.min_curvature))
+    throw InvalidInput(std::string(fn) + ": options.min_curvature must be finite and >= 0");
+  if (!(options.min_length > 0.0 && options.min_length <= options.max_length) ||
+      !std::isfinite(options.max_length))
+    throw InvalidInput(std::string(fn) + ": options need 0 < min_length <= max_length (finite)");
+  if (options.smoothing < 0)
+    throw InvalidInput(std::string(fn) + ": options.smoothing must be >= 0");
+  const FaceCurvature k = face_curvature(mesh, options.smoothing);
+  const double diag = mesh.bbox_diagonal();
+  const double lo = options.min_length * diag, hi = options.max_length * diag;
+  auto length = [&](double kappa) {
+    const double a = std::abs(kappa);
+    return a > 0.0 ? std::clamp(1.0 / a, lo, hi) : hi;
+  };
+  FrameConstraints c;
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    const double a1 = std::abs(k.k1(f)), a2 = std::abs(k.k2(f));
+    if (!(a1 * diag >= options.min_curvature) || a1 == 0.0) continue;
+    if ((a1 - a2) / a1 < options.anisotropy) continue;
+    const Vec2 d1 = k.d1.row(f).transpose();
+    const Vec2 d2(-d1(1), d1(0));
+    Mat2 frame;
+    frame.col(0) = length(k.k1(f)) * d1;
+    frame.col(1) = length(k.k2(f)) * d2;
+    c.faces.push_back(f);
+    c.frames.push_back(frame);
+  }
+  return c;
+}
+
+FrameConstraints uv_jacobian_constraints(const TriMesh& mesh, const MatXd& TC, const MatXi& FTC,
+                                         double scale) {
+  const char* fn = "uv_jacobian_constraints";
+  const int nf = mesh.num_faces();
+  if (TC.cols() != 2 || TC.rows() == 0)
+    throw InvalidInput(std::string(fn) + ": TC must be #TC x 2 with #TC > 0, got " +
+                       std::to_string(TC.rows()) + " x " + std::to_string(TC.cols()));
+  if (FTC.rows() != nf || FTC.cols() != 3)
+    throw InvalidInput(std::string(fn) + ": FTC must be #F x 3 = " + std::to_string(nf) +
+                       " x 3, got " + std::to_string(FTC.rows()) + " x " +
+                       std::to_string(FTC.cols()));
+  if (!(scale > 0.0) || !std::isfinite(scale))
+    throw InvalidInput(std::string(fn) + ": scale must be finite and > 0");
+  for (int t = 0; t < TC.rows(); ++t)
+    if (!TC.row(t).allFinite())
+      throw InvalidInput(std::string(fn) + ": TC row " + std::to_string(t) + " is not finite");
+  for (int f = 0; f < nf; ++f)
+    for (int i = 0; i < 3; ++i)
+      if (FTC(f, i) < 0 || FTC(f, i) >= TC.rows())
+        throw InvalidInput(std::string(fn) + ": FTC(" + std::to_string(f) + ", " +
+                           std::to_string(i) + ") = " + std::to_string(FTC(f, i)) +
+                           " is out of range [0, " + std::to_string(TC.rows()) + ")");
+  // Seam vertices: corners that disagree on (u, v).
+  const int nv = mesh.num_vertices();
+  std::vector<int> first_tc(nv, -1);
+  std::vector<char> seam(nv, 0);
+  for (int f = 0; f < nf; ++f)
+    for (int i = 0; i < 3; ++i) {
+      const int v = mesh.F(f, i), t = FTC(f, i);
+      if (first_tc[v] < 0)
+        first_tc[v] = t;
+      else if (first_tc[v] != t && TC.row(first_tc[v]) != TC.row(t))
+        seam[v] = 1;
+    }
+  FrameConstraints c;
+  for (int f = 0; f < nf; ++f) {
+    if (seam[mesh.F(f, 0)] || seam[mesh.F(f, 1)] || seam[mesh.F(f, 2)]) continue;
+    Mat2 E;
+    E.col(0) = (TC.row(FTC(f, 1)) - TC.row(FTC(f, 0))).transpose();
+    E.col(1) = (TC.row(FTC(f, 2)) - TC.row(FTC(f, 0))).transpose();
+    const double det = E.determinant();
+    if (!(std::abs(det) > 1e-12 * E.col(0).norm() * E.col(1).norm())) continue;
+    Mat2 J = scale * mesh.local_edges(f) * E.inverse();  // columns dp/du, dp/dv
+    if (J.determinant() < 0) J.col(1) = -J.col(1);
+    c.faces.push_back(f);
+    c.frames.push_back(J);
+  }
+  return c;
+}
+
+FrameConstraints quad_constraints(const TriMesh& mesh, const std::vector<ConstraintQuad>& quads,
+                                  const QuadConstraintOptions& options) {
+  const char* fn = "quad_constraints";
+  if (!(options.max_distance > 0.0) || !std::isfinite(options.max_distance))
+    throw InvalidInput(std::string(fn) + ": options.max_distance must be finite and > 0");
+  if (!(options.min_normal_dot >= -1.0 && options.min_normal_dot < 1.0))
+    throw InvalidInput(std::string(fn) + ": options.min_normal_dot must be in [-1, 1)");
+  for (size_t q = 0; q < quads.size(); ++q) {
+    const auto& p = quads[q].corners;
+    for (int i = 0; i < 4; ++i)
+      if (!p[i].allFinite())
+        throw InvalidInput(std::string(fn) + ": quads[" + std::to_string(q) + "] corner " +
+                           std::to_string(i) + " is not finite");
+    const Vec3 centre_normal = (p[2] - p[0]).cross(p[3] - p[1]);
+    const double diag2 = std::max((p[2] - p[0]).squaredNorm(), (p[3] - p[1]).squaredNorm());
+    bool ok = centre_normal.norm() > 1e-12 * diag2;
+    for (int i = 0; i < 4 && ok; ++i) {
+      const Vec3 n = (p[(i + 1) % 4] - p[i]).cross(p[(i + 3) % 4] - p[i]);
+      ok = n.dot(centre_normal) > 0.0 && n.norm() > 1e-12 * diag2;
+    }
+    if (!ok)
+      throw InvalidInput(std::string(fn) + ": quads[" + std::to_string(q) +
+                         "] is degenerate or folded");
+  }
+  const int nf = mesh.num_faces();
+  std::vector<double> best(nf, std::numeric_limits<double>::infinity());
+  std::vector<Mat2> frame(nf);
+  for (const auto& quad : quads) {
+    const auto& q = quad.corners;
+    const Vec3 centre = 0.25 * (q[0] + q[1] + q[2] + q[3]);
+    const double diag = std::max((q[2] - q[0]).norm(), (q[3] - q[1]).norm());
+    double radius = 0.0;
+    for (int i = 0; i < 4; ++i) radius = std::max(radius, (q[i] - centre).norm());
+    const double max_dist = options.max_distance * diag;
+    auto P = [&](double s, double t) {
+      return ((1 - s) * (1 - t)) * q[0] + (s * (1 - t)) * q[1] + (s * t) * q[2] +
+             ((1 - s) * t) * q[3];
+    };
+    auto Ps = [&](double t) { return ((1 - t) * (q[1] - q[0]) + t * (q[2] - q[3])).eval(); };
+    auto Pt = [&](double s) { return ((1 - s) * (q[3] - q[0]) + s * (q[2] - q[1])).eval(); };
+    for (int f = 0; f < nf; ++f) {
+      const Vec3 c =
+          (mesh.V.row(mesh.F(f, 0)) + mesh.V.row(mesh.F(f, 1)) + mesh.V.row(mesh.F(f, 2)))
+              .transpose() /
+          3.0;
+      if ((c - centre).norm() > radius + max_dist) continue;
+      // Gauss-Newton for the closest point P(s, t) to c.
+      double s = 0.5, t = 0.5;
+      for (int it = 0; it < 30; ++it) {
+        Eigen::Matrix<double, 3, 2> J;
+        J.col(0) = Ps(t);
+        J.col(1) = Pt(s);
+        const Vec2 step = (J.transpose() * J).ldlt().solve(-J.transpose() * (P(s, t) - c));
+        s = std::clamp(s + step(0), -1.0, 2.0);
+        t = std::clamp(t + step(1), -1.0, 2.0);
+        if (step.norm() < 1e-13) break;
+      }
+      const double eps = 1e-9;
+      if (s < -eps || s > 1 + eps || t < -eps || t > 1 + eps) continue;
+      const double dist = (P(s, t) - c).norm();
+      if (dist > max_dist || dist >= best[f]) continue;
+      const Vec3 u = Ps(t), v = Pt(s);
+      if (!(u.cross(v).normalized().dot(mesh.N.row(f).transpose()) > options.min_normal_dot))
+        continue;
+      Mat2 fr;
+      fr.col(0) = mesh.to_local(f, u);
+      fr.col(1) = mesh.to_local(f, v);
+      const double det = fr.determinant();
+      if (!(det > 1e-10 * fr.col(0).norm() * fr.col(1).norm())) continue;
+      best[f] = dist;
+      frame[f] = fr;
+    }
+  }
+  FrameConstraints out;
+  for (int f = 0; f < nf; ++f)
+    if (std::isfinite(best[f])) {
+      out.faces.push_back(f);
+      out.frames.push_back(frame[f]);
+    }
+  return out;
+}
+
+}  // namespace framefield

@@ -1,0 +1,121 @@
+#pragma once
+/// \file constraint_sources.h
+/// Where frame constraints come from (DESIGN §4): files (the reference text format
+/// and versioned JSON), principal curvature (paper Fig. 11), the Jacobian of an
+/// existing UV map (paper Fig. 12) and constraint quads (paper §8).
+///
+/// Every source returns FrameConstraints: frames in the bases of their faces
+/// (columns = the two frame vectors in TriMesh::B1, B2 coordinates), det > 0,
+/// faces in increasing order unless the file gives another order.
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "framefield/core/tri_mesh.h"
+#include "framefield/field/frame_field_interpolation.h"
+
+namespace framefield {
+
+/// Reads the reference text format: one constrained face per line,
+/// `face_id v1x v1y v1z v2x v2y v2z` (0-based face, two world-space vectors).
+/// Blank lines and lines starting with `#` are skipped. Vectors are projected onto
+/// the face's tangent plane; if the projected pair has det < 0 the second vector is
+/// negated (the cross and tensor parts do not change, Lemma 3.1).
+/// \throw IoError if the file cannot be opened or a line cannot be parsed (missing or
+///   extra field, not a number); InvalidInput for a face id out of range, a non-finite
+///   value, zero or parallel (projected) vectors, or a face listed twice. Every message
+///   names the file, the line and the field (`face`, `v1x`, ...).
+FrameConstraints read_face_constraints_text(const std::string& path, const TriMesh& mesh);
+
+/// Parses the JSON form
+/// `{"version": 1, "faces": [{"face": id, "u": [x, y, z], "v": [x, y, z]}, ...]}`
+/// (world-space vectors, handled as in read_face_constraints_text).
+/// \param name names the input in error messages (a file name, say).
+/// \throw IoError on malformed JSON; InvalidInput on a missing/unsupported version,
+///   a missing or mistyped field, an id out of range, a non-finite value, parallel
+///   vectors or a repeated face. Messages name the input, `faces[i]` and the field.
+FrameConstraints parse_face_constraints_json(const std::string& text, const TriMesh& mesh,
+                                             const std::string& name = "json");
+
+/// Reads a JSON constraint file (see parse_face_constraints_json).
+/// \throw IoError, InvalidInput
+FrameConstraints read_face_constraints_json(const std::string& path, const TriMesh& mesh);
+
+/// Writes constraints as JSON version 1 (world-space vectors, one face per item).
+/// \throw InvalidInput on bad face ids or sizes; IoError if the file cannot be written.
+void write_face_constraints_json(const std::string& path, const TriMesh& mesh,
+                                 const FrameConstraints& constraints);
+
+/// Per-face principal curvatures, in face bases.
+struct FaceCurvature {
+  MatXd d1;  ///< #F x 2 unit direction of the curvature of largest magnitude (face basis)
+  VecXd k1;  ///< #F signed curvature along d1 (|k1| >= |k2|), 1 / length units
+  VecXd k2;  ///< #F signed curvature along d2 = rot90(d1)
+};
+
+/// Estimates a shape operator per face from the vertex normals (area-weighted
+/// face normals): S is the least-squares symmetric 2x2 map with S e_i = dn_i for
+/// the three edges e_i of the face and the differences dn_i of the vertex normals
+/// along them (both in the face basis). It is then averaged `smoothing` times
+/// with its edge neighbours (transported, conjugation by R(k_e)).
+/// Sign: positive on convex parts of an outward-oriented mesh (1/r on a sphere).
+/// \throw InvalidInput if smoothing < 0.
+FaceCurvature face_curvature(const TriMesh& mesh, int smoothing = 1);
+
+struct CurvatureConstraintOptions {
+  /// Keep a face when (|k1| - |k2|) / |k1| >= anisotropy; in [0, 1].
+  double anisotropy = 0.5;
+  /// Ignore faces with |k1| * bbox_diagonal below this (nearly flat faces).
+  double min_curvature = 2.0;
+  /// Frame vector lengths 1 / |k_i|, clamped to [min_length, max_length] * bbox diagonal.
+  double min_length = 0.005;
+  double max_length = 0.05;
+  int smoothing = 1;  ///< passed to face_curvature
+};
+
+/// Principal-curvature constraints (paper Fig. 11): on faces where the curvature is
+/// anisotropic enough, a frame aligned with the principal directions whose lengths
+/// are inversely proportional to the curvature magnitudes (clamped): small cells
+/// across sharp bends, long cells along them.
+/// \throw InvalidInput on options out of range (anisotropy outside [0, 1],
+///   min_curvature < 0, 0 < min_length <= max_length violated, smoothing < 0).
+FrameConstraints curvature_constraints(const TriMesh& mesh,
+                                       const CurvatureConstraintOptions& options = {});
+
+/// UV-Jacobian constraints (paper Fig. 12): frame = (dp/du, dp/dv) * scale on every
+/// face whose three corners are off seams, for a UV map given per corner (OBJ `vt`,
+/// MeshData::TC / FTC with the mesh's face order). A vertex is on a seam when its
+/// corners do not all carry the same (u, v). Faces with a degenerate UV triangle are
+/// skipped; on mirrored UV triangles (det < 0) the second vector is negated.
+/// \param TC #TC x 2 texture coordinates; \param FTC #F x 3 texture ids per corner.
+/// \param scale uv length of one cell (> 0).
+/// \throw InvalidInput on wrong shapes, ids out of range, non-finite TC, scale <= 0.
+FrameConstraints uv_jacobian_constraints(const TriMesh& mesh, const MatXd& TC, const MatXi& FTC,
+                                         double scale = 1.0);
+
+/// A constraint quad (paper §8): four corner points in 3D, in order around the quad.
+/// P(s, t) = (1-s)(1-t) q0 + s(1-t) q1 + s t q2 + (1-s) t q3, s, t in [0, 1].
+struct ConstraintQuad {
+  std::array<Vec3, 4> corners;
+};
+
+struct QuadConstraintOptions {
+  /// A face is covered when its centroid's closest point P(s, t) has s, t in [0, 1],
+  /// lies within max_distance * (quad diagonal) of the centroid, and the face normal
+  /// agrees with the quad normal there (dot > min_normal_dot).
+  double max_distance = 0.25;
+  double min_normal_dot = 0.0;
+};
+
+/// Constraint-quad constraints (paper §8): for each face whose centroid projects
+/// into a quad, the bilinear coordinates (s, t) of the projection, and the frame
+/// vectors dP/ds = (1-t)(q1-q0) + t(q2-q3) and dP/dt = (1-s)(q3-q0) + s(q2-q1)
+/// (bilinear interpolation of the opposite edge pairs) projected onto the face.
+/// Where several quads cover a face, the closest one wins.
+/// \throw InvalidInput on a non-finite corner, a degenerate quad (index named), or
+///   options out of range.
+FrameConstraints quad_constraints(const TriMesh& mesh, const std::vector<ConstraintQuad>& quads,
+                                  const QuadConstraintOptions& options = {});
+
+}  // namespace framefield

@@ -1,0 +1,68 @@
+#include "framefield/field/singularities.h"
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "framefield/core/error.h"
+#include "framefield/core/frame.h"
+
+namespace framefield {
+
+Singularities cross_field_singularities(const TriMesh& mesh, const VecXd& theta) {
+  const char* fn = "cross_field_singularities";
+  const int nf = mesh.num_faces(), nv = mesh.num_vertices();
+  if (theta.size() != nf)
+    throw InvalidInput(std::string(fn) + ": theta must have #F = " + std::to_string(nf) +
+                       " entries, got " + std::to_string(theta.size()));
+  for (int f = 0; f < nf; ++f)
+    if (!std::isfinite(theta(f)))
+      throw InvalidInput(std::string(fn) + ": theta(" + std::to_string(f) + ") is not finite");
+
+  // One incident corner (face, local index) per vertex, and the angle sum.
+  std::vector<int> corner_face(nv, -1), corner_index(nv, -1);
+  VecXd angle_sum = VecXd::Zero(nv);
+  for (int f = 0; f < nf; ++f)
+    for (int i = 0; i < 3; ++i) {
+      const int v = mesh.F(f, i);
+      const Vec3 p = mesh.V.row(v);
+      const Vec3 a = mesh.V.row(mesh.F(f, (i + 1) % 3)).transpose() - p;
+      const Vec3 b = mesh.V.row(mesh.F(f, (i + 2) % 3)).transpose() - p;
+      angle_sum(v) += std::atan2(a.cross(b).norm(), a.dot(b));
+      if (corner_face[v] < 0) {
+        corner_face[v] = f;
+        corner_index[v] = i;
+      }
+    }
+
+  Singularities s;
+  s.index = VecXd::Zero(nv);
+  for (int v = 0; v < nv; ++v) {
+    if (corner_face[v] < 0 || mesh.boundary_vertex(v)) continue;
+    // Walk the faces around v counter-clockwise (seen from outside). In face f with
+    // corner i at v, the next face shares the edge (F(f, i+2), v), edge index i+2.
+    double turning = 0.0;
+    int f = corner_face[v], i = corner_index[v];
+    const int start = f;
+    do {
+      const int j = (i + 2) % 3;
+      const int e = mesh.FE(f, j);
+      const int g = mesh.TT(f, j);
+      // Angle in g = angle in f + t (mesh.transport: angle in EF(e,0) = angle in EF(e,1) + k).
+      const double t = (mesh.EF(e, 0) == g) ? mesh.transport(e) : -mesh.transport(e);
+      turning += wrap_centered(theta(g) - theta(f) - t, 0.5 * kPi);
+      int k = 0;
+      while (mesh.F(g, k) != v) ++k;
+      f = g;
+      i = k;
+    } while (f != start);
+    const double defect = 2.0 * kPi - angle_sum(v);
+    s.index(v) = (defect + turning) / (2.0 * kPi);
+    if (s.index(v) > 0.125) ++s.positive;
+    if (s.index(v) < -0.125) ++s.negative;
+    s.index_sum += s.index(v);
+  }
+  return s;
+}
+
+}  // namespace framefield
