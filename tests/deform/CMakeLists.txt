@@ -1,0 +1,3 @@
+framefield_add_test(deform_test
+  SOURCES frame_deformer_test.cpp anderson_test.cpp
+  LIBS framefield::deform)
