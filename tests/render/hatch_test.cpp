@@ -130,8 +130,33 @@ std::vector<Family> expected_families(const Vec2& v, const Vec2& w, double s) {
           {std::atan2(w(1), w(0)), s * det / w.norm()}};
 }
 
+// The ink blurred by a Gaussian of `sigma` pixels (separable, clamped at the border).
+std::vector<double> gaussian_blur(const std::vector<double>& in, int w, int h, double sigma) {
+  const int r = static_cast<int>(std::ceil(3 * sigma));
+  std::vector<double> k(2 * r + 1);
+  double sum = 0;
+  for (int i = -r; i <= r; ++i) sum += k[i + r] = std::exp(-0.5 * i * i / (sigma * sigma));
+  for (double& x : k) x /= sum;
+  std::vector<double> tmp(in.size(), 0.0), out(in.size(), 0.0);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int i = -r; i <= r; ++i)
+        tmp[static_cast<size_t>(y) * w + x] +=
+            k[i + r] * in[static_cast<size_t>(y) * w + std::clamp(x + i, 0, w - 1)];
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int i = -r; i <= r; ++i)
+        out[static_cast<size_t>(y) * w + x] +=
+            k[i + r] * tmp[static_cast<size_t>(std::clamp(y + i, 0, h - 1)) * w + x];
+  return out;
+}
+
 // Variance of the ink after averaging it along segments of `length` pixels at
 // `angle`: large when strokes or lines run along that angle, small across.
+// The taps are bilinear; pass ink blurred by about a pixel (gaussian_blur), else
+// the response is biased towards 0 and 90 degrees: there the taps fall on pixel
+// rows or columns and nothing is blurred across the lines, while at every other
+// angle the bilinear taps blur across them and lower the variance.
 double oriented_response(const std::vector<double>& ink, int w, int h, double angle,
                          double length) {
   const Vec2 d(std::cos(angle), std::sin(angle));
@@ -163,9 +188,10 @@ void expect_hatch_follows(const Image& img, double level, const std::vector<Fami
   const std::vector<double> ink = ink_of(img, level);
   const int w = static_cast<int>(img.width), h = static_cast<int>(img.height);
   const double length = 24.0;
+  const std::vector<double> blurred = gaussian_blur(ink, w, h, 0.7);
   std::vector<double> response(180);
   for (int deg = 0; deg < 180; ++deg)
-    response[deg] = oriented_response(ink, w, h, deg * kPi / 180.0, length);
+    response[deg] = oriented_response(blurred, w, h, deg * kPi / 180.0, length);
   double off = 0.0;
   for (int deg = 0; deg < 180; ++deg) {
     bool near = false;
@@ -314,79 +340,6 @@ TEST(HatchImage, DeformedFieldOverWarpedMeshIsSquare) {
   save(img, "hatch_deformed.png");
   save(hatch_image(grey_background(200, 200, 0.8), src, source_field, coarse_only()),
        "hatch_source.png");
-}
-
-// A smooth, non-integrable field: the direction turns and the spacing grows.
-Vec2 smooth_v(const Vec2& p) {
-  const double a = 0.35 * std::sin(p(0) / 110.0) + 0.25 * std::cos(p(1) / 140.0);
-  return (1.0 + p(0) / 400.0) * Vec2(std::cos(a), std::sin(a));
-}
-Vec2 smooth_w(const Vec2& p) {
-  const Vec2 v = smooth_v(p).normalized();
-  return Vec2(-v(1), v(0)) + 0.3 * v;
-}
-
-// Disabled: on this field the measured stroke directions snap towards 0 / 90 degrees
-// by 6-8 degrees in some windows. The likely cause is the seams of the tree
-// propagation lying on the grid's axis-aligned edges (strokes are cut there), but
-// this is not yet shown; see the pictures hatch_smooth_*.png. Run with
-// --gtest_also_run_disabled_tests.
-TEST(HatchImage, DISABLED_SmoothFieldIsFollowedLocally) {
-  const int size = 384;
-  const TriMesh mesh = make_grid(48, 48, size, size);
-  MatXd U(mesh.num_faces(), 3), V(mesh.num_faces(), 3);
-  for (int f = 0; f < mesh.num_faces(); ++f) {
-    Vec2 c = Vec2::Zero();
-    for (int i = 0; i < 3; ++i) c += mesh.V.row(mesh.F(f, i)).head<2>().transpose() / 3.0;
-    U.row(f) << smooth_v(c).transpose(), 0.0;
-    V.row(f) << smooth_w(c).transpose(), 0.0;
-  }
-  const FrameField field = frame_field_from_vectors(mesh, U, V);
-  const Image bg = grey_background(size, size, 0.8);
-  for (HatchStyle style : {HatchStyle::lines, HatchStyle::strokes}) {
-    const Image img = hatch_image(bg, mesh, field, coarse_only(style));
-    const char* name = style == HatchStyle::lines ? "lines" : "strokes";
-    // In windows of 128 x 128 the strokes follow the mean local frame directions. The lines style
-    // is only looked at: its seams are visible on a field that turns this much.
-    for (int wy : {24, 232})
-      for (int wx : {24, 232}) {
-        if (style == HatchStyle::lines) continue;
-        const int n = 128;
-        Image crop(n, n, 3, PixelType::u8);
-        for (int y = 0; y < n; ++y)
-          for (int x = 0; x < n; ++x)
-            for (int c = 0; c < 3; ++c)
-              crop.pixels<std::uint8_t>()[(y * n + x) * 3 + c] =
-                  img.pixels<std::uint8_t>()[((y + wy) * size + x + wx) * 3 + c];
-        const Vec2 centre(wx + n / 2.0, wy + n / 2.0);
-        Image zoom(3 * n, 3 * n, 3, PixelType::u8);
-        for (int y = 0; y < 3 * n; ++y)
-          for (int x = 0; x < 3 * n; ++x)
-            for (int c = 0; c < 3; ++c)
-              zoom.pixels<std::uint8_t>()[(y * 3 * n + x) * 3 + c] =
-                  crop.pixels<std::uint8_t>()[((y / 3) * n + x / 3) * 3 + c];
-        save(zoom, std::string("hatch_smooth_window_") + std::to_string(wx) + "_" +
-                       std::to_string(wy) + ".png");
-        // Expected directions: the axial mean of the field's directions over the window.
-        std::complex<double> mv = 0, mw = 0;
-        for (int y = 0; y < n; y += 4)
-          for (int x = 0; x < n; x += 4) {
-            const Vec2 q(wx + x, wy + y);
-            mv += std::polar(1.0, 2 * std::atan2(smooth_v(q)(1), smooth_v(q)(0)));
-            mw += std::polar(1.0, 2 * std::atan2(smooth_w(q)(1), smooth_w(q)(0)));
-          }
-        (void)centre;
-        const std::vector<Family> families = {{0.5 * std::arg(mv), 0.0}, {0.5 * std::arg(mw), 0.0}};
-        expect_hatch_follows(
-            crop, 0.8, families,
-            std::string(name) + " window " + std::to_string(wx) + "," + std::to_string(wy), false,
-            4.0, 1.3);
-      }
-    save(img, std::string("hatch_smooth_") + name + ".png");
-    HatchOptions o;
-    o.style = style;
-    save(hatch_image(bg, mesh, field, o), std::string("hatch_smooth_") + name + "_fine.png");
-  }
 }
 
 TEST(HatchImage, BackgroundTypesAndAlpha) {

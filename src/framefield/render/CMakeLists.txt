@@ -8,6 +8,7 @@ framefield_add_module(render
     stroke_texture.cpp
     hatch_shading.cpp
     hatch.cpp
+    hatch_render.cpp
     png_io.cpp
   PUBLIC_DEPS framefield::core
   PRIVATE_DEPS PNG::PNG)
