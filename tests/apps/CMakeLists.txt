@@ -1,8 +1,15 @@
-if(NOT TARGET framewarp)
-  return()
-endif()
 find_package(nlohmann_json REQUIRED)
-framefield_add_test(framewarp_test
-  SOURCES framewarp_test.cpp
-  LIBS framefield::image nlohmann_json::nlohmann_json)
-add_dependencies(framewarp_test framewarp)
+
+if(TARGET framewarp)
+  framefield_add_test(framewarp_test
+    SOURCES framewarp_test.cpp
+    LIBS framefield::image nlohmann_json::nlohmann_json)
+  add_dependencies(framewarp_test framewarp)
+endif()
+
+if(TARGET framequad)
+  framefield_add_test(framequad_test
+    SOURCES framequad_test.cpp
+    LIBS framefield::core nlohmann_json::nlohmann_json)
+  add_dependencies(framequad_test framequad)
+endif()

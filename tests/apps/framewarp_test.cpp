@@ -21,17 +21,17 @@ namespace {
 const std::string kBin = std::string(FRAMEFIELD_BIN_DIR) + "/framewarp";
 const std::string kImages = std::string(FRAMEFIELD_SOURCE_DIR) + "/images";
 
-struct Run {
+struct Outcome {
   int code = -1;
   std::string err;
 };
 
 /// Runs framewarp with the given arguments; returns its exit code and stderr.
-Run framewarp(const std::string& args) {
+Outcome framewarp(const std::string& args) {
   const std::string err_file = "framewarp_stderr.txt";
   const std::string cmd = kBin + " " + args + " 2> " + err_file + " > /dev/null";
   const int status = std::system(cmd.c_str());
-  Run r;
+  Outcome r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   std::ifstream in(err_file);
   std::stringstream s;
@@ -67,7 +67,7 @@ std::string small_image() {
 void expect_bad_constraints(const std::string& json, std::initializer_list<std::string> expected) {
   const std::string c = write_file("bad.json", json);
   fs::remove("bad_out.png");
-  const Run r = framewarp(small_image() + " -c " + c + " -o bad_out.png");
+  const Outcome r = framewarp(small_image() + " -c " + c + " -o bad_out.png");
   EXPECT_EQ(r.code, 2) << r.err;
   for (const std::string& e : expected) EXPECT_NE(r.err.find(e), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists("bad_out.png"));
@@ -77,7 +77,7 @@ void expect_bad_constraints(const std::string& json, std::initializer_list<std::
 }  // namespace
 
 TEST(Framewarp, HelpAndVersion) {
-  Run r = framewarp("--help");
+  Outcome r = framewarp("--help");
   EXPECT_EQ(r.code, 0);
   r = framewarp("--version");
   EXPECT_EQ(r.code, 0);
@@ -108,7 +108,7 @@ TEST(Framewarp, UsageErrorsExitWithOne) {
 
 TEST(Framewarp, MissingOrUnreadableImage) {
   const std::string c = write_file("empty.json", R"({"version": 1, "constraints": []})");
-  Run r = framewarp("no_such_image.png -c " + c + " -o out_missing.png");
+  Outcome r = framewarp("no_such_image.png -c " + c + " -o out_missing.png");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("no_such_image.png"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists("out_missing.png"));
@@ -120,7 +120,7 @@ TEST(Framewarp, MissingOrUnreadableImage) {
 }
 
 TEST(Framewarp, MissingConstraintsFile) {
-  const Run r = framewarp(small_image() + " -c no_such.json -o out.png");
+  const Outcome r = framewarp(small_image() + " -c no_such.json -o out.png");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("no_such.json"), std::string::npos) << r.err;
 }
@@ -193,7 +193,7 @@ TEST(Framewarp, WrongVersion) {
 
 TEST(Framewarp, IdentityWarpIsPixelExact) {
   const std::string c = write_file("identity.json", R"({"version": 1, "constraints": []})");
-  const Run r = framewarp(small_image() + " -c " + c + " -o identity_out.png --canvas source");
+  const Outcome r = framewarp(small_image() + " -c " + c + " -o identity_out.png --canvas source");
   ASSERT_EQ(r.code, 0) << r.err;
   const ff::Image in = ff::read_image(small_image());
   const ff::Image out = ff::read_image("identity_out.png");
@@ -216,7 +216,7 @@ TEST_P(Samples, MeetTheAccuracyPromise) {
   const std::string image = kImages + "/" + GetParam().first;
   const std::string constraints = kImages + "/" + GetParam().second;
   const std::string stem = fs::path(GetParam().second).stem().string();
-  const Run r = framewarp(image + " -c " + constraints + " -o " + stem + ".png --stats " + stem +
+  const Outcome r = framewarp(image + " -c " + constraints + " -o " + stem + ".png --stats " + stem +
                           ".json --mesh-out " + stem + ".obj --hatch " + stem + "_hatch.png");
   ASSERT_EQ(r.code, 0) << r.err;
   std::ifstream in(stem + ".json");

@@ -31,7 +31,10 @@ void expect_valid_indices(const TriMesh& m, const Singularities& s, const std::s
     pos += s.index(v) > 0.125;
     neg += s.index(v) < -0.125;
   }
-  EXPECT_LT(worst, 1e-9) << what;
+  EXPECT_LT(worst, 1e-12) << what;
+  // The raw indices (before snapping) must already be multiples of 1/4: a wrong
+  // transport sign gives residuals of the order of the angle defects.
+  EXPECT_LT(s.max_rounding, 1e-9) << what;
   EXPECT_NEAR(sum, s.index_sum, 1e-9) << what;
   EXPECT_EQ(pos, s.positive) << what;
   EXPECT_EQ(neg, s.negative) << what;

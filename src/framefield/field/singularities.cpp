@@ -1,5 +1,6 @@
 #include "framefield/field/singularities.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -57,7 +58,11 @@ Singularities cross_field_singularities(const TriMesh& mesh, const VecXd& theta)
       i = k;
     } while (f != start);
     const double defect = 2.0 * kPi - angle_sum(v);
-    s.index(v) = (defect + turning) / (2.0 * kPi);
+    // The index is a multiple of 1/4 up to rounding (the residual turnings are wrapped to
+    // the cross's period); snap it so that counts and sums are exact.
+    const double raw = (defect + turning) / (2.0 * kPi);
+    s.index(v) = std::round(4.0 * raw) / 4.0;
+    s.max_rounding = std::max(s.max_rounding, std::abs(raw - s.index(v)));
     if (s.index(v) > 0.125) ++s.positive;
     if (s.index(v) < -0.125) ++s.negative;
     s.index_sum += s.index(v);

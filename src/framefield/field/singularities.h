@@ -11,6 +11,9 @@ struct Singularities {
   int positive = 0;        ///< number of interior vertices with index > 0
   int negative = 0;        ///< number of interior vertices with index < 0
   double index_sum = 0.0;  ///< sum over interior vertices
+  /// Largest distance of a computed index to the multiple of 1/4 it was snapped to
+  /// (rounding noise, ~1e-12; a large value would mean an inconsistent transport).
+  double max_rounding = 0.0;
 };
 
 /// Index of the cross field `theta` (#F angles in face bases) at every interior

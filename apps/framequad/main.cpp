@@ -1,0 +1,237 @@
+// framequad: frame fields on triangle meshes. This version computes the field,
+// its frame-driven deformation and the pictures (--field-only); quad extraction
+// builds on it. Flags -> library options -> run -> report.
+// Exit codes: 0 ok, 1 usage, 2 bad input or I/O error, 3 solver failure.
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <sstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "framefield/core/atomic_file.h"
+#include "framefield/core/error.h"
+#include "framefield/core/mesh_io.h"
+#include "framefield/deform/frame_deformer.h"
+#include "framefield/field/constraint_sources.h"
+#include "framefield/field/frame_field_interpolation.h"
+#include "framefield/field/singularities.h"
+#include "framefield/render/hatch_render.h"
+#include "framefield/render/png_io.h"
+
+namespace ff = framefield;
+
+namespace {
+
+constexpr int kExitUsage = 1;
+constexpr int kExitInput = 2;
+constexpr int kExitSolver = 3;
+
+struct Args {
+  std::string mesh, constraints, deformed_out, field_out, hatch, stats;
+  bool curvature = false, uv_jacobian = false, field_only = false;
+  bool keep_largest = false, quiet = false, verbose = false;
+  double uv_scale = 1.0 / 32.0;
+  ff::CurvatureConstraintOptions curvature_options;
+  ff::DeformOptions deform;
+  ff::HatchRenderOptions render;
+};
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::string with_suffix(const std::string& path, const std::string& suffix) {
+  const auto dot = path.find_last_of('.');
+  const auto slash = path.find_last_of('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash))
+    return path + suffix;
+  return path.substr(0, dot) + suffix + path.substr(dot);
+}
+
+bool ends_with(const std::string& s, const std::string& end) {
+  return s.size() >= end.size() && s.compare(s.size() - end.size(), end.size(), end) == 0;
+}
+
+void add_flags(CLI::App& app, Args& a) {
+  app.add_option("mesh", a.mesh, "Triangle mesh (OBJ, OFF or PLY)")->required();
+  auto* c = app.add_option("-c,--constraints", a.constraints,
+                           "Per-face frame constraints: the reference text format (.txt: "
+                           "face v1x v1y v1z v2x v2y v2z) or JSON (.json)");
+  auto* k = app.add_flag("--curvature", a.curvature,
+                         "Constrain faces to the principal curvature directions and magnitudes");
+  auto* u = app.add_flag("--uv-jacobian", a.uv_jacobian,
+                         "Constrain faces to the Jacobian of the mesh's UV map (OBJ vt)");
+  c->excludes(k)->excludes(u);
+  k->excludes(u);
+  app.add_flag("--field-only", a.field_only,
+               "Compute the field, its deformation and pictures; no quad extraction");
+  app.add_option("--deformed-out", a.deformed_out, "Write the deformed mesh (same connectivity)");
+  app.add_option("--field-out", a.field_out,
+                 "Write the input frame field, one line per face: v1x v1y v1z v2x v2y v2z");
+  app.add_option("--hatch", a.hatch,
+                 "Write cross-hatching pictures: the input field (FILE) and the deformed mesh "
+                 "with its cross field (FILE with _deformed before the extension)");
+  app.add_option("--stats", a.stats, "Write sizes, E_d, singularities and timings as JSON");
+  app.add_option("--lambda", a.deform.lambda, "Weight of the smoothness regulariser (Eq. 8)")
+      ->check(CLI::Range(0.0, 1e6));
+  app.add_option("--iterations", a.deform.max_iterations, "Iteration cap of the deformation")
+      ->check(CLI::Range(0, 1000000));
+  app.add_option("--tolerance", a.deform.tolerance,
+                 "Stop when the relative energy decrease falls below this")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--perturbation", a.deform.perturbation,
+                 "Seeded perturbation of the initial rotations, radians")
+      ->check(CLI::Range(0.0, 3.2));
+  app.add_option("--seed", a.deform.seed, "Seed of the perturbation");
+  app.add_option("--uv-scale", a.uv_scale, "UV length of one cell for --uv-jacobian")
+      ->check(CLI::Range(1e-9, 1e9));
+  app.add_option("--anisotropy", a.curvature_options.anisotropy,
+                 "--curvature: minimum (|k1| - |k2|) / |k1| of a constrained face")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_flag("--keep-largest-component", a.keep_largest,
+               "Keep only the largest connected component instead of refusing the mesh");
+  app.add_option("--yaw", a.render.yaw_deg, "Camera yaw of the pictures, degrees");
+  app.add_option("--pitch", a.render.pitch_deg, "Camera pitch of the pictures, degrees")
+      ->check(CLI::Range(-89.0, 89.0));
+  app.add_option("--size", a.render.width, "Width and height of the pictures, pixels")
+      ->check(CLI::Range(16, 16384));
+  app.add_flag("-q,--quiet", a.quiet, "Print nothing but errors");
+  app.add_flag("-v,--verbose", a.verbose, "Print every stage");
+}
+
+ff::FrameConstraints load_constraints(const Args& a, const ff::TriMesh& mesh,
+                                      const ff::MeshReport& report) {
+  if (a.curvature) return ff::curvature_constraints(mesh, a.curvature_options);
+  if (a.uv_jacobian) {
+    const ff::MeshData data = ff::read_mesh_data(a.mesh);
+    if (data.FTC.rows() == 0)
+      throw ff::InvalidInput(a.mesh + ": --uv-jacobian needs texture coordinates on every face");
+    ff::MatXi FTC(mesh.num_faces(), 3);
+    for (int f = 0; f < mesh.num_faces(); ++f) FTC.row(f) = data.FTC.row(report.face_source(f));
+    return ff::uv_jacobian_constraints(mesh, data.TC, FTC, a.uv_scale);
+  }
+  if (ends_with(a.constraints, ".json")) return ff::read_face_constraints_json(a.constraints, mesh);
+  return ff::read_face_constraints_text(a.constraints, mesh);
+}
+
+void write_field(const std::string& path, const ff::TriMesh& mesh, const ff::FrameField& field) {
+  ff::MatXd U, V;
+  ff::frame_field_to_vectors(mesh, field, U, V);
+  std::ostringstream out;
+  out.precision(9);
+  for (int f = 0; f < mesh.num_faces(); ++f)
+    out << U(f, 0) << ' ' << U(f, 1) << ' ' << U(f, 2) << ' ' << V(f, 0) << ' ' << V(f, 1) << ' '
+        << V(f, 2) << '\n';
+  ff::write_file_atomically(path, out.str());
+}
+
+int run(const Args& a) {
+  ff::MeshReadOptions read_options;
+  if (a.keep_largest) read_options.components = ff::ComponentMode::kKeepLargest;
+  ff::MeshReport report;
+  const ff::TriMesh mesh = ff::read_mesh(a.mesh, read_options, &report);
+  const ff::FrameConstraints constraints = load_constraints(a, mesh, report);
+  if (constraints.faces.empty())
+    throw ff::InvalidInput(a.mesh + ": the constraint source gave no constrained face");
+
+  auto t0 = Clock::now();
+  const ff::FrameField field = ff::interpolate_frame_field(mesh, constraints);
+  const double t_interpolate = since(t0);
+  const ff::Singularities sing = ff::cross_field_singularities(mesh, field.theta);
+
+  t0 = Clock::now();
+  const ff::DeformResult deformed =
+      ff::deform_to_frame_field(mesh, field, constraints.faces, {}, a.deform);
+  const double t_deform = since(t0);
+
+  if (!a.deformed_out.empty()) {
+    if (ends_with(a.deformed_out, ".off"))
+      ff::write_off(a.deformed_out, deformed.V, mesh.F);
+    else if (ends_with(a.deformed_out, ".ply"))
+      ff::write_ply(a.deformed_out, deformed.V, mesh.F);
+    else
+      ff::write_obj(a.deformed_out, deformed.V, mesh.F);
+  }
+  if (!a.field_out.empty()) write_field(a.field_out, mesh, field);
+  if (!a.hatch.empty()) {
+    ff::write_png(a.hatch, ff::render_hatched_mesh(mesh, field, a.render));
+    ff::TriMesh moved = mesh;
+    moved.V = deformed.V;
+    ff::update_geometry(moved, "deformed mesh");
+    const ff::DeformedField df = ff::deformed_frame_field(mesh, moved, field);
+    ff::write_png(with_suffix(a.hatch, "_deformed"), ff::render_hatched_mesh(moved, df.frames, a.render));
+  }
+  if (!a.stats.empty()) {
+    nlohmann::json j;
+    j["faces"] = mesh.num_faces();
+    j["vertices"] = mesh.num_vertices();
+    j["constrained_faces"] = constraints.faces.size();
+    j["E_d"] = deformed.E_d;
+    j["flipped_triangles"] = deformed.flipped_triangles;
+    j["iterations"] = deformed.iterations;
+    j["converged"] = deformed.converged;
+    j["singularities"] = {
+        {"positive", sing.positive}, {"negative", sing.negative}, {"index_sum", sing.index_sum}};
+    j["euler_characteristic"] = ff::euler_characteristic(mesh);
+    j["boundary_loops"] = ff::count_boundary_loops(mesh);
+    j["repairs"] = {{"unused_vertices_removed", report.num_unused_vertices_removed},
+                    {"polygons_split", report.num_polygons_split},
+                    {"components_dropped", report.num_components_dropped}};
+    j["timings"] = {{"interpolate", t_interpolate}, {"deform", t_deform}};
+    ff::write_file_atomically(a.stats, j.dump(2) + "\n");
+  }
+  if (!a.quiet)
+    std::fprintf(stderr,
+                 "%s: %d faces, %zu constrained, E_d %.4f, %d flipped, %d+%d singularities "
+                 "(index sum %g, Euler characteristic %d)\n",
+                 a.mesh.c_str(), mesh.num_faces(), constraints.faces.size(), deformed.E_d,
+                 deformed.flipped_triangles, sing.positive, sing.negative, sing.index_sum,
+                 ff::euler_characteristic(mesh));
+  if (a.verbose)
+    std::fprintf(stderr, "  interpolate %.3f s, deform %.3f s (%d iterations%s)\n",
+                 t_interpolate, t_deform, deformed.iterations,
+                 deformed.converged ? ", converged" : "");
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"framequad " FRAMEFIELD_VERSION
+               ": frame fields on triangle meshes (interpolation, frame-driven deformation, "
+               "cross-hatching pictures)."};
+  app.footer(
+      "Examples:\n"
+      "  framequad meshes/bumpy_cube.off -c meshes/bumpy_cube_frame_constraints.txt --field-only \\\n"
+      "            --hatch cube.png --stats cube.json\n"
+      "  framequad meshes/hand.off --curvature --field-only --deformed-out hand_deformed.obj\n\n"
+      "Exit codes: 0 ok, 1 usage error, 2 bad input or I/O error, 3 solver failure.");
+  app.option_defaults()->always_capture_default();
+  app.set_version_flag("--version", "framequad " FRAMEFIELD_VERSION);
+  Args args;
+  add_flags(app, args);
+  try {
+    app.parse(argc, argv);
+    if (args.constraints.empty() && !args.curvature && !args.uv_jacobian)
+      throw CLI::ValidationError("constraints",
+                                 "one of -c/--constraints, --curvature or --uv-jacobian is required");
+    if (!args.field_only)
+      throw CLI::ValidationError("--field-only",
+                                 "quad extraction is not part of this version; pass --field-only");
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitUsage;
+  }
+  try {
+    return run(args);
+  } catch (const ff::SolverError& e) {
+    std::fprintf(stderr, "framequad: error: %s\n", e.what());
+    return kExitSolver;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "framequad: error: %s\n", e.what());
+    return kExitInput;
+  }
+}
