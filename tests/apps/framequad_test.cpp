@@ -20,13 +20,22 @@ const std::string kBin = std::string(FRAMEFIELD_BIN_DIR) + "/framequad";
 const std::string kMeshes = std::string(FRAMEFIELD_SOURCE_DIR) + "/meshes";
 const std::string kBad = std::string(FRAMEFIELD_SOURCE_DIR) + "/tests/data/mesh";
 
+/// A file name private to the running test, so tests can run in parallel.
+std::string unique_name(const std::string& what) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string name = std::string(info->test_suite_name()) + "_" + info->name();
+  for (char& c : name)
+    if (c == '/') c = '_';
+  return name + "_" + what;
+}
+
 struct Outcome {
   int code = -1;
   std::string err;
 };
 
 Outcome framequad(const std::string& args) {
-  const std::string err_file = "framequad_stderr.txt";
+  const std::string err_file = unique_name("stderr.txt");
   const int status = std::system((kBin + " " + args + " 2> " + err_file + " > /dev/null").c_str());
   Outcome r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -45,12 +54,13 @@ nlohmann::json read_json(const std::string& path) {
 }  // namespace
 
 TEST(Framequad, ReferenceConstraintsOnBumpyCube) {
-  fs::remove("cube_stats.json");
+  fs::remove(unique_name("stats.json"));
   const Outcome r = framequad(kMeshes + "/bumpy_cube.off -c " + kMeshes +
-                          "/bumpy_cube_frame_constraints.txt --field-only --stats cube_stats.json "
-                          "--field-out cube_field.txt --deformed-out cube_deformed.obj");
+                              "/bumpy_cube_frame_constraints.txt --field-only --stats " +
+                              unique_name("stats.json") +
+                              " --field-out cube_field.txt --deformed-out cube_deformed.obj");
   ASSERT_EQ(r.code, 0) << r.err;
-  const nlohmann::json s = read_json("cube_stats.json");
+  const nlohmann::json s = read_json(unique_name("stats.json"));
   EXPECT_EQ(s["faces"].get<int>(), 39936);
   EXPECT_EQ(s["vertices"].get<int>(), 19970);
   EXPECT_EQ(s["constrained_faces"].get<int>(), 22224);
@@ -78,9 +88,10 @@ TEST(Framequad, ReferenceConstraintsOnBumpyCube) {
 TEST(Framequad, CurvatureFieldOnEveryClosedMesh) {
   for (const char* mesh : {"bunny_npm.off", "hand.off", "3holes.off", "fertility.off",
                            "rocker_arm.off", "decimated_knight.off"}) {
-    const Outcome r = framequad(kMeshes + "/" + mesh + " --curvature --field-only --stats curv.json");
+    const Outcome r = framequad(kMeshes + "/" + mesh + " --curvature --field-only --stats " +
+                                unique_name("curv.json"));
     ASSERT_EQ(r.code, 0) << mesh << ": " << r.err;
-    const nlohmann::json s = read_json("curv.json");
+    const nlohmann::json s = read_json(unique_name("curv.json"));
     EXPECT_EQ(s["singularities"]["index_sum"].get<double>(),
               s["euler_characteristic"].get<double>())
         << mesh;
@@ -90,8 +101,9 @@ TEST(Framequad, CurvatureFieldOnEveryClosedMesh) {
 TEST(Framequad, HatchPictures) {
   fs::remove("knight.png");
   fs::remove("knight_deformed.png");
-  const Outcome r = framequad(kMeshes + "/decimated_knight.off --curvature --field-only --hatch "
-                          "knight.png --size 200");
+  const Outcome r = framequad(kMeshes +
+                              "/decimated_knight.off --curvature --field-only --hatch "
+                              "knight.png --size 200");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_GT(fs::file_size("knight.png"), 1000u);
   EXPECT_GT(fs::file_size("knight_deformed.png"), 1000u);
@@ -100,8 +112,8 @@ TEST(Framequad, HatchPictures) {
 TEST(Framequad, UsageErrors) {
   EXPECT_EQ(framequad("--help").code, 0);
   EXPECT_EQ(framequad("--version").code, 0);
-  EXPECT_EQ(framequad(kMeshes + "/hand.off --field-only").code, 1);          // no source
-  EXPECT_EQ(framequad(kMeshes + "/hand.off --curvature").code, 1);           // no --field-only
+  EXPECT_EQ(framequad(kMeshes + "/hand.off --field-only").code, 1);  // no source
+  EXPECT_EQ(framequad(kMeshes + "/hand.off --curvature").code, 1);   // no --field-only
   EXPECT_EQ(framequad(kMeshes + "/hand.off --curvature --uv-jacobian --field-only").code, 1);
   EXPECT_EQ(framequad(kMeshes + "/hand.off --curvature --field-only --lambda -1").code, 1);
   EXPECT_EQ(framequad(kMeshes + "/hand.off --curvature --field-only --anisotropy 2").code, 1);
@@ -130,7 +142,8 @@ INSTANTIATE_TEST_SUITE_P(
                       std::make_pair("truncated.off", "truncated"),
                       std::make_pair("index_out_of_range.ply", "out of range"),
                       std::make_pair("inconsistent_orientation.off", "orient"),
-                      std::make_pair("no_such_mesh.off", "no_such_mesh.off")));
+                      std::make_pair("no_such_mesh.off", "no_such_mesh.off")),
+    [](const auto& info) { return fs::path(info.param.first).stem().string(); });
 
 TEST(Framequad, BadConstraintFile) {
   std::ofstream("bad_constraints.txt") << "0 1 0 0 0 1 0\n99999999 1 0 0 0 1 0\n";

@@ -21,6 +21,15 @@ namespace {
 const std::string kBin = std::string(FRAMEFIELD_BIN_DIR) + "/framewarp";
 const std::string kImages = std::string(FRAMEFIELD_SOURCE_DIR) + "/images";
 
+/// A file name private to the running test, so tests can run in parallel.
+std::string unique_name(const std::string& what) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string name = std::string(info->test_suite_name()) + "_" + info->name();
+  for (char& c : name)
+    if (c == '/') c = '_';
+  return name + "_" + what;
+}
+
 struct Outcome {
   int code = -1;
   std::string err;
@@ -28,7 +37,7 @@ struct Outcome {
 
 /// Runs framewarp with the given arguments; returns its exit code and stderr.
 Outcome framewarp(const std::string& args) {
-  const std::string err_file = "framewarp_stderr.txt";
+  const std::string err_file = unique_name("stderr.txt");
   const std::string cmd = kBin + " " + args + " 2> " + err_file + " > /dev/null";
   const int status = std::system(cmd.c_str());
   Outcome r;
@@ -47,8 +56,8 @@ std::string write_file(const std::string& name, const std::string& text) {
 
 /// A small RGB test image (a gradient), written once.
 std::string small_image() {
-  const std::string path = "small.png";
-  if (!fs::exists(path)) {
+  const std::string path = unique_name("small.png");
+  {
     ff::Image img(64, 48, 3, ff::PixelType::u8);
     for (int y = 0; y < 48; ++y)
       for (int x = 0; x < 64; ++x) {
@@ -65,12 +74,14 @@ std::string small_image() {
 /// Runs a constraints document that must fail with exit code 2, a message that
 /// contains every `expected` fragment, and no output file.
 void expect_bad_constraints(const std::string& json, std::initializer_list<std::string> expected) {
-  const std::string c = write_file("bad.json", json);
-  fs::remove("bad_out.png");
-  const Outcome r = framewarp(small_image() + " -c " + c + " -o bad_out.png");
+  const std::string c = write_file(unique_name("bad.json"), json);
+  const std::string out = unique_name("out.png");
+  fs::remove(out);
+  const Outcome r = framewarp(small_image() + " -c " + c + " -o " + out);
   EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find(c), std::string::npos) << r.err;
   for (const std::string& e : expected) EXPECT_NE(r.err.find(e), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists("bad_out.png"));
+  EXPECT_FALSE(fs::exists(out));
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
 }
 
@@ -84,7 +95,7 @@ TEST(Framewarp, HelpAndVersion) {
 }
 
 TEST(Framewarp, HelpListsEveryFlagWithItsDefault) {
-  const std::string out = "help.txt";
+  const std::string out = unique_name("help.txt");
   ASSERT_EQ(std::system((kBin + " --help > " + out).c_str()), 0);
   std::ifstream in(out);
   std::stringstream s;
@@ -97,8 +108,8 @@ TEST(Framewarp, HelpListsEveryFlagWithItsDefault) {
 }
 
 TEST(Framewarp, UsageErrorsExitWithOne) {
-  EXPECT_EQ(framewarp(small_image() + " -c x.json").code, 1);             // no -o
-  EXPECT_EQ(framewarp(small_image() + " -o out.png").code, 1);            // no -c / --map-in
+  EXPECT_EQ(framewarp(small_image() + " -c x.json").code, 1);   // no -o
+  EXPECT_EQ(framewarp(small_image() + " -o out.png").code, 1);  // no -c / --map-in
   EXPECT_EQ(framewarp(small_image() + " -c x.json -o o.png --interp bogus").code, 1);
   EXPECT_EQ(framewarp(small_image() + " -c x.json -o o.png --lambda -1").code, 1);
   EXPECT_EQ(framewarp(small_image() + " -c x.json -o o.png --canvas nowhere").code, 1);
@@ -107,15 +118,17 @@ TEST(Framewarp, UsageErrorsExitWithOne) {
 }
 
 TEST(Framewarp, MissingOrUnreadableImage) {
-  const std::string c = write_file("empty.json", R"({"version": 1, "constraints": []})");
+  const std::string c =
+      write_file(unique_name("empty.json"), R"({"version": 1, "constraints": []})");
   Outcome r = framewarp("no_such_image.png -c " + c + " -o out_missing.png");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("no_such_image.png"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists("out_missing.png"));
-  write_file("garbage.png", "this is not a png file at all");
-  r = framewarp("garbage.png -c " + c + " -o out_garbage.png");
+  const std::string garbage =
+      write_file(unique_name("garbage.png"), "this is not a png file at all");
+  r = framewarp(garbage + " -c " + c + " -o out_garbage.png");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("garbage.png"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(garbage), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists("out_garbage.png"));
 }
 
@@ -126,77 +139,79 @@ TEST(Framewarp, MissingConstraintsFile) {
 }
 
 TEST(Framewarp, MalformedJson) {
-  expect_bad_constraints(R"({"version": 1, "constraints": [ {"point": [1, 2], )", {"bad.json"});
+  expect_bad_constraints(R"({"version": 1, "constraints": [ {"point": [1, 2], )", {});
 }
 
 TEST(Framewarp, NotANumber) {
   expect_bad_constraints(R"({"version": 1, "constraints": [{"point": [10, 10], "radius": 5,
                              "scale": [NaN, 1]}]})",
-                         {"bad.json"});
+                         {});
   expect_bad_constraints(R"({"version": 1, "constraints": [{"point": [10, 10], "radius": 5,
                              "scale": [1e999, 1]}]})",
-                         {"bad.json", "constraints[0]", "scale"});
+                         {"constraints[0]", "scale"});
   expect_bad_constraints(R"({"version": 1, "constraints": [{"point": [10, 10], "radius": "five",
                              "scale": [1, 1]}]})",
-                         {"bad.json", "constraints[0]", "radius"});
+                         {"constraints[0]", "radius"});
 }
 
 TEST(Framewarp, ConstraintOutsideTheImage) {
   expect_bad_constraints(R"({"version": 1, "constraints": [{"point": [500, 10], "radius": 5,
                              "scale": [2, 2]}]})",
-                         {"bad.json", "constraints[0]", "point"});
+                         {"constraints[0]", "point"});
 }
 
 TEST(Framewarp, ZeroOrNegativeScale) {
   expect_bad_constraints(R"({"version": 1, "constraints": [{"point": [10, 10], "radius": 5,
                              "scale": [0, 1]}]})",
-                         {"bad.json", "constraints[0]", "scale"});
+                         {"constraints[0]", "scale"});
   expect_bad_constraints(R"({"version": 1, "constraints": [{"point": [10, 10], "radius": 5,
                              "scale": [1, -2]}]})",
-                         {"bad.json", "constraints[0]", "scale"});
+                         {"constraints[0]", "scale"});
 }
 
 TEST(Framewarp, DeterminantNotPositive) {
   expect_bad_constraints(R"({"version": 1, "constraints": [{"point": [10, 10], "radius": 5,
                              "stretch": [[1, 0], [0, -1]]}]})",
-                         {"bad.json", "constraints[0]", "stretch"});
+                         {"constraints[0]", "stretch"});
   expect_bad_constraints(R"({"version": 1, "constraints": [{"point": [10, 10], "radius": 5,
                              "frame": [[1, 2], [2, 4]]}]})",
-                         {"bad.json", "constraints[0]", "frame"});
+                         {"constraints[0]", "frame"});
 }
 
 TEST(Framewarp, UnknownKey) {
   expect_bad_constraints(R"({"version": 1, "constraints": [{"point": [10, 10], "radius": 5,
                              "scale": [1, 1], "colour": "red"}]})",
-                         {"bad.json", "constraints[0]", "colour"});
-  expect_bad_constraints(R"({"version": 1, "constrains": []})", {"bad.json", "constrains"});
+                         {"constraints[0]", "colour"});
+  expect_bad_constraints(R"({"version": 1, "constrains": []})", {"constrains"});
 }
 
 TEST(Framewarp, BadPolygons) {
   expect_bad_constraints(R"({"version": 1, "constraints": [{"polygon": [], "scale": [1, 1]}]})",
-                         {"bad.json", "constraints[0]", "polygon"});
+                         {"constraints[0]", "polygon"});
   expect_bad_constraints(R"({"version": 1, "constraints": [{"polygon": [[5, 5], [40, 40],
                              [40, 5], [5, 40]], "scale": [1.5, 1]}]})",
-                         {"bad.json", "constraints[0]", "polygon"});
+                         {"constraints[0]", "polygon"});
 }
 
 TEST(Framewarp, ContradictingPins) {
   expect_bad_constraints(R"({"version": 1, "constraints": [{"polygon": [[5, 5], [50, 5],
                              [50, 40], [5, 40]], "scale": [2, 1],
                              "pins": [[10, 20], [45, 20]]}]})",
-                         {"bad.json", "pins"});
+                         {"pins"});
 }
 
 TEST(Framewarp, WrongVersion) {
-  expect_bad_constraints(R"({"version": 7, "constraints": []})", {"bad.json", "version"});
+  expect_bad_constraints(R"({"version": 7, "constraints": []})", {"version"});
 }
 
 TEST(Framewarp, IdentityWarpIsPixelExact) {
-  const std::string c = write_file("identity.json", R"({"version": 1, "constraints": []})");
-  const Outcome r = framewarp(small_image() + " -c " + c + " -o identity_out.png --canvas source");
+  const std::string c =
+      write_file(unique_name("identity.json"), R"({"version": 1, "constraints": []})");
+  const Outcome r =
+      framewarp(small_image() + " -c " + c + " -o " + unique_name("out.png") + " --canvas source");
   ASSERT_EQ(r.code, 0) << r.err;
   const ff::Image in = ff::read_image(small_image());
-  const ff::Image out = ff::read_image("identity_out.png");
+  const ff::Image out = ff::read_image(unique_name("out.png"));
   ASSERT_EQ(out.width, in.width);
   ASSERT_EQ(out.height, in.height);
   ASSERT_EQ(out.channels, 4);
@@ -216,8 +231,9 @@ TEST_P(Samples, MeetTheAccuracyPromise) {
   const std::string image = kImages + "/" + GetParam().first;
   const std::string constraints = kImages + "/" + GetParam().second;
   const std::string stem = fs::path(GetParam().second).stem().string();
-  const Outcome r = framewarp(image + " -c " + constraints + " -o " + stem + ".png --stats " + stem +
-                          ".json --mesh-out " + stem + ".obj --hatch " + stem + "_hatch.png");
+  const Outcome r =
+      framewarp(image + " -c " + constraints + " -o " + stem + ".png --stats " + stem +
+                ".json --mesh-out " + stem + ".obj --hatch " + stem + "_hatch.png");
   ASSERT_EQ(r.code, 0) << r.err;
   std::ifstream in(stem + ".json");
   const nlohmann::json stats = nlohmann::json::parse(in);
@@ -242,4 +258,5 @@ INSTANTIATE_TEST_SUITE_P(
                       std::make_pair("rocket.jpg", "rocket_wider_shorter.json"),
                       std::make_pair("coffee.png", "coffee_spoon_stroke.json"),
                       std::make_pair("coffee.png", "coffee_anisotropic.json"),
-                      std::make_pair("camera.png", "camera_shear_band.json")));
+                      std::make_pair("camera.png", "camera_shear_band.json")),
+    [](const auto& info) { return fs::path(info.param.second).stem().string(); });

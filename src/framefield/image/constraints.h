@@ -1,10 +1,45 @@
 #pragma once
 /// \file constraints.h
 /// The 2D constraints file (JSON, "version": 1) of framewarp and frameview, and
-/// the assignment of its items to the faces of an image mesh.
+/// the assignment of its items to the faces of an image mesh (DESIGN §4).
 ///
-/// Coordinates are pixels: x right, y down, origin at the top-left corner.
-/// Angles are measured from +x towards +y (clockwise on screen).
+/// Coordinates are pixels: x right, y down, origin at the top-left corner of the
+/// image; the image is the rectangle [0, width] x [0, height]. Angles are measured
+/// from +x towards +y (clockwise on screen); R(a) = [[cos a, -sin a], [sin a, cos a]].
+///
+/// File format:
+/// \code
+/// { "version": 1,
+///   "border": "identity",                  // optional: "identity" (default) or "free"
+///   "pins": [[x, y], ...],                 // optional: source points that stay in place
+///   "constraints": [
+///     { "point": [x, y], "radius": r,      "scale": [sx, sy], "angle_deg": a, "shear": s },
+///     { "polygon": [[x, y], ...],          "stretch": [[a, b], [c, d]] },
+///     { "stroke": [[x, y], ...], "width": w, "scale": [2, 1], "scale_end": [1, 1] },
+///     { "polygon": [[x, y], ...],          "frame": [[vx, vy], [wx, wy]], "pins": [[x, y]] } ] }
+/// \endcode
+/// * *where* (exactly one): `point` + `radius` (a disk), `polygon` (>= 3 vertices,
+///   simple, either orientation; a last vertex equal to the first is dropped), or
+///   `stroke` (>= 2 points, no repeated consecutive point) + `width`.
+/// * *what* (exactly one): `stretch` S, the local linear map from source to output,
+///   row-major; or `scale` [sx, sy] (> 0) with optional `angle_deg` and `shear`:
+///   S = R(angle) [[sx, shear], [0, sy]] R(angle)^T; or `frame`, the two frame
+///   vectors v and w, i.e. the *columns* of the frame matrix, with frame = S^-1
+///   (DESIGN §3: the deformation maps the frame to a unit cross). `stretch`
+///   and `frame` must have a positive determinant.
+/// * For a stroke, S is expressed in the stroke's tangent frame (x = along the
+///   stroke, y = across) and rotated with the local tangent, so `"scale": [2, 1]`
+///   stretches along the stroke. Optional `scale_end` (strokes with `scale` only):
+///   the scale reached at the stroke's end, [sx, sy] interpolated linearly in arc
+///   length (angle and shear stay).
+/// * Every defining point (disk centre, polygon vertex, stroke point, pin) must lie
+///   in the image rectangle (borders included). A disk whose circle crosses the
+///   border and a stroke whose width crosses it are clipped to the image.
+/// * Pins: top-level `pins` and per-item `pins` are merged (top-level first, then
+///   items in order) and exact duplicates are dropped. Two pins that both lie in one
+///   item's region contradict if that item's stretch changes their distance by more
+///   than 1% (for a stroke, S is the mean of its values at the two pins).
+/// * Unknown keys are errors everywhere.
 
 #include <string>
 #include <vector>
@@ -19,19 +54,24 @@ struct ConstraintRegion {
   Kind kind = Kind::disk;
   std::vector<Vec2> points;  ///< disk: one centre; polygon: vertices; stroke: polyline
   double radius = 0.0;       ///< disk radius (pixels)
-  double width = 0.0;        ///< stroke width (pixels)
+  double width = 0.0;        ///< stroke width (pixels); the region is within width / 2
 };
 
-/// What a constraint asks for: the local linear map S from source to output.
-/// For strokes S is given relative to the stroke's tangent (x = along the stroke)
-/// and rotated with it; `stretch_end`, if set, is reached at the stroke's end
-/// (linear interpolation of the scale parameters along the arc length).
+/// What a constraint asks for, in the form the file gave it. The fields of that
+/// form are authoritative (constraints_to_json writes them); `stretch` is also
+/// filled by parse_constraints for the other forms (S at the stroke's start).
 struct ConstraintItem {
+  enum class Form { stretch, scale, frame };
   ConstraintRegion where;
-  Mat2 stretch = Mat2::Identity();
-  bool has_stretch_end = false;
-  Mat2 stretch_end = Mat2::Identity();
-  std::vector<Vec2> pins;  ///< source points that stay in place
+  Form form = Form::stretch;
+  Mat2 stretch = Mat2::Identity();  ///< S (form stretch; the derived S for the others)
+  Mat2 frame = Mat2::Identity();    ///< form frame: columns are the frame vectors, S = frame^-1
+  Vec2 scale = Vec2(1.0, 1.0);      ///< form scale: [sx, sy]
+  double angle_deg = 0.0;           ///< form scale: rotation of the scale axes
+  double shear = 0.0;               ///< form scale: the upper off-diagonal entry
+  bool has_scale_end = false;       ///< form scale on a stroke: scale at the stroke's end
+  Vec2 scale_end = Vec2(1.0, 1.0);
+  std::vector<Vec2> pins;  ///< source points that stay in place (this item's "pins")
 };
 
 /// A parsed and validated constraints file.
@@ -39,41 +79,69 @@ struct ConstraintSet {
   enum class Border { identity, free };
   std::vector<ConstraintItem> items;
   Border border = Border::identity;
-  std::vector<Vec2> pins;  ///< all pins: top-level "pins" and every item's pins
+  std::vector<Vec2> pins;  ///< all pins: top-level "pins" first, then every item's, deduplicated
   std::string source;      ///< file name used in messages
 };
 
+/// S = R(angle) [[sx, shear], [0, sy]] R(angle)^T.
+Mat2 stretch_from_scale(const Vec2& scale, double angle_deg, double shear);
+
+/// The stretch of an item at arc-length fraction `t` in [0, 1] along a stroke
+/// (in the stroke's tangent frame); for other regions and forms `t` is ignored.
+Mat2 item_stretch(const ConstraintItem& item, double t = 0.0);
+
 /// Parses and validates a constraints document for an image of the given size.
-/// \throw InvalidInput naming `source`, the item index and the field (malformed
-///   JSON, unknown key, wrong version, NaN, zero/negative scale, det <= 0,
-///   empty or self-intersecting polygon, item outside the image, contradicting pins).
+/// \throw InvalidInput with a message `<source>: <field path>: <problem>`, e.g.
+///   `constraints.json: constraints[2].scale[1]: must be > 0 (got -1)`: malformed
+///   JSON (with line and column), missing or wrong "version", unknown key,
+///   non-number, NaN or infinite value, scale <= 0, det(stretch) or det(frame) <= 0,
+///   polygon with < 3 vertices or self-intersecting, stroke with < 2 points,
+///   radius or width <= 0, none or several of stretch/scale/frame, a point outside
+///   the image, contradicting pins; also a non-positive image size.
 ConstraintSet parse_constraints(const std::string& json_text, const std::string& source,
                                 double image_width, double image_height);
 
-/// Reads a file and parses it. \throw IoError, InvalidInput
+/// Reads a file and parses it; `path` is the source named in messages.
+/// \throw IoError if the file cannot be read; InvalidInput as parse_constraints.
 ConstraintSet read_constraints(const std::string& path, double image_width, double image_height);
 
-/// Serialises a constraint set in the file format (version 1).
+/// Serialises a constraint set in the file format (version 1, the "what" in the
+/// item's form, numbers with full precision). Parsing the result gives the same
+/// set, `pins` in the same order, provided `set.pins` holds every item's pins (as
+/// parse_constraints makes it); top-level "pins" lists only the pins needed for that.
 std::string constraints_to_json(const ConstraintSet& set);
 
-/// Outlines to insert as constrained edges into the image triangulation: closed
-/// polygons (disks as regular polygons, strokes as their offset outline, clipped
-/// to the image rectangle).
+/// Outlines to insert as constrained edges into the image triangulation, for every
+/// item in order: closed polygons clipped to the image rectangle. A disk becomes a
+/// regular polygon inscribed in its circle with enough vertices for a deviation of
+/// at most 0.5 px (8 to 512 vertices); a polygon is itself; a stroke is the outline
+/// of the union of its width/2 capsules (round caps and joins, the arcs polygonised
+/// like disks): one or more loops (more if the stroke encloses holes).
 std::vector<std::vector<Vec2>> constraint_outlines(const ConstraintSet& set, double image_width,
                                                    double image_height);
 
+/// The outlines of one item (the part of constraint_outlines() it contributes).
+std::vector<std::vector<Vec2>> item_outlines(const ConstraintItem& item, double image_width,
+                                             double image_height);
+
 /// Per-face constraints on an image mesh (z = 0, pixel coordinates).
 struct FaceStretch {
-  std::vector<int> faces;       ///< constrained faces
+  std::vector<int> faces;       ///< constrained faces, ascending
   std::vector<Mat2> stretch;    ///< requested S per constrained face, image coordinates
   std::vector<int> item;        ///< item index per constrained face, -1 for the kept border
   std::vector<int> pin_vertex;  ///< vertex of every pin of `set.pins`, same order
 };
 
-/// Faces whose centroid lies in an item's region get its stretch (later items win);
-/// with Border::identity the faces touching the image border get S = I unless an
-/// item covers them. Pins are matched to the nearest mesh vertex.
-/// \throw InvalidInput if a pin has no vertex within 0.5 px.
+/// A face belongs to an item if its centroid lies inside the item's polygonised
+/// region (the polygons of item_outlines(), so a mesh built on those outlines has
+/// no face straddling a region border); later items win. A stroke face gets the
+/// item's S (at the arc-length fraction of the centroid's projection on the nearest
+/// stroke segment) rotated by that segment's tangent angle a: R(a) S R(a)^T.
+/// With Border::identity the faces that have a vertex on the image border get
+/// S = I (item -1) unless an item covers them. Each pin is matched to the nearest
+/// mesh vertex.
+/// \throw InvalidInput for a non-positive image size, a mesh without vertices, or a
+///   pin with no vertex within 0.5 px.
 FaceStretch assign_constraints(const TriMesh& mesh, const ConstraintSet& set, double image_width,
                                double image_height);
 

@@ -7,10 +7,9 @@
 
 #include "framefield/core/error.h"
 #include "framefield/core/frame.h"
+#include "framefield/core/atomic_file.h"
 #include "framefield/core/mesh_io.h"
 
-#include <cstdio>
-#include <fstream>
 #include <nlohmann/json.hpp>
 
 namespace framefield {
@@ -174,24 +173,6 @@ std::string stem_of(const std::string& path) {
   return dot == std::string::npos ? name : name.substr(0, dot);
 }
 
-void write_text_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".part";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw IoError(path + ": cannot open for writing");
-    out << text;
-    if (!out) {
-      out.close();
-      std::remove(tmp.c_str());
-      throw IoError(path + ": write failed");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw IoError(path + ": cannot move the temporary file into place");
-  }
-}
-
 nlohmann::json matrix_json(const Mat2& M) {
   return nlohmann::json::array({{M(0, 0), M(0, 1)}, {M(1, 0), M(1, 1)}});
 }
@@ -210,7 +191,7 @@ void write_warp_obj(const std::string& obj_path, const WarpSolution& s,
   }
   MatXd V = s.deformation.V;
   V.col(2).setZero();
-  write_text_atomically(dir + mtl_name, "newmtl warped\nKa 1 1 1\nKd 1 1 1\nillum 0\nmap_Kd " +
+  write_file_atomically(dir + mtl_name, "newmtl warped\nKa 1 1 1\nKd 1 1 1\nillum 0\nmap_Kd " +
                                             image_path + "\n");
   write_obj(obj_path, V, s.mesh.F, TC, mtl_name, "warped");
 }
@@ -248,7 +229,7 @@ void write_warp_stats(const std::string& path, const WarpSolution& s, const Canv
                   {"deform", s.timings.deform},
                   {"resample", s.timings.resample},
                   {"io", io_seconds}};
-  write_text_atomically(path, j.dump(2) + "\n");
+  write_file_atomically(path, j.dump(2) + "\n");
 }
 
 }  // namespace framefield

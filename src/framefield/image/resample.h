@@ -14,12 +14,20 @@
 
 namespace framefield {
 
+/// Reconstruction kernel. `nearest` copies the source pixel that contains the position (never
+/// filtered: label masks keep their values exactly); `linear` is bilinear; `cubic` is Catmull-Rom;
+/// `lanczos` is Lanczos-3. Cubic and Lanczos results are clamped to the range of the four nearest
+/// pixels (no overshoot, no ringing halos). Taps outside the source clamp to its edge.
 enum class Interpolation { nearest, linear, cubic, lanczos };
 
 struct ResampleOptions {
   Interpolation interpolation = Interpolation::linear;
-  bool antialias = true;  ///< filter over the footprint when a region is shrunk
-  int threads = 0;        ///< 0: all cores
+  /// Filter over the footprint where a region is shrunk: the parallelogram that one output pixel
+  /// covers in the source (the inverse Jacobian of its face) is supersampled with
+  /// ceil(extent) kernel taps along each of its axes whose extent exceeds one source pixel
+  /// (at most 64 per axis), box-weighted. Ignored for `nearest`.
+  bool antialias = true;
+  int threads = 0;  ///< worker threads over bands of output rows; 0: all cores
 };
 
 /// Placement of the output raster in deformed coordinates: output pixel (i, j)
@@ -32,9 +40,12 @@ struct Canvas {
 };
 
 /// The canvas enclosing the deformed positions (pixel-aligned, at least 1 x 1).
+/// \param deformed #V x 2 (or x 3) positions, pixels.
+/// \throw InvalidInput if empty or not finite.
 Canvas bounding_canvas(const MatXd& deformed);
 
-/// A map from output pixels to source positions: 2 floats per pixel, NaN outside.
+/// A map from output pixels to source positions: 2 floats per pixel (x, y in source pixels,
+/// centres at integer + 0.5), row-major, width * height * 2 floats; NaN outside the mesh.
 struct WarpMap {
   std::int64_t width = 0;
   std::int64_t height = 0;
@@ -44,25 +55,58 @@ struct WarpMap {
 };
 
 /// Warps `source` by the mesh map source position -> deformed position.
+/// Every face covers the output pixels whose centres it contains (top-left fill rule: faces
+/// sharing an edge cover each pixel once, no gaps); each pixel samples the source at the
+/// barycentric image of its centre, in premultiplied alpha. Works tile by tile (bands of rows):
+/// no full-size map is built.
 /// \param source_pos #V x 2 (or x 3) positions in the source, pixels.
 /// \param deformed_pos #V x 2 (or x 3) positions in the output frame, pixels.
-/// \param F #F x 3 faces. The output has an alpha channel (grey + alpha or RGBA),
-///   the source's type, and is transparent outside the mesh.
-/// \throw InvalidInput on sizes, empty image or canvas.
+/// \param F #F x 3 faces (either orientation; fold-overs are drawn in face order).
+/// \return the source's type with an alpha channel (grey -> grey + alpha, RGB -> RGBA), colour
+///   stored unpremultiplied; alpha 0 (and colour 0) outside the mesh.
+/// \throw InvalidInput on sizes, bad indices, non-finite positions, an empty image or canvas, a
+///   canvas over 2^21 pixels on a side, or a face reaching 2^21 pixels beyond the canvas origin.
 Image warp_image(const Image& source, const MatXd& source_pos, const MatXd& deformed_pos,
                  const MatXi& F, const Canvas& canvas, const ResampleOptions& options = {});
 
-/// The map used by warp_image, for saving and applying to other images.
+/// As warp_image, into `out`, whose storage is reused when it already has the size (repeated
+/// warps, e.g. the viewer). `out` must not be `source`. \throw InvalidInput as warp_image.
+void warp_image_into(const Image& source, const MatXd& source_pos, const MatXd& deformed_pos,
+                     const MatXi& F, const Canvas& canvas, const ResampleOptions& options,
+                     Image& out);
+
+/// The map used by warp_image, for saving and applying to other images (output pixel centre ->
+/// barycentric source position). Takes 8 bytes per output pixel.
+/// \throw InvalidInput as warp_image, or on an empty source size.
 WarpMap rasterize_warp_map(const MatXd& source_pos, const MatXd& deformed_pos, const MatXi& F,
                            const Canvas& canvas, std::int64_t source_width,
                            std::int64_t source_height, int threads = 0);
 
-/// Samples `source` through a map (footprints from the map's finite differences).
-/// \throw InvalidInput if the source size differs from the map's source size.
+/// How many faces cover each output pixel centre (width * height, row-major, saturating at 255):
+/// 0 is a hole, 1 normal, more a fold-over. Uses the same rasteriser as warp_image.
+/// \throw InvalidInput as warp_image.
+std::vector<std::uint8_t> coverage_count(const MatXd& deformed_pos, const MatXi& F,
+                                         const Canvas& canvas, int threads = 0);
+
+/// Samples `source` through a map (footprints from the map's central differences, one-sided at
+/// the mesh border). Output channels and type as warp_image; alpha 0 where the map is NaN.
+/// With `nearest` every output pixel is an exact copy of a source pixel (label masks).
+/// \throw InvalidInput if the source size differs from the map's source size, or the map's
+///   data does not match its size.
 Image apply_warp_map(const Image& source, const WarpMap& map, const ResampleOptions& options = {});
 
-/// Map files (2-channel float EXR). \throw IoError
+/// As apply_warp_map, into `out` (storage reused when it already has the size; not `source`).
+void apply_warp_map_into(const Image& source, const WarpMap& map, const ResampleOptions& options,
+                         Image& out);
+
+/// Writes a map as a 2-channel 32-bit float OpenEXR file (channels "x", "y", lossless ZIP; the
+/// source size in the attributes framefield:source_width / framefield:source_height), under a
+/// temporary name renamed at the end. \throw IoError naming the file; InvalidInput on a map
+/// whose data does not match its size.
 void write_warp_map(const std::string& path, const WarpMap& map);
+
+/// Reads a map written by write_warp_map. \throw IoError naming the file if it cannot be read,
+/// has no "x" and "y" channels or lacks the source size attributes.
 WarpMap read_warp_map(const std::string& path);
 
 }  // namespace framefield

@@ -1,8 +1,8 @@
 #pragma once
 /// \file triangulate.h
 /// Triangulating an image domain: CGAL constrained Delaunay triangulation refined
-/// to a size bound and a minimum angle, with constraint outlines as constrained
-/// edges and pins as vertices.
+/// to a size bound and a minimum angle (Delaunay refinement, CGAL Mesh_2), with
+/// constraint outlines as constrained edges and pins as vertices.
 
 #include <vector>
 
@@ -10,18 +10,38 @@
 
 namespace framefield {
 
+/// Options of triangulate_image().
 struct TriangulateOptions {
-  int target_triangles = 0;    ///< 0: default_triangle_count(width, height)
-  double min_angle_deg = 20.0; ///< minimum angle of the refinement (at most ~20.7)
+  /// Wanted number of triangles; 0 means default_triangle_count(width, height).
+  /// The result is within about 25% of it unless the outlines alone force more
+  /// triangles (many short outline edges) or the image is too small for it.
+  int target_triangles = 0;
+  /// Minimum angle of the refinement, in degrees, in [0, 20.7]. It holds for every
+  /// triangle except near input angles (between outline edges, or between an
+  /// outline and the image border) that are smaller than it. It is mapped to the
+  /// CGAL shape bound B = sin^2(min_angle) (20.7 deg <-> B = 0.125).
+  double min_angle_deg = 20.0;
 };
 
-/// Default number of triangles for an image of the given size.
+/// Default number of triangles for an image of the given size (pixels):
+/// clamp(width * height / 100, 2000, 20000).
 int default_triangle_count(double width, double height);
 
-/// Triangulates [0, width] x [0, height] (pixel units, z = 0, normal +z).
-/// \param outlines closed polygons inserted as constrained edges (already clipped).
-/// \param points extra vertices (pins) inserted exactly.
-/// \throw InvalidInput for a non-positive size or an option out of range.
+/// Triangulates [0, width] x [0, height] (pixel units, z = 0). Faces are
+/// counter-clockwise in (x, y) taken as plain math coordinates, so the normal is +z.
+/// Every point of `outlines` and `points` becomes a mesh vertex at exactly its
+/// input position, and every outline edge is a union of mesh edges (where outlines
+/// cross, the crossing becomes a vertex), with one exception that avoids slivers:
+/// points closer than 1e-6 * max(width, height) to an earlier point are merged into
+/// it, and an edge passing that close to a point is routed through it. The image
+/// rectangle is the boundary; all faces are inside it.
+/// \param width, height image size in pixels, > 0.
+/// \param outlines closed polygons (the last point connects back to the first; a
+///   two-point outline is a single segment), inside the rectangle (already clipped;
+///   points up to 1e-9 * max(width, height) outside are snapped onto it).
+/// \param points extra vertices (pins), inside the rectangle.
+/// \throw InvalidInput for a non-positive or non-finite size, an option out of
+///   range, a non-finite or outside point (naming `outlines[i][j]` or `points[i]`).
 TriMesh triangulate_image(double width, double height,
                           const std::vector<std::vector<Vec2>>& outlines,
                           const std::vector<Vec2>& points, const TriangulateOptions& options = {});

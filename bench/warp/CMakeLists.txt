@@ -1,0 +1,6 @@
+if(NOT TARGET framefield_warp)
+  return()
+endif()
+add_executable(bench_warp bench_warp.cpp)
+target_link_libraries(bench_warp PRIVATE framefield::warp)
+framefield_warnings(bench_warp)

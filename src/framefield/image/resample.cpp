@@ -1,0 +1,1050 @@
+// Rasterising a deformed image mesh and resampling the source through it.
+//
+// Pipeline (no full-size map on the default path):
+//  1. every face is set up once: fixed-point vertices for exact scan conversion, the affine map
+//     output pixel -> source position (barycentric interpolation written as an affine map), and
+//     the number of footprint taps along each output axis (from the constant inverse Jacobian);
+//  2. faces are binned into bands of output rows;
+//  3. threads take bands; for every face of a band and every row, the pixel-centre span is found
+//     with exact integer edge functions (top-left fill rule) and shaded at once.
+// Sampling is done in premultiplied alpha in float, and stored back unpremultiplied.
+
+#include "framefield/image/resample.h"
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <string>
+#include <thread>
+#include <type_traits>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+#include "framefield/core/error.h"
+
+namespace framefield {
+namespace {
+
+using i64 = std::int64_t;
+
+constexpr int kSubBits = 8;               // fixed-point sub-pixel precision of the rasteriser
+constexpr i64 kSub = i64{1} << kSubBits;  // one pixel in fixed point
+constexpr i64 kHalf = kSub / 2;           // pixel-centre offset in fixed point
+/// Largest distance (pixels) of a vertex from the canvas origin: keeps every edge-function
+/// product below 2^61 so the integer arithmetic is exact.
+constexpr double kMaxCoord = double(i64{1} << 21);
+constexpr i64 kBandRows = 16;
+constexpr int kMaxTapsPerAxis = 64;
+/// Fractions closer than this to a tap are snapped to it, so a position on a pixel centre copies
+/// that pixel exactly (identity warps are bit-exact, also for float and alpha).
+constexpr double kSnap = 1e-4;
+
+i64 floor_div(i64 a, i64 b) {  // b > 0
+  i64 q = a / b;
+  if ((a % b != 0) && (a < 0)) --q;
+  return q;
+}
+i64 ceil_div(i64 a, i64 b) {
+  return -floor_div(-a, b);
+}
+
+int resolve_threads(int threads, const char* fn) {
+  if (threads < 0) {
+    throw InvalidInput(std::string(fn) + ": threads must be >= 0, got " + std::to_string(threads));
+  }
+  if (threads == 0) threads = static_cast<int>(std::thread::hardware_concurrency());
+  return std::max(1, threads);
+}
+
+/// Runs fn(band) for band in [0, bands) on `threads` threads (the caller's included).
+template <class Fn>
+void for_each_band(i64 bands, int threads, Fn&& fn) {
+  const int n = static_cast<int>(std::min<i64>(threads, std::max<i64>(bands, 1)));
+  std::atomic<i64> next{0};
+  auto work = [&]() {
+    for (i64 b = next.fetch_add(1); b < bands; b = next.fetch_add(1)) fn(b);
+  };
+  std::vector<std::thread> pool;
+  pool.reserve(static_cast<std::size_t>(n - 1));
+  for (int t = 1; t < n; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+}
+
+/// Taps along one footprint axis of squared length `len2` (source pixels^2): ceil(length), so
+/// taps are at most one source pixel apart; 1 when the axis is not shrunk.
+int footprint_taps(double len2, bool antialias) {
+  constexpr double one = (1.0 + 1e-3) * (1.0 + 1e-3);
+  if (!antialias || !(len2 > one)) return 1;
+  return static_cast<int>(std::min<double>(kMaxTapsPerAxis, std::ceil(std::sqrt(len2) - 1e-3)));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Rasteriser
+
+/// A face ready for scan conversion, in canvas-relative coordinates.
+struct RasterTri {
+  std::array<i64, 3> X{}, Y{};            ///< fixed-point vertices, positive orientation (y down)
+  std::array<bool, 3> top_left{};         ///< edge k (vertex k -> k + 1) owns pixel centres on it
+  i64 row_begin = 0, row_end = 0;         ///< candidate rows [begin, end), clipped to the canvas
+  double ox = 0, oy = 0;                  ///< source position of the centre of pixel (0, 0)
+  double ax = 0, ay = 0, bx = 0, by = 0;  ///< source step per output pixel along x and along y
+  int taps_a = 1, taps_b = 1;             ///< footprint taps along the output x and y axes
+};
+
+struct MeshInput {
+  const MatXd& source_pos;
+  const MatXd& deformed_pos;
+  const MatXi& F;
+};
+
+void check_mesh(const char* fn, const MeshInput& m) {
+  const std::string f(fn);
+  if (m.source_pos.cols() != 2 && m.source_pos.cols() != 3) {
+    throw InvalidInput(f + ": source_pos must be #V x 2 or #V x 3, got " +
+                       std::to_string(m.source_pos.cols()) + " columns");
+  }
+  if (m.deformed_pos.cols() != 2 && m.deformed_pos.cols() != 3) {
+    throw InvalidInput(f + ": deformed_pos must be #V x 2 or #V x 3, got " +
+                       std::to_string(m.deformed_pos.cols()) + " columns");
+  }
+  if (m.source_pos.rows() != m.deformed_pos.rows()) {
+    throw InvalidInput(f + ": source_pos has " + std::to_string(m.source_pos.rows()) +
+                       " rows but deformed_pos has " + std::to_string(m.deformed_pos.rows()));
+  }
+  if (m.F.rows() > 0 && m.F.cols() != 3) {
+    throw InvalidInput(f + ": F must be #F x 3, got " + std::to_string(m.F.cols()) + " columns");
+  }
+  const Eigen::Index nv = m.source_pos.rows();
+  for (Eigen::Index v = 0; v < nv; ++v) {
+    for (int c = 0; c < 2; ++c) {
+      if (!std::isfinite(m.source_pos(v, c))) {
+        throw InvalidInput(f + ": source_pos of vertex " + std::to_string(v) + " is not finite");
+      }
+      if (!std::isfinite(m.deformed_pos(v, c))) {
+        throw InvalidInput(f + ": deformed_pos of vertex " + std::to_string(v) + " is not finite");
+      }
+    }
+  }
+  for (Eigen::Index t = 0; t < m.F.rows(); ++t) {
+    for (int k = 0; k < 3; ++k) {
+      if (m.F(t, k) < 0 || m.F(t, k) >= nv) {
+        throw InvalidInput(f + ": F(" + std::to_string(t) + ", " + std::to_string(k) +
+                           ") = " + std::to_string(m.F(t, k)) +
+                           " is not a vertex index (#V = " + std::to_string(nv) + ")");
+      }
+    }
+  }
+}
+
+void check_canvas(const char* fn, const Canvas& canvas) {
+  if (canvas.width <= 0 || canvas.height <= 0) {
+    throw InvalidInput(std::string(fn) + ": empty canvas " + std::to_string(canvas.width) + " x " +
+                       std::to_string(canvas.height));
+  }
+  if (canvas.width > i64{1} << 21 || canvas.height > i64{1} << 21) {
+    throw InvalidInput(std::string(fn) + ": canvas " + std::to_string(canvas.width) + " x " +
+                       std::to_string(canvas.height) + " exceeds 2097152 pixels on a side");
+  }
+  if (!std::isfinite(canvas.origin_x) || !std::isfinite(canvas.origin_y)) {
+    throw InvalidInput(std::string(fn) + ": canvas origin is not finite");
+  }
+}
+
+/// Sets up every face that can cover a pixel centre of the canvas.
+std::vector<RasterTri> setup_faces(const char* fn, const MeshInput& m, const Canvas& canvas,
+                                   bool antialias) {
+  std::vector<RasterTri> tris;
+  tris.reserve(static_cast<std::size_t>(m.F.rows()));
+  for (Eigen::Index t = 0; t < m.F.rows(); ++t) {
+    std::array<int, 3> v{m.F(t, 0), m.F(t, 1), m.F(t, 2)};
+    std::array<double, 3> dx{}, dy{};
+    for (int k = 0; k < 3; ++k) {
+      dx[k] = m.deformed_pos(v[k], 0) - canvas.origin_x;
+      dy[k] = m.deformed_pos(v[k], 1) - canvas.origin_y;
+    }
+    const double min_x = std::min({dx[0], dx[1], dx[2]}), max_x = std::max({dx[0], dx[1], dx[2]});
+    const double min_y = std::min({dy[0], dy[1], dy[2]}), max_y = std::max({dy[0], dy[1], dy[2]});
+    if (max_x < 0.0 || max_y < 0.0 || min_x > double(canvas.width) ||
+        min_y > double(canvas.height)) {
+      continue;  // cannot reach the canvas
+    }
+    if (std::max(-min_x, max_x) > kMaxCoord || std::max(-min_y, max_y) > kMaxCoord) {
+      throw InvalidInput(std::string(fn) + ": face " + std::to_string(t) +
+                         " reaches more than 2097152 pixels away from the canvas origin");
+    }
+    RasterTri r;
+    for (int k = 0; k < 3; ++k) {
+      r.X[k] = std::llround(dx[k] * double(kSub));
+      r.Y[k] = std::llround(dy[k] * double(kSub));
+    }
+    const i64 area2 = (r.X[1] - r.X[0]) * (r.Y[2] - r.Y[0]) - (r.Y[1] - r.Y[0]) * (r.X[2] - r.X[0]);
+    if (area2 == 0) continue;  // degenerate after snapping: covers no pixel centre
+    if (area2 < 0) {           // make the orientation positive (interior: all edge functions > 0)
+      std::swap(r.X[1], r.X[2]);
+      std::swap(r.Y[1], r.Y[2]);
+      std::swap(v[1], v[2]);
+      std::swap(dx[1], dx[2]);
+      std::swap(dy[1], dy[2]);
+    }
+    for (int k = 0; k < 3; ++k) {
+      const int k1 = (k + 1) % 3;
+      const i64 ex = r.X[k1] - r.X[k], ey = r.Y[k1] - r.Y[k];
+      // The two faces sharing an edge see it in opposite directions, so exactly one owns it.
+      r.top_left[k] = ey < 0 || (ey == 0 && ex > 0);
+    }
+    const i64 ymin = std::min({r.Y[0], r.Y[1], r.Y[2]}), ymax = std::max({r.Y[0], r.Y[1], r.Y[2]});
+    r.row_begin = std::max<i64>(0, ceil_div(ymin - kHalf, kSub));
+    r.row_end = std::min<i64>(canvas.height, floor_div(ymax - kHalf, kSub) + 1);
+    if (r.row_begin >= r.row_end) continue;
+
+    // Affine map deformed -> source: s = s0 + A (d - d0), A = S D^-1.
+    const double d00 = dx[1] - dx[0], d01 = dx[2] - dx[0];
+    const double d10 = dy[1] - dy[0], d11 = dy[2] - dy[0];
+    const double det = d00 * d11 - d01 * d10;
+    if (det == 0.0 || !std::isfinite(det)) continue;
+    const double i00 = d11 / det, i01 = -d01 / det, i10 = -d10 / det, i11 = d00 / det;
+    const double s0x = m.source_pos(v[0], 0), s0y = m.source_pos(v[0], 1);
+    const double s00 = m.source_pos(v[1], 0) - s0x, s01 = m.source_pos(v[2], 0) - s0x;
+    const double s10 = m.source_pos(v[1], 1) - s0y, s11 = m.source_pos(v[2], 1) - s0y;
+    r.ax = s00 * i00 + s01 * i10;
+    r.bx = s00 * i01 + s01 * i11;
+    r.ay = s10 * i00 + s11 * i10;
+    r.by = s10 * i01 + s11 * i11;
+    r.ox = s0x + r.ax * (0.5 - dx[0]) + r.bx * (0.5 - dy[0]);
+    r.oy = s0y + r.ay * (0.5 - dx[0]) + r.by * (0.5 - dy[0]);
+    r.taps_a = footprint_taps(r.ax * r.ax + r.ay * r.ay, antialias);
+    r.taps_b = footprint_taps(r.bx * r.bx + r.by * r.by, antialias);
+    tris.push_back(r);
+  }
+  return tris;
+}
+
+/// Faces per band of kBandRows rows, as compressed rows (offsets, indices).
+struct Bins {
+  i64 bands = 0;
+  std::vector<std::size_t> offset;
+  std::vector<std::uint32_t> face;
+};
+
+Bins bin_faces(const std::vector<RasterTri>& tris, i64 height) {
+  Bins b;
+  b.bands = (height + kBandRows - 1) / kBandRows;
+  b.offset.assign(static_cast<std::size_t>(b.bands) + 1, 0);
+  for (const RasterTri& t : tris) {
+    for (i64 band = t.row_begin / kBandRows; band <= (t.row_end - 1) / kBandRows; ++band) {
+      ++b.offset[static_cast<std::size_t>(band) + 1];
+    }
+  }
+  for (std::size_t i = 1; i < b.offset.size(); ++i) b.offset[i] += b.offset[i - 1];
+  b.face.resize(b.offset.back());
+  std::vector<std::size_t> fill(b.offset.begin(), b.offset.end() - 1);
+  for (std::size_t f = 0; f < tris.size(); ++f) {
+    const RasterTri& t = tris[f];
+    for (i64 band = t.row_begin / kBandRows; band <= (t.row_end - 1) / kBandRows; ++band) {
+      b.face[fill[static_cast<std::size_t>(band)]++] = static_cast<std::uint32_t>(f);
+    }
+  }
+  return b;
+}
+
+/// Pixel-centre span [i0, i1) of a face on row j (top-left rule), clipped to [0, width).
+void row_span(const RasterTri& t, i64 j, i64 width, i64& i0, i64& i1) {
+  const i64 py = j * kSub + kHalf;
+  i64 lo = 0, hi = width;
+  for (int k = 0; k < 3 && lo < hi; ++k) {
+    const int k1 = k == 2 ? 0 : k + 1;
+    const i64 ex = t.X[k1] - t.X[k], ey = t.Y[k1] - t.Y[k];
+    // E(i) = ex * (py - Yk) - ey * (i * kSub + kHalf - Xk) must be >= tmin.
+    const i64 tmin = t.top_left[k] ? 0 : 1;
+    const i64 c = ex * (py - t.Y[k]) - ey * (kHalf - t.X[k]);
+    if (ey == 0) {
+      if (c < tmin) hi = lo;
+    } else if (ey > 0) {  // c - ey * kSub * i >= tmin  <=>  i <= (c - tmin) / (ey * kSub)
+      hi = std::min(hi, floor_div(c - tmin, ey * kSub) + 1);
+    } else {  // i >= (tmin - c) / (-ey * kSub)
+      lo = std::max(lo, ceil_div(tmin - c, -ey * kSub));
+    }
+  }
+  i0 = lo;
+  i1 = std::max(lo, hi);
+}
+
+/// Scan-converts every face band by band; shade(face, row, i0, i1) for every non-empty span.
+/// begin_band(r0, r1) runs first for every band of rows [r0, r1), on the thread that shades it.
+template <class BeginBand, class Shade>
+void rasterize(const std::vector<RasterTri>& tris, const Canvas& canvas, int threads,
+               BeginBand&& begin_band, Shade&& shade) {
+  const Bins bins = bin_faces(tris, canvas.height);
+  for_each_band(bins.bands, threads, [&](i64 band) {
+    const i64 r0 = band * kBandRows, r1 = std::min(canvas.height, r0 + kBandRows);
+    begin_band(r0, r1);
+    for (std::size_t n = bins.offset[band]; n < bins.offset[band + 1]; ++n) {
+      const RasterTri& t = tris[bins.face[n]];
+      const i64 j0 = std::max(r0, t.row_begin), j1 = std::min(r1, t.row_end);
+      for (i64 j = j0; j < j1; ++j) {
+        i64 i0 = 0, i1 = 0;
+        row_span(t, j, canvas.width, i0, i1);
+        if (i0 < i1) shade(t, j, i0, i1);
+      }
+    }
+  });
+}
+
+// ---------------------------------------------------------------------------------------------
+// Sampling
+
+template <class T>
+struct PixelTraits;
+template <>
+struct PixelTraits<std::uint8_t> {
+  static float to_float(std::uint8_t v) { return float(v) * (1.0f / 255.0f); }
+  static std::uint8_t from_float(float v) {
+    v = std::min(std::max(v, 0.0f), 1.0f);
+    return static_cast<std::uint8_t>(v * 255.0f + 0.5f);
+  }
+  static constexpr std::uint8_t opaque = 255;
+};
+template <>
+struct PixelTraits<std::uint16_t> {
+  static float to_float(std::uint16_t v) { return float(v) * (1.0f / 65535.0f); }
+  static std::uint16_t from_float(float v) {
+    v = std::min(std::max(v, 0.0f), 1.0f);
+    return static_cast<std::uint16_t>(v * 65535.0f + 0.5f);
+  }
+  static constexpr std::uint16_t opaque = 65535;
+};
+template <>
+struct PixelTraits<float> {
+  static float to_float(float v) { return v; }
+  static float from_float(float v) { return v; }
+  static constexpr float opaque = 1.0f;
+};
+
+struct NearestKernel {
+  static constexpr int N = 1;
+};
+struct LinearKernel {
+  static constexpr int N = 2;
+  static void weights(float t, float* w) {
+    w[0] = 1.0f - t;
+    w[1] = t;
+  }
+};
+/// Catmull-Rom (B = 0, C = 0.5): interpolating, reproduces linear functions.
+struct CubicKernel {
+  static constexpr int N = 4;
+  static void weights(float t, float* w) {
+    const float t2 = t * t, t3 = t2 * t;
+    w[0] = 0.5f * (-t3 + 2.0f * t2 - t);
+    w[1] = 0.5f * (3.0f * t3 - 5.0f * t2 + 2.0f);
+    w[2] = 0.5f * (-3.0f * t3 + 4.0f * t2 + t);
+    w[3] = 0.5f * (t3 - t2);
+  }
+};
+/// Lanczos-3, weights normalised to sum 1.
+struct LanczosKernel {
+  static constexpr int N = 6;
+  static void weights(float t, float* w) {
+    if (t == 0.0f) {
+      for (int n = 0; n < N; ++n) w[n] = n == 2 ? 1.0f : 0.0f;
+      return;
+    }
+    constexpr double pi = 3.14159265358979323846;
+    double sum = 0.0;
+    double wd[N];
+    for (int n = 0; n < N; ++n) {
+      const double x = double(n - 2) - double(t);  // tap offset from the sample, |x| < 3
+      const double px = pi * x;
+      wd[n] = 3.0 * std::sin(px) * std::sin(px / 3.0) / (px * px);
+      sum += wd[n];
+    }
+    for (int n = 0; n < N; ++n) w[n] = static_cast<float>(wd[n] / sum);
+  }
+};
+
+/// The source image seen as T with C channels (1..4).
+template <class T, int C>
+struct Source {
+  static constexpr bool has_alpha = C == 2 || C == 4;
+  static constexpr int K = has_alpha ? C - 1 : C;  ///< colour channels
+  static constexpr int CO = K + 1;                 ///< output channels
+  const T* px = nullptr;
+  i64 w = 0, h = 0;
+
+  const T* at(i64 x, i64 y) const { return px + (y * w + x) * C; }
+  i64 cx(i64 x) const { return x < 0 ? 0 : (x >= w ? w - 1 : x); }
+  i64 cy(i64 y) const { return y < 0 ? 0 : (y >= h ? h - 1 : y); }
+
+  /// Premultiplied colour and alpha of one stored pixel.
+  static void load(const T* p, float* v) {
+    if constexpr (has_alpha) {
+      const float a = PixelTraits<T>::to_float(p[C - 1]);
+      for (int c = 0; c < K; ++c) v[c] = PixelTraits<T>::to_float(p[c]) * a;
+      v[K] = a;
+    } else {
+      for (int c = 0; c < K; ++c) v[c] = PixelTraits<T>::to_float(p[c]);
+      v[K] = 1.0f;
+    }
+  }
+  /// Copies a stored pixel to the output (adding an opaque alpha when there is none).
+  static void copy(const T* p, T* out) {
+    for (int c = 0; c < C; ++c) out[c] = p[c];
+    if constexpr (!has_alpha) out[K] = PixelTraits<T>::opaque;
+  }
+  /// Stores premultiplied colour and alpha, unpremultiplied.
+  static void store(const float* v, T* out) {
+    if constexpr (has_alpha) {
+      const float a = v[K];
+      if (!(a > 0.0f)) {
+        for (int c = 0; c < CO; ++c) out[c] = T(0);
+        return;
+      }
+      const float inv = 1.0f / a;
+      for (int c = 0; c < K; ++c) out[c] = PixelTraits<T>::from_float(v[c] * inv);
+      out[K] = PixelTraits<T>::from_float(a);
+    } else {
+      for (int c = 0; c < K; ++c) out[c] = PixelTraits<T>::from_float(v[c]);
+      out[K] = PixelTraits<T>::opaque;
+    }
+  }
+  static void zero(T* out) {
+    for (int c = 0; c < CO; ++c) out[c] = T(0);
+  }
+};
+
+/// Where the taps of an N-tap kernel start for a sample at source position x, and the fraction.
+template <int N>
+inline void tap_origin(double x, i64& first, float& t) {
+  const double f = x - 0.5;
+  double fl = std::floor(f);
+  double fr = f - fl;
+  if (fr < kSnap) {
+    fr = 0.0;
+  } else if (fr > 1.0 - kSnap) {
+    fr = 0.0;
+    fl += 1.0;
+  }
+  first = static_cast<i64>(fl) - (N / 2 - 1);
+  t = static_cast<float>(fr);
+}
+
+/// One kernel sample (premultiplied) at (x, y); interpolating kernels with more than two taps are
+/// clamped to the range of the central 2 x 2 pixels (no overshoot).
+template <class Kernel, class T, int C>
+inline void kernel_sample(const Source<T, C>& s, double x, double y, float* v) {
+  using S = Source<T, C>;
+  constexpr int N = Kernel::N;
+  i64 fx = 0, fy = 0;
+  float tx = 0, ty = 0;
+  tap_origin<N>(x, fx, tx);
+  tap_origin<N>(y, fy, ty);
+  float wx[N], wy[N];
+  Kernel::weights(tx, wx);
+  Kernel::weights(ty, wy);
+  i64 xs[N];
+  for (int n = 0; n < N; ++n) xs[n] = s.cx(fx + n) * C;
+  float acc[S::CO] = {};
+  float lo[S::CO], hi[S::CO];
+  if constexpr (N > 2) {
+    for (int c = 0; c < S::CO; ++c) {
+      lo[c] = std::numeric_limits<float>::max();
+      hi[c] = -std::numeric_limits<float>::max();
+    }
+  }
+  for (int m = 0; m < N; ++m) {
+    const T* row = s.px + s.cy(fy + m) * s.w * C;
+    float racc[S::CO] = {};
+    for (int n = 0; n < N; ++n) {
+      float p[S::CO];
+      S::load(row + xs[n], p);
+      for (int c = 0; c < S::CO; ++c) racc[c] += wx[n] * p[c];
+      if constexpr (N > 2) {
+        if ((m == N / 2 - 1 || m == N / 2) && (n == N / 2 - 1 || n == N / 2)) {
+          for (int c = 0; c < S::CO; ++c) {
+            lo[c] = std::min(lo[c], p[c]);
+            hi[c] = std::max(hi[c], p[c]);
+          }
+        }
+      }
+    }
+    for (int c = 0; c < S::CO; ++c) acc[c] += wy[m] * racc[c];
+  }
+  for (int c = 0; c < S::CO; ++c) {
+    if constexpr (N > 2) {
+      v[c] = std::min(std::max(acc[c], lo[c]), hi[c]);
+    } else {
+      v[c] = acc[c];
+    }
+  }
+}
+
+/// Footprint of one output pixel: centre (x, y), axes a and b in the source, taps per axis.
+struct Footprint {
+  double x, y, ax, ay, bx, by;
+  int na, nb;
+};
+
+/// Shades one output pixel.
+template <class Kernel, class T, int C>
+inline void shade_pixel(const Source<T, C>& s, const Footprint& f, T* out) {
+  using S = Source<T, C>;
+  if constexpr (Kernel::N == 1) {
+    S::copy(s.at(s.cx(static_cast<i64>(std::floor(f.x))), s.cy(static_cast<i64>(std::floor(f.y)))),
+            out);
+  } else {
+    if (f.na == 1 && f.nb == 1) {
+      i64 fx = 0, fy = 0;
+      float tx = 0, ty = 0;
+      tap_origin<2>(f.x, fx, tx);
+      tap_origin<2>(f.y, fy, ty);
+      if (tx == 0.0f && ty == 0.0f) {  // on a pixel centre: exact copy
+        S::copy(s.at(s.cx(fx), s.cy(fy)), out);
+        return;
+      }
+      float v[S::CO];
+      kernel_sample<Kernel>(s, f.x, f.y, v);
+      S::store(v, out);
+      return;
+    }
+    // Supersample the parallelogram footprint: na x nb taps on a regular grid, box weights.
+    float acc[S::CO] = {};
+    const double ua = 1.0 / f.na, ub = 1.0 / f.nb;
+    for (int q = 0; q < f.nb; ++q) {
+      const double vb = (q + 0.5) * ub - 0.5;
+      for (int p = 0; p < f.na; ++p) {
+        const double va = (p + 0.5) * ua - 0.5;
+        float v[S::CO];
+        kernel_sample<Kernel>(s, f.x + va * f.ax + vb * f.bx, f.y + va * f.ay + vb * f.by, v);
+        for (int c = 0; c < S::CO; ++c) acc[c] += v[c];
+      }
+    }
+    const float inv = 1.0f / float(f.na * f.nb);
+    for (int c = 0; c < S::CO; ++c) acc[c] *= inv;
+    S::store(acc, out);
+  }
+}
+
+// Integer path for 8-bit opaque images with bilinear taps. Positions are fixed point with
+// kFracBits fractional bits (1/128 pixel, four times finer than OpenCV's remap); the four weights
+// are products of 7-bit fractions and sum to 2^14, so a position on a pixel centre copies it.
+constexpr int kFracBits = 7;
+constexpr std::uint32_t kFrac = 1u << kFracBits;
+constexpr int kWeightBits = 2 * kFracBits;
+
+#if defined(__SSE2__)
+/// Bilinear sums (value * 2^14) of an RGB pixel quad as 32-bit lanes R, G, B, (junk). The 4-byte
+/// loads read one byte past each pixel, so p11 must not be the last pixel of the image.
+inline __m128i bilinear_rgb_sse2(const std::uint8_t* p00, const std::uint8_t* p01,
+                                 const std::uint8_t* p10, const std::uint8_t* p11,
+                                 std::uint32_t w00, std::uint32_t w01, std::uint32_t w10,
+                                 std::uint32_t w11) {
+  auto load = [](const std::uint8_t* p) {
+    std::int32_t q;
+    std::memcpy(&q, p, 4);
+    return _mm_cvtsi32_si128(q);
+  };
+  const __m128i zero = _mm_setzero_si128();
+  // 16-bit lanes r00 r01 g00 g01 b00 b01 . . (and the same for the lower row).
+  const __m128i top = _mm_unpacklo_epi8(_mm_unpacklo_epi8(load(p00), load(p01)), zero);
+  const __m128i bot = _mm_unpacklo_epi8(_mm_unpacklo_epi8(load(p10), load(p11)), zero);
+  const __m128i wt = _mm_set1_epi32(std::int32_t((w01 << 16) | w00));
+  const __m128i wb = _mm_set1_epi32(std::int32_t((w11 << 16) | w10));
+  return _mm_add_epi32(_mm_madd_epi16(top, wt), _mm_madd_epi16(bot, wb));
+}
+#endif
+
+/// Bilinear sum (value * 2^14) per channel at fixed-point X = x - 0.5, Y = y - 0.5.
+template <int C>
+inline void bilinear_u8_fixed(const Source<std::uint8_t, C>& s, i64 X, i64 Y, std::uint32_t* v) {
+  const i64 xi = X >> kFracBits, yi = Y >> kFracBits;  // arithmetic shift: floor
+  const std::uint32_t fx = std::uint32_t(X) & (kFrac - 1), fy = std::uint32_t(Y) & (kFrac - 1);
+  const std::uint32_t w11 = fx * fy, w10 = (kFrac - fx) * fy, w01 = fx * (kFrac - fy),
+                      w00 = (kFrac - fx) * (kFrac - fy);
+  const std::uint8_t *p00, *p01, *p10, *p11;
+  if (xi >= 0 && yi >= 0 && xi + 1 < s.w && yi + 1 < s.h) {
+    p00 = s.px + (yi * s.w + xi) * C;
+    p01 = p00 + C;
+    p10 = p00 + s.w * C;
+    p11 = p10 + C;
+#if defined(__SSE2__)
+    if constexpr (C == 3) {
+      if (yi + 2 < s.h || xi + 2 < s.w) {
+        alignas(16) std::uint32_t lanes[4];
+        _mm_store_si128(reinterpret_cast<__m128i*>(lanes),
+                        bilinear_rgb_sse2(p00, p01, p10, p11, w00, w01, w10, w11));
+        v[0] = lanes[0];
+        v[1] = lanes[1];
+        v[2] = lanes[2];
+        return;
+      }
+    }
+#endif
+  } else {
+    const i64 x0 = s.cx(xi), x1 = s.cx(xi + 1), y0 = s.cy(yi), y1 = s.cy(yi + 1);
+    p00 = s.at(x0, y0);
+    p01 = s.at(x1, y0);
+    p10 = s.at(x0, y1);
+    p11 = s.at(x1, y1);
+  }
+  for (int c = 0; c < C; ++c) v[c] = p00[c] * w00 + p01[c] * w01 + p10[c] * w10 + p11[c] * w11;
+}
+
+/// One bilinear 8-bit opaque output pixel.
+template <int C>
+inline void bilinear_u8(const Source<std::uint8_t, C>& s, i64 X, i64 Y, std::uint8_t* o) {
+#if defined(__SSE2__)
+  if constexpr (C == 3) {
+    const i64 xi = X >> kFracBits, yi = Y >> kFracBits;
+    if (xi >= 0 && yi >= 0 && xi + 1 < s.w && yi + 1 < s.h && (yi + 2 < s.h || xi + 2 < s.w)) {
+      const std::uint32_t fx = std::uint32_t(X) & (kFrac - 1), fy = std::uint32_t(Y) & (kFrac - 1);
+      const std::uint8_t* p00 = s.px + (yi * s.w + xi) * 3;
+      const std::uint8_t* p10 = p00 + s.w * 3;
+      __m128i v = bilinear_rgb_sse2(p00, p00 + 3, p10, p10 + 3, (kFrac - fx) * (kFrac - fy),
+                                    fx * (kFrac - fy), (kFrac - fx) * fy, fx * fy);
+      v = _mm_srli_epi32(_mm_add_epi32(v, _mm_set1_epi32(1 << (kWeightBits - 1))), kWeightBits);
+      v = _mm_packus_epi16(_mm_packs_epi32(v, v), v);
+      const std::uint32_t rgba = std::uint32_t(_mm_cvtsi128_si32(v)) | 0xff000000u;
+      std::memcpy(o, &rgba, 4);  // little-endian: R, G, B, A
+      return;
+    }
+  }
+#endif
+  std::uint32_t v[C];
+  bilinear_u8_fixed<C>(s, X, Y, v);
+  constexpr std::uint32_t half = 1u << (kWeightBits - 1);
+  for (int c = 0; c < C; ++c) o[c] = static_cast<std::uint8_t>((v[c] + half) >> kWeightBits);
+  o[C] = 255;
+}
+
+/// Fixed point (kFracBits, rounded) of a sample position minus the half-pixel, or false when it
+/// is too far out for the integer path.
+inline bool fixed_position(double x, i64& X) {
+  if (!(std::abs(x) < 1e12)) return false;
+  const double d = (x - 0.5) * double(kFrac) + 0.5;
+  X = static_cast<i64>(d);  // truncation, then floor
+  X -= double(X) > d;
+  return true;
+}
+
+/// Tap offsets of a footprint in fixed point (kFracBits), for the integer path.
+struct TapTable {
+  static constexpr int kMax = 64;
+  int n = 0;
+  i64 dx[kMax], dy[kMax];
+  /// False when the footprint has more taps than the table holds.
+  bool build(const Footprint& f) {
+    if (f.na * f.nb > kMax) return false;
+    n = 0;
+    for (int q = 0; q < f.nb; ++q) {
+      const double vb = (q + 0.5) / f.nb - 0.5;
+      for (int p = 0; p < f.na; ++p, ++n) {
+        const double va = (p + 0.5) / f.na - 0.5;
+        dx[n] = std::llround((va * f.ax + vb * f.bx) * double(kFrac));
+        dy[n] = std::llround((va * f.ay + vb * f.by) * double(kFrac));
+      }
+    }
+    return true;
+  }
+};
+
+/// The footprint supersampled on the integer path (8-bit opaque, bilinear taps, box weights).
+template <int C>
+inline void supersample_u8(const Source<std::uint8_t, C>& s, i64 X, i64 Y, const TapTable& taps,
+                           std::uint8_t* o) {
+  std::uint32_t acc[C] = {};
+  for (int k = 0; k < taps.n; ++k) {
+    std::uint32_t v[C];
+    bilinear_u8_fixed<C>(s, X + taps.dx[k], Y + taps.dy[k], v);
+    for (int c = 0; c < C; ++c) acc[c] += v[c];
+  }
+  // Each sum is below 255 * 2^14, so 64 taps stay below 2^31.
+  const std::uint32_t n = std::uint32_t(taps.n) << kWeightBits;
+  for (int c = 0; c < C; ++c) o[c] = static_cast<std::uint8_t>((acc[c] + n / 2) / n);
+  o[C] = 255;
+}
+
+/// A span of an affine source position on the integer path (8-bit opaque, bilinear, one tap).
+template <int C>
+inline bool bilinear_u8_span(const Source<std::uint8_t, C>& s, double x, double y, double ax,
+                             double ay, i64 n, std::uint8_t* o) {
+  constexpr double kOne = 4294967296.0;  // 32 fractional bits while stepping
+  const double xe = x + double(n) * ax, ye = y + double(n) * ay;
+  constexpr double kLimit = 1e9;
+  if (!(std::abs(x) < kLimit && std::abs(y) < kLimit && std::abs(xe) < kLimit &&
+        std::abs(ye) < kLimit)) {
+    return false;
+  }
+  // 32 fractional bits while stepping; rounded to kFracBits by adding half a unit, then shifting.
+  constexpr int shift = 32 - kFracBits;
+  i64 X = std::llround((x - 0.5) * kOne) + (i64{1} << (shift - 1));
+  i64 Y = std::llround((y - 0.5) * kOne) + (i64{1} << (shift - 1));
+  const i64 DX = std::llround(ax * kOne), DY = std::llround(ay * kOne);
+  for (i64 i = 0; i < n; ++i, X += DX, Y += DY, o += C + 1) {
+    bilinear_u8<C>(s, X >> shift, Y >> shift, o);
+  }
+  return true;
+}
+
+void check_source(const char* fn, const Image& source) {
+  const std::string f(fn);
+  if (source.width <= 0 || source.height <= 0) {
+    throw InvalidInput(f + ": empty source image " + std::to_string(source.width) + " x " +
+                       std::to_string(source.height));
+  }
+  if (source.channels < 1 || source.channels > 4) {
+    throw InvalidInput(f + ": source has " + std::to_string(source.channels) +
+                       " channels; 1 to 4 are supported");
+  }
+  const std::size_t bytes =
+      source.pixel_count() * std::size_t(source.channels) * bytes_per_channel(source.type);
+  if (source.data.size() != bytes) {
+    throw InvalidInput(f + ": source data holds " + std::to_string(source.data.size()) +
+                       " bytes, expected " + std::to_string(bytes));
+  }
+}
+
+/// Calls fn.template operator()<T, C>() for the image's type and channel count.
+template <class Fn>
+void dispatch_pixel(const Image& image, Fn&& fn) {
+  auto by_channels = [&](auto tag) {
+    using T = decltype(tag);
+    switch (image.channels) {
+      case 1:
+        fn.template operator()<T, 1>();
+        break;
+      case 2:
+        fn.template operator()<T, 2>();
+        break;
+      case 3:
+        fn.template operator()<T, 3>();
+        break;
+      default:
+        fn.template operator()<T, 4>();
+        break;
+    }
+  };
+  switch (image.type) {
+    case PixelType::u8:
+      by_channels(std::uint8_t{});
+      break;
+    case PixelType::u16:
+      by_channels(std::uint16_t{});
+      break;
+    case PixelType::f32:
+      by_channels(float{});
+      break;
+  }
+}
+
+template <class Fn>
+void dispatch_kernel(Interpolation interpolation, Fn&& fn) {
+  switch (interpolation) {
+    case Interpolation::nearest:
+      fn(NearestKernel{});
+      break;
+    case Interpolation::linear:
+      fn(LinearKernel{});
+      break;
+    case Interpolation::cubic:
+      fn(CubicKernel{});
+      break;
+    case Interpolation::lanczos:
+      fn(LanczosKernel{});
+      break;
+  }
+}
+
+int output_channels(int source_channels) {
+  return source_channels == 2 || source_channels == 4 ? source_channels : source_channels + 1;
+}
+
+/// Warps with the rasteriser shading spans directly (no map).
+struct WarpShader {
+  const Image& source;
+  const std::vector<RasterTri>& tris;
+  const Canvas& canvas;
+  Interpolation interpolation;
+  int threads;
+  Image& out;
+
+  template <class T, int C>
+  void operator()() const {
+    Source<T, C> s{source.pixels<T>(), source.width, source.height};
+    constexpr int CO = Source<T, C>::CO;
+    T* dst = out.pixels<T>();
+    const i64 W = canvas.width;
+    dispatch_kernel(interpolation, [&](auto kernel) {
+      using Kernel = decltype(kernel);
+      auto clear = [&](i64 r0, i64 r1) {  // outside the mesh: transparent black
+        std::memset(dst + r0 * W * CO, 0, static_cast<std::size_t>((r1 - r0) * W * CO) * sizeof(T));
+      };
+      rasterize(tris, canvas, threads, clear, [&](const RasterTri& t, i64 j, i64 i0, i64 i1) {
+        T* o = dst + (j * W + i0) * CO;
+        Footprint f{0, 0, t.ax, t.ay, t.bx, t.by, t.taps_a, t.taps_b};
+        const double rx = t.ox + double(j) * t.bx, ry = t.oy + double(j) * t.by;
+        if constexpr (std::is_same_v<T, std::uint8_t> && !Source<T, C>::has_alpha &&
+                      std::is_same_v<Kernel, LinearKernel>) {
+          if (t.taps_a == 1 && t.taps_b == 1) {
+            if (bilinear_u8_span<C>(s, rx + double(i0) * t.ax, ry + double(i0) * t.ay, t.ax, t.ay,
+                                    i1 - i0, o)) {
+              return;
+            }
+          } else {
+            TapTable taps;
+            if (taps.build(f)) {
+              for (i64 i = i0; i < i1; ++i, o += CO) {
+                f.x = rx + double(i) * t.ax;
+                f.y = ry + double(i) * t.ay;
+                i64 X = 0, Y = 0;
+                if (fixed_position(f.x, X) && fixed_position(f.y, Y)) {
+                  supersample_u8<C>(s, X, Y, taps, o);
+                } else {
+                  shade_pixel<Kernel>(s, f, o);
+                }
+              }
+              return;
+            }
+          }
+        }
+        for (i64 i = i0; i < i1; ++i, o += CO) {
+          f.x = rx + double(i) * t.ax;
+          f.y = ry + double(i) * t.ay;
+          shade_pixel<Kernel>(s, f, o);
+        }
+      });
+    });
+  }
+};
+
+/// Samples through a map; footprints from the map's central (or one-sided) differences.
+struct MapShader {
+  const Image& source;
+  const WarpMap& map;
+  const ResampleOptions& options;
+  int threads;
+  Image& out;
+
+  template <class T, int C>
+  void operator()() const {
+    Source<T, C> s{source.pixels<T>(), source.width, source.height};
+    constexpr int CO = Source<T, C>::CO;
+    T* dst = out.pixels<T>();
+    const i64 W = map.width, H = map.height;
+    const float* xy = map.xy.data();
+    const bool aa = options.antialias;
+    dispatch_kernel(options.interpolation, [&](auto kernel) {
+      using Kernel = decltype(kernel);
+      const i64 bands = (H + kBandRows - 1) / kBandRows;
+      for_each_band(bands, threads, [&](i64 band) {
+        const i64 j0 = band * kBandRows, j1 = std::min(H, j0 + kBandRows);
+        for (i64 j = j0; j < j1; ++j) {
+          const float* row = xy + j * W * 2;
+          T* o = dst + j * W * CO;
+          for (i64 i = 0; i < W; ++i, o += CO) {
+            const float x = row[2 * i], y = row[2 * i + 1];
+            if (std::isnan(x) || std::isnan(y)) {
+              Source<T, C>::zero(o);
+              continue;
+            }
+            Footprint f{x, y, 0, 0, 0, 0, 1, 1};
+            if constexpr (Kernel::N > 1) {
+              if (aa) {
+                auto diff = [&](const float* prev, const float* next, double& dx, double& dy) {
+                  const bool p = prev && !std::isnan(prev[0]) && !std::isnan(prev[1]);
+                  const bool n = next && !std::isnan(next[0]) && !std::isnan(next[1]);
+                  if (p && n) {
+                    dx = 0.5 * (double(next[0]) - prev[0]);
+                    dy = 0.5 * (double(next[1]) - prev[1]);
+                  } else if (n) {
+                    dx = double(next[0]) - x;
+                    dy = double(next[1]) - y;
+                  } else if (p) {
+                    dx = double(x) - prev[0];
+                    dy = double(y) - prev[1];
+                  }
+                };
+                diff(i > 0 ? row + 2 * (i - 1) : nullptr, i + 1 < W ? row + 2 * (i + 1) : nullptr,
+                     f.ax, f.ay);
+                diff(j > 0 ? row + 2 * i - 2 * W : nullptr,
+                     j + 1 < H ? row + 2 * i + 2 * W : nullptr, f.bx, f.by);
+                f.na = footprint_taps(f.ax * f.ax + f.ay * f.ay, true);
+                f.nb = footprint_taps(f.bx * f.bx + f.by * f.by, true);
+              }
+            }
+            if constexpr (std::is_same_v<T, std::uint8_t> && !Source<T, C>::has_alpha &&
+                          std::is_same_v<Kernel, LinearKernel>) {
+              i64 X = 0, Y = 0;
+              if (f.na == 1 && f.nb == 1) {
+                if (fixed_position(f.x, X) && fixed_position(f.y, Y)) {
+                  bilinear_u8<C>(s, X, Y, o);
+                  continue;
+                }
+              } else {
+                TapTable taps;
+                if (taps.build(f) && fixed_position(f.x, X) && fixed_position(f.y, Y)) {
+                  supersample_u8<C>(s, X, Y, taps, o);
+                  continue;
+                }
+              }
+            }
+            shade_pixel<Kernel>(s, f, o);
+          }
+        }
+      });
+    });
+  }
+};
+
+}  // namespace
+
+Canvas bounding_canvas(const MatXd& deformed) {
+  if (deformed.rows() == 0 || deformed.cols() < 2) {
+    throw InvalidInput("bounding_canvas: deformed positions must be #V x 2 or #V x 3 with #V > 0");
+  }
+  double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
+  for (Eigen::Index v = 0; v < deformed.rows(); ++v) {
+    const double x = deformed(v, 0), y = deformed(v, 1);
+    if (!std::isfinite(x) || !std::isfinite(y)) {
+      throw InvalidInput("bounding_canvas: position of vertex " + std::to_string(v) +
+                         " is not finite");
+    }
+    x0 = std::min(x0, x);
+    x1 = std::max(x1, x);
+    y0 = std::min(y0, y);
+    y1 = std::max(y1, y);
+  }
+  Canvas c;
+  c.origin_x = std::floor(x0);
+  c.origin_y = std::floor(y0);
+  c.width = std::max<i64>(1, static_cast<i64>(std::ceil(x1) - c.origin_x));
+  c.height = std::max<i64>(1, static_cast<i64>(std::ceil(y1) - c.origin_y));
+  return c;
+}
+
+namespace {
+
+/// Gives `out` the shape (reusing its storage when it already has that many bytes).
+void reshape(Image& out, std::int64_t w, std::int64_t h, int channels, PixelType type) {
+  out.width = w;
+  out.height = h;
+  out.channels = channels;
+  out.type = type;
+  out.data.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) *
+                  static_cast<std::size_t>(channels) * bytes_per_channel(type));
+}
+
+}  // namespace
+
+Image warp_image(const Image& source, const MatXd& source_pos, const MatXd& deformed_pos,
+                 const MatXi& F, const Canvas& canvas, const ResampleOptions& options) {
+  Image out;
+  warp_image_into(source, source_pos, deformed_pos, F, canvas, options, out);
+  return out;
+}
+
+void warp_image_into(const Image& source, const MatXd& source_pos, const MatXd& deformed_pos,
+                     const MatXi& F, const Canvas& canvas, const ResampleOptions& options,
+                     Image& out) {
+  constexpr const char* fn = "warp_image";
+  check_source(fn, source);
+  if (&out == &source) throw InvalidInput("warp_image: the output cannot be the source");
+  const MeshInput mesh{source_pos, deformed_pos, F};
+  check_mesh(fn, mesh);
+  check_canvas(fn, canvas);
+  const int threads = resolve_threads(options.threads, fn);
+  const bool aa = options.antialias && options.interpolation != Interpolation::nearest;
+  const std::vector<RasterTri> tris = setup_faces(fn, mesh, canvas, aa);
+  reshape(out, canvas.width, canvas.height, output_channels(source.channels), source.type);
+  dispatch_pixel(source, WarpShader{source, tris, canvas, options.interpolation, threads, out});
+}
+
+WarpMap rasterize_warp_map(const MatXd& source_pos, const MatXd& deformed_pos, const MatXi& F,
+                           const Canvas& canvas, std::int64_t source_width,
+                           std::int64_t source_height, int threads) {
+  constexpr const char* fn = "rasterize_warp_map";
+  const MeshInput mesh{source_pos, deformed_pos, F};
+  check_mesh(fn, mesh);
+  check_canvas(fn, canvas);
+  if (source_width <= 0 || source_height <= 0) {
+    throw InvalidInput(std::string(fn) + ": empty source size " + std::to_string(source_width) +
+                       " x " + std::to_string(source_height));
+  }
+  const int n = resolve_threads(threads, fn);
+  const std::vector<RasterTri> tris = setup_faces(fn, mesh, canvas, false);
+  WarpMap map;
+  map.width = canvas.width;
+  map.height = canvas.height;
+  map.source_width = source_width;
+  map.source_height = source_height;
+  map.xy.assign(
+      static_cast<std::size_t>(canvas.width) * static_cast<std::size_t>(canvas.height) * 2,
+      std::numeric_limits<float>::quiet_NaN());
+  float* xy = map.xy.data();
+  rasterize(
+      tris, canvas, n, [](i64, i64) {},
+      [&](const RasterTri& t, i64 j, i64 i0, i64 i1) {
+        float* o = xy + (j * canvas.width + i0) * 2;
+        const double rx = t.ox + double(j) * t.bx, ry = t.oy + double(j) * t.by;
+        for (i64 i = i0; i < i1; ++i, o += 2) {
+          o[0] = static_cast<float>(rx + double(i) * t.ax);
+          o[1] = static_cast<float>(ry + double(i) * t.ay);
+        }
+      });
+  return map;
+}
+
+std::vector<std::uint8_t> coverage_count(const MatXd& deformed_pos, const MatXi& F,
+                                         const Canvas& canvas, int threads) {
+  constexpr const char* fn = "coverage_count";
+  const MeshInput mesh{deformed_pos, deformed_pos, F};
+  check_mesh(fn, mesh);
+  check_canvas(fn, canvas);
+  const int n = resolve_threads(threads, fn);
+  const std::vector<RasterTri> tris = setup_faces(fn, mesh, canvas, false);
+  std::vector<std::uint8_t> count(
+      static_cast<std::size_t>(canvas.width) * static_cast<std::size_t>(canvas.height), 0);
+  rasterize(
+      tris, canvas, n, [](i64, i64) {},
+      [&](const RasterTri&, i64 j, i64 i0, i64 i1) {
+        std::uint8_t* c = count.data() + j * canvas.width;
+        for (i64 i = i0; i < i1; ++i) c[i] = c[i] == 255 ? 255 : c[i] + 1;
+      });
+  return count;
+}
+
+Image apply_warp_map(const Image& source, const WarpMap& map, const ResampleOptions& options) {
+  Image out;
+  apply_warp_map_into(source, map, options, out);
+  return out;
+}
+
+void apply_warp_map_into(const Image& source, const WarpMap& map, const ResampleOptions& options,
+                         Image& out) {
+  constexpr const char* fn = "apply_warp_map";
+  check_source(fn, source);
+  if (&out == &source) throw InvalidInput("apply_warp_map: the output cannot be the source");
+  if (source.width != map.source_width || source.height != map.source_height) {
+    throw InvalidInput(std::string(fn) + ": the map was made for a " +
+                       std::to_string(map.source_width) + " x " +
+                       std::to_string(map.source_height) + " source, the image is " +
+                       std::to_string(source.width) + " x " + std::to_string(source.height));
+  }
+  if (map.width <= 0 || map.height <= 0 ||
+      map.xy.size() !=
+          static_cast<std::size_t>(map.width) * static_cast<std::size_t>(map.height) * 2) {
+    throw InvalidInput(std::string(fn) + ": map of " + std::to_string(map.width) + " x " +
+                       std::to_string(map.height) + " pixels holds " +
+                       std::to_string(map.xy.size()) + " floats");
+  }
+  const int threads = resolve_threads(options.threads, fn);
+  reshape(out, map.width, map.height, output_channels(source.channels), source.type);
+  dispatch_pixel(source, MapShader{source, map, options, threads, out});
+}
+
+}  // namespace framefield

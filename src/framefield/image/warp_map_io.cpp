@@ -1,0 +1,130 @@
+// Warp maps as 2-channel 32-bit float OpenEXR files. OIIO types stay in this file.
+
+#include <OpenImageIO/imageio.h>
+
+#include <atomic>
+#include <cctype>
+#include <chrono>
+#include <climits>
+#include <filesystem>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "framefield/core/error.h"
+#include "framefield/image/resample.h"
+
+namespace framefield {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kSourceWidth = "framefield:source_width";
+constexpr const char* kSourceHeight = "framefield:source_height";
+
+fs::path temporary_sibling(const fs::path& target) {
+  static std::atomic<unsigned> counter{0};
+  const auto tick = std::chrono::steady_clock::now().time_since_epoch().count();
+  const std::string name = "." + target.stem().string() + ".tmp-" + std::to_string(tick) + "-" +
+                           std::to_string(counter.fetch_add(1)) + target.extension().string();
+  const fs::path dir = target.parent_path();
+  return dir.empty() ? fs::path(name) : dir / name;
+}
+
+bool has_exr_extension(const fs::path& p) {
+  std::string ext = p.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".exr";
+}
+
+}  // namespace
+
+void write_warp_map(const std::string& path, const WarpMap& map) {
+  if (map.width <= 0 || map.height <= 0 ||
+      map.xy.size() !=
+          static_cast<std::size_t>(map.width) * static_cast<std::size_t>(map.height) * 2) {
+    throw InvalidInput("write_warp_map: map of " + std::to_string(map.width) + " x " +
+                       std::to_string(map.height) + " pixels holds " +
+                       std::to_string(map.xy.size()) + " floats (writing '" + path + "')");
+  }
+  if (map.width > INT_MAX || map.height > INT_MAX || map.source_width <= 0 ||
+      map.source_height <= 0 || map.source_width > INT_MAX || map.source_height > INT_MAX) {
+    throw InvalidInput("write_warp_map: map or source size out of range (writing '" + path + "')");
+  }
+  const fs::path target(path);
+  if (!has_exr_extension(target)) {
+    throw IoError("write_warp_map: '" + path + "' must have the extension .exr");
+  }
+  auto out = OIIO::ImageOutput::create(path);
+  if (!out) throw IoError("write_warp_map: no EXR writer for '" + path + "': " + OIIO::geterror());
+  OIIO::ImageSpec spec(static_cast<int>(map.width), static_cast<int>(map.height), 2,
+                       OIIO::TypeDesc::FLOAT);
+  spec.channelnames = {"x", "y"};
+  spec.alpha_channel = -1;
+  spec.attribute("compression", "zip");
+  spec.attribute(kSourceWidth, static_cast<int>(map.source_width));
+  spec.attribute(kSourceHeight, static_cast<int>(map.source_height));
+
+  const fs::path tmp = temporary_sibling(target);
+  auto fail = [&](const std::string& why) {
+    out.reset();
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw IoError("write_warp_map: cannot write '" + path + "': " + why);
+  };
+  if (!out->open(tmp.string(), spec)) fail(out->geterror());
+  if (!out->write_image(OIIO::TypeDesc::FLOAT, map.xy.data())) fail(out->geterror());
+  if (!out->close()) fail(out->geterror());
+  out.reset();
+  std::error_code ec;
+  fs::rename(tmp, target, ec);
+  if (ec) fail(ec.message());
+}
+
+WarpMap read_warp_map(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw IoError("read_warp_map: '" + path + "' does not exist");
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw IoError("read_warp_map: cannot read '" + path + "': " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  int cx = -1, cy = -1;
+  for (int c = 0; c < spec.nchannels; ++c) {
+    const std::string& name = spec.channel_name(c);
+    if (name == "x") cx = c;
+    if (name == "y") cy = c;
+  }
+  if (cx < 0 || cy < 0) {
+    throw IoError("read_warp_map: '" + path + "' has no \"x\" and \"y\" channels (not a warp map)");
+  }
+  const int sw = spec.get_int_attribute(kSourceWidth, -1);
+  const int sh = spec.get_int_attribute(kSourceHeight, -1);
+  if (sw <= 0 || sh <= 0) {
+    throw IoError("read_warp_map: '" + path + "' lacks the attributes " + kSourceWidth + " and " +
+                  kSourceHeight + " (not a warp map)");
+  }
+  if (spec.width <= 0 || spec.height <= 0 || spec.depth > 1) {
+    throw IoError("read_warp_map: '" + path + "' is not a 2D map");
+  }
+  const int nc = spec.nchannels;
+  std::vector<float> all(static_cast<std::size_t>(spec.width) * spec.height * nc);
+  if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, all.data())) {
+    throw IoError("read_warp_map: cannot decode '" + path + "': " + in->geterror());
+  }
+  WarpMap map;
+  map.width = spec.width;
+  map.height = spec.height;
+  map.source_width = sw;
+  map.source_height = sh;
+  if (nc == 2 && cx == 0 && cy == 1) {
+    map.xy = std::move(all);
+  } else {
+    map.xy.resize(static_cast<std::size_t>(map.width) * map.height * 2);
+    for (std::size_t p = 0; p < map.xy.size() / 2; ++p) {
+      map.xy[2 * p] = all[p * nc + cx];
+      map.xy[2 * p + 1] = all[p * nc + cy];
+    }
+  }
+  return map;
+}
+
+}  // namespace framefield

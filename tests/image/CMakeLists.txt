@@ -1,0 +1,9 @@
+# Constraints file and image triangulation (image/constraints.h, image/triangulate.h).
+framefield_add_test(image_constraints_test
+  SOURCES constraints_test.cpp triangulate_test.cpp
+  LIBS framefield::image)
+
+# Image IO and resampling (image/image_io.h, image/resample.h).
+framefield_add_test(image_resample_test
+  SOURCES image_io_test.cpp resample_test.cpp
+  LIBS framefield::image)
