@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/SparseCholesky>
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "field_test_util.h"
 #include "framefield/core/error.h"
@@ -57,6 +59,69 @@ FrameConstraints rebase(const TriMesh& from, const TriMesh& to, const FrameConst
       r.frames[i].col(k) = to.to_local(f, from.to_world(f, c.frames[i].col(k)));
   }
   return r;
+}
+
+// Direct minimiser of sum_e w_e ||x_f0 - block(k_e) x_f1||^2 with the faces of `faces`
+// fixed at the rows of X (#C x D): the full D n x D n system with D x D blocks, for the
+// cross field (D = 2, block = R(4k)) and for the paper's L^B (D = 3, block = T(k)).
+// Assumes every component holds a constraint. Returns #F x D.
+template <int D, class BlockFn>
+MatXd direct_block_solve(const TriMesh& m, FaceWeights weights, const std::vector<int>& faces,
+                         const MatXd& X, BlockFn block) {
+  const int nf = m.num_faces();
+  const VecXd w = face_edge_weights(m, weights);
+  MatXd result = MatXd::Zero(nf, D);
+  std::vector<int> index(nf, 0);
+  for (size_t i = 0; i < faces.size(); ++i) {
+    index[faces[i]] = -1;
+    result.row(faces[i]) = X.row(static_cast<Eigen::Index>(i));
+  }
+  int n = 0;
+  for (int f = 0; f < nf; ++f)
+    if (index[f] == 0) index[f] = n++;
+  std::vector<Triplet> t;
+  VecXd rhs = VecXd::Zero(D * n);
+  auto add_block = [&](int r, int c, const Eigen::Matrix<double, D, D>& B) {
+    for (int i = 0; i < D; ++i)
+      for (int j = 0; j < D; ++j) t.emplace_back(D * r + i, D * c + j, B(i, j));
+  };
+  using MatD = Eigen::Matrix<double, D, D>;
+  for (int e = 0; e < m.num_edges(); ++e) {
+    const int f0 = m.EF(e, 0), f1 = m.EF(e, 1);
+    if (f1 < 0) continue;
+    const MatD R = block(m.transport(e));
+    const int i0 = index[f0], i1 = index[f1];
+    // Gradient of w ||x0 - R x1||^2: blocks [w I, -w R; -w R^T, w R^T R = w I].
+    if (i0 >= 0) add_block(i0, i0, w(e) * MatD::Identity());
+    if (i1 >= 0) add_block(i1, i1, w(e) * MatD::Identity());
+    if (i0 >= 0 && i1 >= 0) {
+      add_block(i0, i1, -w(e) * R);
+      add_block(i1, i0, -w(e) * R.transpose());
+    } else if (i0 >= 0) {
+      rhs.segment<D>(D * i0) += w(e) * R * result.row(f1).transpose();
+    } else if (i1 >= 0) {
+      rhs.segment<D>(D * i1) += w(e) * R.transpose() * result.row(f0).transpose();
+    }
+  }
+  SpMat A(D * n, D * n);
+  A.setFromTriplets(t.begin(), t.end());
+  EXPECT_LT((SpMat(A.transpose()) - A).norm(), 1e-12 * A.norm());
+  Eigen::SimplicialLDLT<SpMat> ldlt(A);
+  EXPECT_EQ(ldlt.info(), Eigen::Success);
+  const VecXd x = ldlt.solve(rhs);
+  for (int f = 0; f < nf; ++f)
+    if (index[f] >= 0) result.row(f) = x.segment<D>(D * index[f]).transpose();
+  return result;
+}
+
+// Test meshes with curvature (nonzero transport) and random face bases.
+std::vector<TriMesh> curved_test_meshes() {
+  std::vector<TriMesh> meshes = {make_torus(24, 11), make_icosphere(2),
+                                 read_mesh(mesh_path("decimated_knight.off"))};
+  for (size_t i = 0; i < meshes.size(); ++i)
+    rotate_face_bases(meshes[i],
+                      random_angles(meshes[i].num_faces(), static_cast<unsigned>(31 + i)));
+  return meshes;
 }
 
 }  // namespace
@@ -334,4 +399,79 @@ TEST(InterpolateFrameField, RejectsBadInput) {
                  {"interpolate_frame_field", "constraint 1 (face 3)", "parallel"});
   c.frames[1] << 1.0, std::nan(""), 0.0, 1.0;
   expect_invalid([&] { interpolate_frame_field(m, c); }, {"constraint 1", "non-finite"});
+}
+
+TEST(HarmonicTensorField, SeparatedSolveEqualsDirectLBSystem) {
+  // The trace / complex-anisotropy split is an exact reformulation of the 3n x 3n
+  // system of L^B (paper Appendix A) in the coordinates (a, sqrt2 b, c).
+  for (const TriMesh& m : curved_test_meshes()) {
+    for (FaceWeights weights : {FaceWeights::geometric, FaceWeights::uniform}) {
+      const FrameConstraints c = random_constraints(m, 9, 41);
+      std::mt19937 rng(43);
+      MatXd W(c.faces.size(), 3), X(c.faces.size(), 3);
+      for (size_t i = 0; i < c.faces.size(); ++i) {
+        const Mat2 S = random_spd(rng);
+        W.row(i) << S(0, 0), S(0, 1), S(1, 1);
+        X.row(i) = tensor_to_coords(S).transpose();
+      }
+      InterpolationOptions options;
+      options.weights = weights;
+      const MatXd R = harmonic_tensor_field(m, c.faces, W, options);
+      const MatXd D = direct_block_solve<3>(m, weights, c.faces, X, tensor_transport);
+      double err = 0.0;
+      for (int f = 0; f < m.num_faces(); ++f) {
+        const Vec3 expected = D.row(f).transpose();
+        err = std::max(err, (tensor_row(R, f) - coords_to_tensor(expected)).cwiseAbs().maxCoeff());
+      }
+      EXPECT_LT(err, 1e-9) << m.num_faces() << " faces";
+    }
+  }
+}
+
+TEST(SmoothCrossField, ComplexSolveEqualsDirectRealSystem) {
+  // The n x n Hermitian solve for u = exp(4 i theta) against the real 2n x 2n system.
+  for (const TriMesh& m : curved_test_meshes()) {
+    const FrameConstraints c = random_constraints(m, 9, 47);
+    std::vector<double> theta;
+    MatXd U(c.faces.size(), 2);
+    for (size_t i = 0; i < c.faces.size(); ++i) {
+      theta.push_back(decompose_frame(c.frames[i]).theta);
+      U.row(i) << std::cos(4.0 * theta.back()), std::sin(4.0 * theta.back());
+    }
+    const VecXd R = smooth_cross_field(m, c.faces, theta);
+    const MatXd D = direct_block_solve<2>(m, FaceWeights::geometric, c.faces, U,
+                                          [](double k) { return rotation(4.0 * k); });
+    double err = 0.0;
+    for (int f = 0; f < m.num_faces(); ++f) {
+      // Compare u = |u| exp(4 i theta): the angle alone is ill-conditioned where |u| is small.
+      const Vec2 u = D.row(f).transpose();
+      const Vec2 expected_dir = u.normalized();
+      err = std::max(
+          err, u.norm() * (Vec2(std::cos(4.0 * R(f)), std::sin(4.0 * R(f))) - expected_dir).norm());
+    }
+    EXPECT_LT(err, 1e-9) << m.num_faces() << " faces";
+  }
+}
+
+TEST(InterpolateFrameField, EqualsSeparateCrossAndTensorSolves) {
+  // interpolate_frame_field shares one ordering and one symbolic factorisation between
+  // its solves; the result must be that of the two public functions.
+  for (const TriMesh& m : curved_test_meshes()) {
+    const FrameConstraints c = random_constraints(m, 7, 53);
+    std::vector<double> theta;
+    MatXd W(c.faces.size(), 3);
+    for (size_t i = 0; i < c.faces.size(); ++i) {
+      const CrossTensor ct = decompose_frame(c.frames[i]);
+      theta.push_back(ct.theta);
+      W.row(i) << ct.W(0, 0), ct.W(0, 1), ct.W(1, 1);
+    }
+    const FrameField field = interpolate_frame_field(m, c);
+    const VecXd cross = smooth_cross_field(m, c.faces, theta);
+    const MatXd tensor = harmonic_tensor_field(m, c.faces, W);
+    double cross_err = 0.0;
+    for (int f = 0; f < m.num_faces(); ++f)
+      cross_err = std::max(cross_err, cross_distance(field.theta(f), cross(f)));
+    EXPECT_LT(cross_err, 1e-12);
+    EXPECT_LT((field.W - tensor).cwiseAbs().maxCoeff(), 1e-12);
+  }
 }

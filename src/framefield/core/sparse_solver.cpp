@@ -12,21 +12,31 @@ namespace framefield {
 
 struct SpdSolver::Impl {
 #ifdef FRAMEFIELD_HAVE_CHOLMOD
-  Eigen::CholmodSupernodalLLT<SpMat, Eigen::Lower> solver;
+  // Simplicial, not supernodal: on the face- and vertex-graph systems of the library
+  // (up to a few 10^5 unknowns, little fill) the supernodal factorisation spends more
+  // time in BLAS calls on small supernodes than it saves; measured (bench/field, reference
+  // BLAS, 2 cores) 1.6-4x slower on a 20k-vertex cotan system and 5x on an 18k-face
+  // field system.
+  Eigen::CholmodSimplicialLLT<SpMat, Eigen::Lower> solver;
 #else
   Eigen::SimplicialLDLT<SpMat, Eigen::Lower> solver;
 #endif
   bool factored = false;
 };
 
-SpdSolver::SpdSolver() : impl_(std::make_unique<Impl>()) {}
+SpdSolver::SpdSolver() : impl_(std::make_unique<Impl>()) {
+#ifdef FRAMEFIELD_HAVE_CHOLMOD
+  // The library never prints: failures are reported through info() and SolverError.
+  impl_->solver.cholmod().print = 0;
+#endif
+}
 SpdSolver::~SpdSolver() = default;
 SpdSolver::SpdSolver(SpdSolver&&) noexcept = default;
 SpdSolver& SpdSolver::operator=(SpdSolver&&) noexcept = default;
 
 const char* SpdSolver::backend() {
 #ifdef FRAMEFIELD_HAVE_CHOLMOD
-  return "cholmod";
+  return "cholmod-simplicial";
 #else
   return "eigen-ldlt";
 #endif

@@ -1,7 +1,7 @@
 #pragma once
 /// \file sparse_solver.h
 /// One sparse symmetric positive definite solver for the whole library:
-/// CHOLMOD's supernodal Cholesky where available, Eigen's SimplicialLDLT otherwise.
+/// CHOLMOD's simplicial Cholesky (LL^T) where available, Eigen's SimplicialLDLT otherwise.
 
 #include <memory>
 #include <string>
@@ -26,7 +26,7 @@ class SpdSolver {
   /// Solves A X = B for every column of B. \throw SolverError
   MatXd solve(const MatXd& B) const;
 
-  /// Name of the backend in use ("cholmod" or "eigen-ldlt").
+  /// Name of the backend in use ("cholmod-simplicial" or "eigen-ldlt").
   static const char* backend();
 
  private:
