@@ -1,16 +1,27 @@
 // Frame-driven deformation on a real mesh: E_d against wall time for the plain
-// local/global iteration and the Anderson-accelerated one (issue 3).
+// local/global iteration and the Anderson-accelerated one (issue 3), for every
+// global-step solver (DeformOptions::global_solver) in the same process.
 //
-//   deform_bench [mesh.off] [constraints.txt] [lambda]
+//   deform_bench [mesh.off] [constraints.txt] [lambda] [repeats]   ("" = default)
 //
-// Defaults: meshes/bumpy_cube.off with meshes/bumpy_cube_frame_constraints.txt and
-// lambda = 0.1. Every row is a fresh run (factorisation included) with a fixed
-// iteration count and tolerance 0; the last rows use the default stopping rule.
+// Defaults: meshes/bumpy_cube.off with meshes/bumpy_cube_frame_constraints.txt,
+// lambda = 0.1, repeats = 3. Every row is a fresh run (construction with the
+// factorisation, then solve) with a fixed iteration count and tolerance 0; its time
+// is the minimum over `repeats` runs (the machine is shared). "setup" is the
+// constructor (assembly and factorisation), "solve" the iterations plus the final
+// E_d and flip count, "per it" = solve / iterations.
+//
+// Time to E_d <= 0.040: the smallest iteration count reaching it (bisection over the
+// count, E_d taken as non-increasing in it), then the timed run with that count.
+// Ratios: against the reference implementation (3.4 s for E_d = 0.047) and against
+// the old path (GlobalSolver::direct, core's SpdSolver) measured here.
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <exception>
 #include <string>
+#include <vector>
 
 #include "framefield/core/mesh_io.h"
 #include "framefield/core/sparse_solver.h"
@@ -23,28 +34,81 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
+constexpr double kTarget = 0.040;          // E_d to reach
+constexpr double kReferenceTime = 3.4;     // reference implementation: seconds ...
+constexpr double kReferenceError = 0.047;  // ... for this E_d
+
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
 struct Run {
   DeformResult result;
-  double seconds = 0.0;
+  double setup = 0.0;  // constructor: assembly and factorisation
+  double solve = 0.0;  // iterations, final E_d and flip count
+  double total() const { return setup + solve; }
 };
 
-Run run(const TriMesh& mesh, const FrameField& field, DeformOptions o) {
-  const auto t0 = Clock::now();
+Run run_once(const TriMesh& mesh, const FrameField& field, const DeformOptions& o) {
   Run r;
-  r.result = deform_to_frame_field(mesh, field, {}, {}, o);
-  r.seconds = seconds_since(t0);
+  auto t0 = Clock::now();
+  FrameDeformer deformer(mesh, field, {}, {}, o);
+  r.setup = seconds_since(t0);
+  t0 = Clock::now();
+  r.result = deformer.solve();
+  r.solve = seconds_since(t0);
   return r;
 }
 
-void print(const char* mode, const Run& r) {
-  std::printf("%-12s %6d %6d %9.3f %9.4f %12.6e %6d %s\n", mode, r.result.iterations,
-              r.result.accelerated_steps, r.seconds, r.result.E_d,
+/// The fastest of `repeats` identical runs.
+Run run(const TriMesh& mesh, const FrameField& field, const DeformOptions& o, int repeats) {
+  Run best = run_once(mesh, field, o);
+  for (int i = 1; i < repeats; ++i) {
+    Run r = run_once(mesh, field, o);
+    if (r.total() < best.total()) best = std::move(r);
+  }
+  return best;
+}
+
+const char* solver_name(GlobalSolver s) {
+  switch (s) {
+    case GlobalSolver::augmented:
+      return "augmented";
+    case GlobalSolver::direct:
+      return "direct";
+    case GlobalSolver::direct_simplicial:
+      return "direct-llt";
+  }
+  return "?";
+}
+
+void print(const char* solver, const char* mode, const Run& r) {
+  const int it = std::max(1, r.result.iterations);
+  std::printf("%-11s %-9s %6d %6d %8.3f %8.3f %8.4f %8.3f %8.4f %12.6e %5d\n", solver, mode,
+              r.result.iterations, r.result.accelerated_steps, r.setup, r.solve, r.solve / it,
+              r.total(), r.result.E_d,
               r.result.energy.empty() ? r.result.initial_energy : r.result.energy.back(),
-              r.result.flipped_triangles, r.result.converged ? "yes" : "no");
+              r.result.flipped_triangles);
+}
+
+void print_header() {
+  std::printf("%-11s %-9s %6s %6s %8s %8s %8s %8s %8s %12s %5s\n", "solver", "mode", "iters",
+              "accel", "setup", "solve", "per it", "seconds", "E_d", "energy", "flips");
+}
+
+/// Smallest iteration count in [1, cap] whose run reaches E_d <= target (cap + 1 if none).
+int iterations_to_reach(const TriMesh& mesh, const FrameField& field, DeformOptions o,
+                        double target, int cap) {
+  int lo = 1, hi = cap + 1;  // invariant: the answer is in [lo, hi]
+  while (lo < hi) {
+    const int mid = (lo + hi) / 2;
+    o.max_iterations = mid;
+    if (run_once(mesh, field, o).result.E_d <= target)
+      hi = mid;
+    else
+      lo = mid + 1;
+  }
+  return lo;
 }
 
 }  // namespace
@@ -52,10 +116,13 @@ void print(const char* mode, const Run& r) {
 int main(int argc, char** argv) {
   try {
     const std::string root = FRAMEFIELD_SOURCE_DIR;
-    const std::string mesh_path = argc > 1 ? argv[1] : root + "/meshes/bumpy_cube.off";
+    // An empty argument keeps the default.
+    auto arg = [&](int i) { return argc > i && argv[i][0] != '\0' ? std::string(argv[i]) : ""; };
+    const std::string mesh_path = !arg(1).empty() ? arg(1) : root + "/meshes/bumpy_cube.off";
     const std::string cons_path =
-        argc > 2 ? argv[2] : root + "/meshes/bumpy_cube_frame_constraints.txt";
-    const double lambda = argc > 3 ? std::stod(argv[3]) : 0.1;
+        !arg(2).empty() ? arg(2) : root + "/meshes/bumpy_cube_frame_constraints.txt";
+    const double lambda = !arg(3).empty() ? std::stod(arg(3)) : 0.1;
+    const int repeats = !arg(4).empty() ? std::max(1, std::stoi(arg(4))) : 3;
 
     auto t0 = Clock::now();
     const TriMesh mesh = read_mesh(mesh_path);
@@ -64,31 +131,66 @@ int main(int argc, char** argv) {
     t0 = Clock::now();
     const FrameField field = interpolate_frame_field(mesh, cons);
     const double t_interp = seconds_since(t0);
-    std::printf("mesh %s: %d vertices, %d faces, %zu constrained; solver %s\n", mesh_path.c_str(),
-                mesh.num_vertices(), mesh.num_faces(), cons.faces.size(), SpdSolver::backend());
-    std::printf("read %.3f s, interpolation %.3f s, lambda %g\n", t_read, t_interp, lambda);
+    std::printf("mesh %s: %d vertices, %d faces, %zu constrained; core solver %s\n",
+                mesh_path.c_str(), mesh.num_vertices(), mesh.num_faces(), cons.faces.size(),
+                SpdSolver::backend());
+    std::printf("read %.3f s, interpolation %.3f s, lambda %g, best of %d runs\n", t_read, t_interp,
+                lambda, repeats);
     std::printf("E_d of the rest shape: %.4f\n\n", deformation_error(mesh, mesh.V, field));
 
-    std::printf("%-12s %6s %6s %9s %9s %12s %6s %s\n", "mode", "iters", "accel", "seconds", "E_d",
-                "energy", "flips", "converged");
+    const std::vector<GlobalSolver> solvers = {GlobalSolver::direct, GlobalSolver::augmented,
+                                               GlobalSolver::direct_simplicial};
     DeformOptions o;
     o.lambda = lambda;
     o.tolerance = 0.0;
-    for (int iterations : {1, 10, 20, 30, 50, 100}) {
-      o.max_iterations = iterations;
-      o.accelerate = false;
-      print("plain", run(mesh, field, o));
-      o.accelerate = true;
-      print("anderson", run(mesh, field, o));
+
+    std::printf("E_d against time (tolerance 0, fixed iteration counts):\n");
+    print_header();
+    for (GlobalSolver s : solvers) {
+      o.global_solver = s;
+      for (int iterations : {10, 20, 50, 100}) {
+        o.max_iterations = iterations;
+        o.accelerate = false;
+        print(solver_name(s), "plain", run(mesh, field, o, repeats));
+        o.accelerate = true;
+        print(solver_name(s), "anderson", run(mesh, field, o, repeats));
+      }
     }
+
+    std::printf("\ntime to reach E_d <= %.3f (reference: %.1f s for E_d %.3f):\n", kTarget,
+                kReferenceTime, kReferenceError);
+    print_header();
+    for (bool accelerate : {false, true}) {
+      const char* mode = accelerate ? "anderson" : "plain";
+      o.accelerate = accelerate;
+      o.global_solver = GlobalSolver::augmented;
+      const int k = iterations_to_reach(mesh, field, o, kTarget, 200);
+      if (k > 200) {
+        std::printf("%-9s: E_d %.3f not reached in 200 iterations\n", mode, kTarget);
+        continue;
+      }
+      o.max_iterations = k;
+      double baseline = 0.0;
+      for (GlobalSolver s : solvers) {
+        o.global_solver = s;
+        const Run r = run(mesh, field, o, repeats);
+        if (s == GlobalSolver::direct) baseline = r.total();
+        print(solver_name(s), mode, r);
+        std::printf("%-21s -> %.2fx faster than the reference, %.2fx than direct\n", "",
+                    kReferenceTime / r.total(), baseline / r.total());
+      }
+    }
+
     std::printf("\ndefault stopping rule (tolerance %g, cap %d):\n", DeformOptions().tolerance,
                 DeformOptions().max_iterations);
+    print_header();
     o = DeformOptions();
     o.lambda = lambda;
-    o.accelerate = false;
-    print("plain", run(mesh, field, o));
-    o.accelerate = true;
-    print("anderson", run(mesh, field, o));
+    for (bool accelerate : {false, true}) {
+      o.accelerate = accelerate;
+      print(solver_name(o.global_solver), accelerate ? "anderson" : "plain",
+            run(mesh, field, o, 1));
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "deform_bench: %s\n", e.what());
     return 1;

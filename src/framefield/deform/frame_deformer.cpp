@@ -9,6 +9,7 @@
 #include <utility>
 
 #include <Eigen/SVD>
+#include <Eigen/SparseCholesky>
 
 #include "framefield/core/error.h"
 #include "framefield/core/frame.h"
@@ -195,6 +196,7 @@ struct FrameDeformer::Impl {
   double total_area = 0.0;
 
   std::vector<Mat32> G;    // per-face gradient operators
+  std::vector<Mat32> wG;   // w_t G_t (right-hand side of the global step)
   std::vector<Mat2> Winv;  // per-face W^-1
   VecXd w;                 // c_t A_t / A
 
@@ -206,9 +208,16 @@ struct FrameDeformer::Impl {
 
   std::vector<int> free_id;  // #V: index among free vertices, -1 if fixed
   std::vector<int> free_vertices;
-  MatXd rhs_const;  // #free x dim: lambda L p0 + mu x_pin - A_fc x_c
-  SpdSolver solver;
-  double mu = 0.0;  // soft pin weight
+  int n_free = 0;
+  /// Constant part of the right-hand side, one row per unknown of the factored system.
+  /// direct: lambda L p0 + mu x_pin - A_fc x_c (#free rows); augmented: the data rows
+  /// mu x_pin - D_fc x_c followed by the regulariser rows S K_I (p0 - x_c) (#free + #interior).
+  MatXd rhs_const;
+  GlobalSolver kind = GlobalSolver::direct;
+  SpdSolver solver;                                 // direct
+  Eigen::SimplicialLLT<SpMat, Eigen::Lower> llt;    // direct_simplicial
+  Eigen::SimplicialLDLT<SpMat, Eigen::Lower> ldlt;  // augmented
+  double mu = 0.0;                                  // soft pin weight
   std::vector<Pin> pins;
 
   void set_targets(const FrameField& f) {
@@ -256,18 +265,30 @@ struct FrameDeformer::Impl {
 
   /// Global step: the minimiser of E(., Q) for the targets T.
   MatXd global_step(const std::vector<Mat32>& T) const {
-    MatXd B = MatXd::Zero(nv, 3);
-    for (int t = 0; t < nf; ++t) {
-      const Eigen::Matrix3d C = w(t) * G[t] * T[t].transpose();  // corner x coordinate
-      for (int i = 0; i < 3; ++i) B.row(mesh.F(t, i)) += C.row(i);
-    }
     MatXd b = rhs_const;
-    for (size_t i = 0; i < free_vertices.size(); ++i)
-      b.row(i) += B.row(free_vertices[i]).leftCols(dim);
-    const MatXd X = solver.solve(b);
+    for (int t = 0; t < nf; ++t) {
+      const Mat3 C = wG[t] * T[t].transpose();  // corner x coordinate
+      for (int i = 0; i < 3; ++i) {
+        const int r = free_id[mesh.F(t, i)];
+        if (r < 0) continue;
+        for (int k = 0; k < dim; ++k) b(r, k) += C(i, k);
+      }
+    }
+    MatXd X;
+    switch (kind) {
+      case GlobalSolver::direct:
+        X = solver.solve(b);
+        break;
+      case GlobalSolver::direct_simplicial:
+        X = llt.solve(b);
+        break;
+      case GlobalSolver::augmented:
+        X = ldlt.solve(b);
+        break;
+    }
     MatXd P = Pstart;
-    for (size_t i = 0; i < free_vertices.size(); ++i)
-      P.row(free_vertices[i]).leftCols(dim) = X.row(i);
+    for (int i = 0; i < n_free; ++i)
+      for (int k = 0; k < dim; ++k) P(free_vertices[i], k) = X(i, k);
     return P;
   }
 };
@@ -299,6 +320,9 @@ FrameDeformer::FrameDeformer(const TriMesh& mesh, const FrameField& field,
                          str(o.anderson_depth));
     if (!std::isfinite(o.pin_weight) || !(o.pin_weight > 0.0))
       throw InvalidInput("FrameDeformer: options.pin_weight must be finite and > 0");
+    if (o.global_solver != GlobalSolver::augmented && o.global_solver != GlobalSolver::direct &&
+        o.global_solver != GlobalSolver::direct_simplicial)
+      throw InvalidInput("FrameDeformer: options.global_solver is not a GlobalSolver value");
 
     m.mesh = mesh;
     m.opt = options;
@@ -339,18 +363,21 @@ FrameDeformer::FrameDeformer(const TriMesh& mesh, const FrameField& field,
 
     m.total_area = mesh.total_area();
     m.P0 = mesh.V;
+    m.kind = o.global_solver;
     m.w.resize(m.nf);
     m.G.resize(m.nf);
+    m.wG.resize(m.nf);
     for (int t = 0; t < m.nf; ++t) {
       m.G[t] = gradient_operator(mesh, t);
       m.w(t) = (weighted[t] ? o.fidelity : 1.0) * mesh.area(t) / m.total_area;
+      m.wG[t] = m.w(t) * m.G[t];
     }
 
-    // Data-term matrix (the same for every coordinate column).
+    // Data-term matrix D (the same for every coordinate column).
     std::vector<Triplet> trip;
     trip.reserve(9 * m.nf);
     for (int t = 0; t < m.nf; ++t) {
-      const Mat3 C = m.w(t) * m.G[t] * m.G[t].transpose();
+      const Mat3 C = m.wG[t] * m.G[t].transpose();
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) trip.emplace_back(mesh.F(t, i), mesh.F(t, j), C(i, j));
     }
@@ -368,29 +395,33 @@ FrameDeformer::FrameDeformer(const TriMesh& mesh, const FrameField& field,
     m.Dinv = VecXd::Zero(m.nv);
     for (int v = 0; v < m.nv; ++v)
       if (!mesh.boundary_vertex(v) && m.mass(v) > 0.0) m.Dinv(v) = 1.0 / (n_used * m.mass(v));
-    MatXd rhs_full = MatXd::Zero(m.nv, m.dim);
-    if (o.lambda > 0.0) {
-      const SpMat DK = m.Dinv.asDiagonal() * m.K;
-      const SpMat L = SpMat(m.K.transpose()) * DK;
-      A += o.lambda * L;
-      rhs_full += o.lambda * (L * m.P0.leftCols(m.dim));
-    }
+    const bool regularise = o.lambda > 0.0;
+    // K in row-major order: row v of K_I is one inner vector.
+    const Eigen::SparseMatrix<double, Eigen::RowMajor> K_rows(m.K);
 
-    // Soft pins.
+    // Soft pins; mu is relative to the mean diagonal entry of D + lambda L.
     std::vector<char> fixed(m.nv, 0);
+    MatXd pin_rhs = MatXd::Zero(m.nv, m.dim);  // mu x_pin
     if (!pins.empty() && o.soft_pins) {
+      VecXd reg_diag = VecXd::Zero(m.nv);  // diagonal of L = K_I^T Dinv K_I
+      if (regularise)
+        for (int u = 0; u < m.nv; ++u)
+          if (m.Dinv(u) > 0.0)
+            for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(K_rows, u); it;
+                 ++it)
+              reg_diag(it.col()) += m.Dinv(u) * it.value() * it.value();
       double diag = 0.0;
       int used = 0;
       for (int v = 0; v < m.nv; ++v)
         if (m.mass(v) > 0.0) {
-          diag += A.coeff(v, v);
+          diag += A.coeff(v, v) + o.lambda * reg_diag(v);
           ++used;
         }
       m.mu = o.pin_weight * diag / std::max(1, used);
       std::vector<Triplet> pt;
       for (const Pin& p : pins) {
         pt.emplace_back(p.vertex, p.vertex, m.mu);
-        rhs_full.row(p.vertex) += m.mu * p.position.head(m.dim).transpose();
+        pin_rhs.row(p.vertex) += m.mu * p.position.head(m.dim).transpose();
       }
       SpMat Pm(m.nv, m.nv);
       Pm.setFromTriplets(pt.begin(), pt.end());
@@ -430,25 +461,101 @@ FrameDeformer::FrameDeformer(const TriMesh& mesh, const FrameField& field,
         m.free_id[v] = static_cast<int>(m.free_vertices.size());
         m.free_vertices.push_back(v);
       }
-    const int n_free = static_cast<int>(m.free_vertices.size());
-    m.rhs_const = MatXd::Zero(n_free, m.dim);
-    for (int i = 0; i < n_free; ++i) m.rhs_const.row(i) = rhs_full.row(m.free_vertices[i]);
-    std::vector<Triplet> ff;
-    ff.reserve(A.nonZeros());
-    for (int j = 0; j < A.outerSize(); ++j)
-      for (SpMat::InnerIterator it(A, j); it; ++it) {
-        const int r = static_cast<int>(it.row()), c = static_cast<int>(it.col());
-        const int fr = m.free_id[r], fc = m.free_id[c];
-        if (fr < 0) continue;
-        if (fc >= 0)
-          ff.emplace_back(fr, fc, it.value());
-        else
-          m.rhs_const.row(fr) -= it.value() * m.Pstart.row(c).leftCols(m.dim);
+    m.n_free = static_cast<int>(m.free_vertices.size());
+    const int n_free = m.n_free;
+    const char* what = "FrameDeformer: global step matrix";
+
+    if (m.kind == GlobalSolver::augmented) {
+      // [[D_ff, K_If^T S], [S K_If, -d I]] [x; z] = [r; S K_I (p0 - x_c)]: eliminating z
+      // gives (D_ff + (lambda / n) K_If^T M_I^-1 K_If) x = r + lambda L_f p0 - ..., the
+      // system of `direct`. Rows of the regulariser: interior vertices with an area.
+      std::vector<int> reg_rows;
+      if (regularise)
+        for (int v = 0; v < m.nv; ++v)
+          if (m.Dinv(v) > 0.0) reg_rows.push_back(v);
+      const int n_reg = static_cast<int>(reg_rows.size());
+      m.rhs_const = MatXd::Zero(n_free + n_reg, m.dim);
+      std::vector<Triplet> aug;
+      aug.reserve(A.nonZeros() + 2 * K_rows.nonZeros() + n_reg);
+      double diag = 0.0;
+      for (int j = 0; j < A.outerSize(); ++j)
+        for (SpMat::InnerIterator it(A, j); it; ++it) {
+          const int fr = m.free_id[it.row()], fc = m.free_id[it.col()];
+          if (fr < 0) continue;
+          if (fc >= 0) {
+            aug.emplace_back(fr, fc, it.value());
+            if (fr == fc) diag += it.value();
+          } else {
+            m.rhs_const.row(fr) -= it.value() * m.Pstart.row(it.col()).leftCols(m.dim);
+          }
+        }
+      for (int i = 0; i < n_free; ++i) m.rhs_const.row(i) += pin_rhs.row(m.free_vertices[i]);
+      // Scale the multipliers so that their diagonal block is -d I, d the mean diagonal
+      // entry of D_ff: the two blocks then have comparable magnitudes.
+      const double d = n_free > 0 ? diag / n_free : 1.0;
+      for (int k = 0; k < n_reg; ++k) {
+        const int v = reg_rows[k], row = n_free + k;
+        const double scale = std::sqrt(d * o.lambda * m.Dinv(v));
+        for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(K_rows, v); it; ++it) {
+          const int c = static_cast<int>(it.col()), fc = m.free_id[c];
+          const double value = scale * it.value();
+          Vec3 delta = m.P0.row(c).transpose();
+          if (fc >= 0) {
+            aug.emplace_back(row, fc, value);
+            aug.emplace_back(fc, row, value);
+          } else {
+            delta -= m.Pstart.row(c).transpose();
+          }
+          m.rhs_const.row(row) += value * delta.head(m.dim).transpose();
+        }
+        aug.emplace_back(row, row, -d);
       }
-    if (n_free > 0) {
-      SpMat Aff(n_free, n_free);
-      Aff.setFromTriplets(ff.begin(), ff.end());
-      m.solver.factor(Aff, "FrameDeformer: global step matrix");
+      if (n_free > 0) {
+        SpMat Aaug(n_free + n_reg, n_free + n_reg);
+        Aaug.setFromTriplets(aug.begin(), aug.end());
+        m.ldlt.compute(Aaug);
+        if (m.ldlt.info() != Eigen::Success)
+          throw SolverError(std::string(what) + ": LDL^T factorisation failed");
+        // Quasi-definite: exactly #free positive pivots, else D_ff is not positive definite.
+        const VecXd& pivots = m.ldlt.vectorD();
+        if ((pivots.array() > 0.0).count() != n_free || (pivots.array() < 0.0).count() != n_reg)
+          throw SolverError(std::string(what) +
+                            ": LDL^T factorisation failed (matrix not positive definite)");
+      }
+    } else {
+      MatXd rhs_full = pin_rhs;
+      if (regularise) {
+        const SpMat DK = m.Dinv.asDiagonal() * m.K;
+        const SpMat L = SpMat(m.K.transpose()) * DK;
+        A += o.lambda * L;
+        rhs_full += o.lambda * (L * m.P0.leftCols(m.dim));
+      }
+      m.rhs_const = MatXd::Zero(n_free, m.dim);
+      for (int i = 0; i < n_free; ++i) m.rhs_const.row(i) = rhs_full.row(m.free_vertices[i]);
+      std::vector<Triplet> ff;
+      ff.reserve(A.nonZeros());
+      for (int j = 0; j < A.outerSize(); ++j)
+        for (SpMat::InnerIterator it(A, j); it; ++it) {
+          const int r = static_cast<int>(it.row()), c = static_cast<int>(it.col());
+          const int fr = m.free_id[r], fc = m.free_id[c];
+          if (fr < 0) continue;
+          if (fc >= 0)
+            ff.emplace_back(fr, fc, it.value());
+          else
+            m.rhs_const.row(fr) -= it.value() * m.Pstart.row(c).leftCols(m.dim);
+        }
+      if (n_free > 0) {
+        SpMat Aff(n_free, n_free);
+        Aff.setFromTriplets(ff.begin(), ff.end());
+        if (m.kind == GlobalSolver::direct) {
+          m.solver.factor(Aff, what);
+        } else {
+          m.llt.compute(Aff);
+          if (m.llt.info() != Eigen::Success)
+            throw SolverError(std::string(what) +
+                              ": Cholesky factorisation failed (matrix not positive definite)");
+        }
+      }
     }
 
     if (o.prevent_flips) {

@@ -51,6 +51,28 @@ struct Pin {
   Vec3 position = Vec3::Zero();
 };
 
+/// How the global step's linear system is solved. Every choice computes the same
+/// minimiser (to rounding, about 1e-12 relative); they differ only in speed. Measured on
+/// bumpy_cube (20k vertices, lambda 0.1, 2 cores, bench/deform): all three factors have
+/// about 2.6e6 nonzeros, the factorisations take about the same time, and the `direct`
+/// triangular solves are about twice as fast, so `direct` is the default.
+enum class GlobalSolver {
+  /// The reduced matrix D + (lambda / n) K_I^T M_I^-1 K_I factored by core's SpdSolver
+  /// (CHOLMOD where available): the reference path. The default.
+  direct,
+  /// The quasi-definite augmented system [[D, K_I^T S], [S K_I, -d I]] [x; z] = [r; s],
+  /// S = diag(sqrt(d lambda / (n M_I))), d the mean diagonal entry of D (D the data and
+  /// soft-pin matrix on the free vertices, y = S z = (lambda / (n M_I)) K_I (p - p0)),
+  /// factored once by Eigen's simplicial LDL^T with AMD ordering. A quasi-definite
+  /// matrix has an LDL^T factorisation for every symmetric ordering and its graph is
+  /// that of the cotan operator on #free + #interior nodes; on closed surfaces its
+  /// separators are nevertheless as wide as the bi-Laplacian's (a vertex line carries
+  /// both x and y), so the fill is about the same as `direct`'s.
+  augmented,
+  /// The reduced matrix of `direct` factored by Eigen's SimplicialLLT (no BLAS).
+  direct_simplicial,
+};
+
 /// Options of the deformation. Every value is checked by the FrameDeformer constructor.
 struct DeformOptions {
   double lambda = 0.1;       ///< weight of the regulariser R (Eq. 8), >= 0
@@ -80,6 +102,8 @@ struct DeformOptions {
   /// the best rigid motion (area-weighted Procrustes, no scaling) onto the rest
   /// shape, so it neither drifts nor spins.
   bool rigid_placement = true;
+  /// Factorisation used by the global step (see GlobalSolver).
+  GlobalSolver global_solver = GlobalSolver::direct;
   /// Optional progress report ("deform", fraction of max_iterations) after every iteration.
   ProgressCallback progress = nullptr;
   void* progress_user = nullptr;  ///< passed to `progress`
