@@ -1,3 +1,7 @@
+if(NOT TARGET framefield_image)
+  return()
+endif()
+
 # Constraints file and image triangulation (image/constraints.h, image/triangulate.h).
 framefield_add_test(image_constraints_test
   SOURCES constraints_test.cpp triangulate_test.cpp
