@@ -188,3 +188,65 @@ TEST(ImageIo, AFailedWriteLeavesNoFileAndKeepsTheOldOne) {
   EXPECT_EQ(file_count(dir), 1);
   std::filesystem::remove_all(dir);
 }
+
+TEST(ImageIo, BinaryPnmRoundTripsExactly) {
+  const auto dir = scratch_dir("pnm");
+  struct Case {
+    const char* name;
+    int channels;
+    PixelType type;
+  };
+  for (const Case& c :
+       {Case{"grey8.pgm", 1, PixelType::u8}, Case{"rgb8.ppm", 3, PixelType::u8},
+        Case{"grey16.pgm", 1, PixelType::u16}, Case{"rgb16.ppm", 3, PixelType::u16}}) {
+    const Image im = random_image(37, 23, c.channels, c.type, 11);
+    const std::string path = (dir / c.name).string();
+    write_image(path, im);
+    const Image back = read_image(path);
+    EXPECT_EQ(back.width, 37);
+    EXPECT_EQ(back.height, 23);
+    EXPECT_EQ(back.channels, c.channels);
+    EXPECT_EQ(back.type, c.type);
+    EXPECT_EQ(back.data, im.data) << c.name;
+  }
+  EXPECT_EQ(file_count(dir), 4);
+}
+
+TEST(ImageIo, PnmWithAlphaIsCompositedOverBlack) {
+  const auto dir = scratch_dir("pnm_alpha");
+  Image rgba(2, 1, 4, PixelType::u8);
+  const std::uint8_t px[8] = {200, 100, 50, 255, 200, 100, 50, 0};
+  std::copy(px, px + 8, rgba.data.begin());
+  const std::string path = (dir / "a.ppm").string();
+  write_image(path, rgba);
+  const Image back = read_image(path);
+  ASSERT_EQ(back.channels, 3);
+  const std::vector<std::uint8_t> expected = {200, 100, 50, 0, 0, 0};
+  EXPECT_EQ(back.data, expected);
+}
+
+TEST(ImageIo, TruncatedOrMalformedPnmNamesTheFile) {
+  const auto dir = scratch_dir("pnm_bad");
+  const std::string truncated = (dir / "truncated.ppm").string();
+  std::ofstream(truncated, std::ios::binary) << "P6\n4 4\n255\n" << std::string(10, 'x');
+  try {
+    read_image(truncated);
+    FAIL();
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("truncated.ppm"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
+  }
+  const std::string header = (dir / "header.ppm").string();
+  std::ofstream(header, std::ios::binary) << "P6\n4 x\n255\n";
+  EXPECT_THROW(read_image(header), IoError);
+}
+
+TEST(ImageIo, AsciiPnmGoesThroughTheGeneralReader) {
+  const auto dir = scratch_dir("pnm_ascii");
+  const std::string path = (dir / "ascii.ppm").string();
+  std::ofstream(path) << "P3\n2 1\n255\n255 0 0  0 128 255\n";
+  const Image im = read_image(path);
+  ASSERT_EQ(im.channels, 3);
+  const std::vector<std::uint8_t> expected = {255, 0, 0, 0, 128, 255};
+  EXPECT_EQ(im.data, expected);
+}

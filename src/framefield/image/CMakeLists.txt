@@ -5,7 +5,7 @@ find_package(OpenImageIO REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
 set(image_sources)
-foreach(source constraints.cpp triangulate.cpp image_io.cpp resample.cpp warp_map_io.cpp)
+foreach(source constraints.cpp triangulate.cpp image_io.cpp pnm_io.cpp resample.cpp warp_map_io.cpp)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${source})
     list(APPEND image_sources ${source})
   endif()

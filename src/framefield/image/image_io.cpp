@@ -9,11 +9,13 @@
 #include <chrono>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <string>
 #include <system_error>
 #include <type_traits>
 
 #include "framefield/core/error.h"
+#include "framefield/image/pnm_io.h"
 
 namespace framefield {
 namespace {
@@ -143,6 +145,8 @@ Image premultiplied(const Image& image) {
 Image read_image(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw IoError("read_image: '" + path + "' does not exist");
+  if (is_pnm_path(path))
+    if (std::optional<Image> pnm = read_pnm(path)) return std::move(*pnm);
   // Ask for alpha as stored (PNG, unassociated TIFF): no premultiplication round trip.
   OIIO::ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);
@@ -199,6 +203,18 @@ void write_image(const std::string& path, const Image& image) {
   const fs::path target(path);
   if (target.extension().empty()) {
     throw IoError("write_image: '" + path + "' has no extension to choose a format");
+  }
+  if (is_pnm_path(path)) {
+    const fs::path tmp = temporary_sibling(target);
+    if (write_pnm(path, tmp.string(), image)) {
+      std::error_code ec;
+      fs::rename(tmp, target, ec);
+      if (ec) {
+        fs::remove(tmp, ec);
+        throw IoError("write_image: cannot write '" + path + "': " + ec.message());
+      }
+      return;
+    }
   }
   auto out = OIIO::ImageOutput::create(path);
   if (!out) {
