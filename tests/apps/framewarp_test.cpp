@@ -260,3 +260,50 @@ INSTANTIATE_TEST_SUITE_P(
                       std::make_pair("coffee.png", "coffee_anisotropic.json"),
                       std::make_pair("camera.png", "camera_shear_band.json")),
     [](const auto& info) { return fs::path(info.param.second).stem().string(); });
+
+TEST(Framewarp, SavedMapAppliesTheSameWarpToALabelMask) {
+  const std::string c = write_file(
+      unique_name("c.json"),
+      R"({"version": 1, "constraints": [{"point": [32, 24], "radius": 12, "scale": [1.5, 1.5]}]})");
+  const std::string map = unique_name("map.exr"), warped = unique_name("warped.png");
+  Outcome r = framewarp(small_image() + " -c " + c + " -o " + warped + " --map-out " + map);
+  ASSERT_EQ(r.code, 0) << r.err;
+  // Applying the saved map to the same image reproduces the warp.
+  const std::string again = unique_name("again.png");
+  r = framewarp(small_image() + " --map-in " + map + " -o " + again);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const ff::Image a = ff::read_image(warped), b = ff::read_image(again);
+  ASSERT_EQ(a.width, b.width);
+  ASSERT_EQ(a.height, b.height);
+  int differ = 0;
+  for (std::size_t k = 0; k < a.data.size(); ++k)
+    differ += std::abs(int(a.data[k]) - int(b.data[k])) > 2;
+  EXPECT_LT(differ, static_cast<int>(a.data.size() / 200)) << "of " << a.data.size();
+
+  // A label mask with nearest-neighbour sampling keeps exactly its label values.
+  ff::Image labels(64, 48, 1, ff::PixelType::u8);
+  for (int y = 0; y < 48; ++y)
+    for (int x = 0; x < 64; ++x)
+      labels.pixels<std::uint8_t>()[y * 64 + x] = (x / 8 + y / 8) % 3 * 7;
+  const std::string mask = unique_name("labels.png"), mask_out = unique_name("labels_out.png");
+  ff::write_image(mask, labels);
+  r = framewarp(mask + " --map-in " + map + " --interp nearest -o " + mask_out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const ff::Image m = ff::read_image(mask_out);
+  ASSERT_EQ(m.channels, 2);
+  int inside = 0;
+  for (std::size_t p = 0; p < m.pixel_count(); ++p) {
+    const std::uint8_t v = m.pixels<std::uint8_t>()[2 * p],
+                       alpha = m.pixels<std::uint8_t>()[2 * p + 1];
+    if (alpha == 0) continue;
+    ++inside;
+    EXPECT_TRUE(v == 0 || v == 7 || v == 14) << "pixel " << p << " has label " << int(v);
+  }
+  EXPECT_GT(inside, 64 * 48 / 2);
+
+  // A map made for another image size is refused.
+  ff::write_image(unique_name("big.png"), ff::Image(80, 48, 3, ff::PixelType::u8));
+  r = framewarp(unique_name("big.png") + " --map-in " + map + " -o " + unique_name("no.png"));
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_FALSE(fs::exists(unique_name("no.png")));
+}

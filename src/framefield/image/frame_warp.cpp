@@ -224,6 +224,8 @@ void write_warp_stats(const std::string& path, const WarpSolution& s, const Canv
   j["constraints"] = items;
   j["max_constraint_error"] = worst;
   j["pin_error"] = s.pin_error;
+  const double pixels = static_cast<double>(canvas.width) * static_cast<double>(canvas.height);
+  j["pixels_per_second"] = s.timings.resample > 0.0 ? pixels / s.timings.resample : 0.0;
   j["timings"] = {{"triangulate", s.timings.triangulate},
                   {"interpolate", s.timings.interpolate},
                   {"deform", s.timings.deform},
