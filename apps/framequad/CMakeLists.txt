@@ -8,4 +8,5 @@ add_executable(framequad main.cpp)
 target_link_libraries(framequad PRIVATE framefield::field framefield::deform framefield::render
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(framequad PRIVATE FRAMEFIELD_VERSION="${PROJECT_VERSION}")
+target_include_directories(framequad PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
 framefield_warnings(framequad)

@@ -6,10 +6,11 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
-#include <sstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
+#include "app_main.h"
 #include "framefield/core/atomic_file.h"
 #include "framefield/core/error.h"
 #include "framefield/core/mesh_io.h"
@@ -24,10 +25,6 @@ namespace ff = framefield;
 
 namespace {
 
-constexpr int kExitUsage = 1;
-constexpr int kExitInput = 2;
-constexpr int kExitSolver = 3;
-
 struct Args {
   std::string mesh, constraints, deformed_out, field_out, hatch, stats;
   bool curvature = false, uv_jacobian = false, field_only = false;
@@ -41,14 +38,6 @@ struct Args {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-std::string with_suffix(const std::string& path, const std::string& suffix) {
-  const auto dot = path.find_last_of('.');
-  const auto slash = path.find_last_of('/');
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash))
-    return path + suffix;
-  return path.substr(0, dot) + suffix + path.substr(dot);
 }
 
 bool ends_with(const std::string& s, const std::string& end) {
@@ -162,7 +151,8 @@ int run(const Args& a) {
     moved.V = deformed.V;
     ff::update_geometry(moved, "deformed mesh");
     const ff::DeformedField df = ff::deformed_frame_field(mesh, moved, field);
-    ff::write_png(with_suffix(a.hatch, "_deformed"), ff::render_hatched_mesh(moved, df.frames, a.render));
+    ff::write_png(ff::app::with_suffix(a.hatch, "_deformed"),
+                  ff::render_hatched_mesh(moved, df.frames, a.render));
   }
   if (!a.stats.empty()) {
     nlohmann::json j;
@@ -191,9 +181,8 @@ int run(const Args& a) {
                  deformed.flipped_triangles, sing.positive, sing.negative, sing.index_sum,
                  ff::euler_characteristic(mesh));
   if (a.verbose)
-    std::fprintf(stderr, "  interpolate %.3f s, deform %.3f s (%d iterations%s)\n",
-                 t_interpolate, t_deform, deformed.iterations,
-                 deformed.converged ? ", converged" : "");
+    std::fprintf(stderr, "  interpolate %.3f s, deform %.3f s (%d iterations%s)\n", t_interpolate,
+                 t_deform, deformed.iterations, deformed.converged ? ", converged" : "");
   return 0;
 }
 
@@ -205,7 +194,8 @@ int main(int argc, char** argv) {
                "cross-hatching pictures)."};
   app.footer(
       "Examples:\n"
-      "  framequad meshes/bumpy_cube.off -c meshes/bumpy_cube_frame_constraints.txt --field-only \\\n"
+      "  framequad meshes/bumpy_cube.off -c meshes/bumpy_cube_frame_constraints.txt --field-only "
+      "\\\n"
       "            --hatch cube.png --stats cube.json\n"
       "  framequad meshes/hand.off --curvature --field-only --deformed-out hand_deformed.obj\n\n"
       "Exit codes: 0 ok, 1 usage error, 2 bad input or I/O error, 3 solver failure.");
@@ -213,25 +203,15 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "framequad " FRAMEFIELD_VERSION);
   Args args;
   add_flags(app, args);
-  try {
-    app.parse(argc, argv);
-    if (args.constraints.empty() && !args.curvature && !args.uv_jacobian)
-      throw CLI::ValidationError("constraints",
-                                 "one of -c/--constraints, --curvature or --uv-jacobian is required");
-    if (!args.field_only)
-      throw CLI::ValidationError("--field-only",
-                                 "quad extraction is not part of this version; pass --field-only");
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : kExitUsage;
-  }
-  try {
-    return run(args);
-  } catch (const ff::SolverError& e) {
-    std::fprintf(stderr, "framequad: error: %s\n", e.what());
-    return kExitSolver;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "framequad: error: %s\n", e.what());
-    return kExitInput;
-  }
+  return ff::app::main_guarded(
+      app, argc, argv, "framequad",
+      [&] {
+        if (args.constraints.empty() && !args.curvature && !args.uv_jacobian)
+          throw CLI::ValidationError(
+              "constraints", "one of -c/--constraints, --curvature or --uv-jacobian is required");
+        if (!args.field_only)
+          throw CLI::ValidationError(
+              "--field-only", "quad extraction is not part of this version; pass --field-only");
+      },
+      [&] { return run(args); });
 }

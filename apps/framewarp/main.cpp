@@ -8,6 +8,7 @@
 #include <map>
 #include <string>
 
+#include "app_main.h"
 #include "framefield/core/error.h"
 #include "framefield/deform/frame_deformer.h"
 #include "framefield/image/frame_warp.h"
@@ -18,10 +19,6 @@ namespace ff = framefield;
 
 namespace {
 
-constexpr int kExitUsage = 1;
-constexpr int kExitInput = 2;
-constexpr int kExitSolver = 3;
-
 struct Args {
   std::string input, constraints, output, mesh_out, stats, hatch, map_out, map_in;
   ff::WarpOptions options;
@@ -29,17 +26,7 @@ struct Args {
 };
 
 double now_seconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-
-/// "dir/name.png" -> "dir/name_warped.png"
-std::string with_suffix(const std::string& path, const std::string& suffix) {
-  const auto dot = path.find_last_of('.');
-  const auto slash = path.find_last_of('/');
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash))
-    return path + suffix;
-  return path.substr(0, dot) + suffix + path.substr(dot);
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 void add_flags(CLI::App& app, Args& a) {
@@ -48,7 +35,8 @@ void add_flags(CLI::App& app, Args& a) {
   app.add_option("-c,--constraints", a.constraints, "Constraints file (JSON, version 1)");
   app.add_option("-o,--output", a.output, "Warped image to write (alpha outside the warp)")
       ->required();
-  app.add_option("--mesh-out", a.mesh_out, "Write the deformed mesh as OBJ (+ .mtl naming the image)");
+  app.add_option("--mesh-out", a.mesh_out,
+                 "Write the deformed mesh as OBJ (+ .mtl naming the image)");
   app.add_option("--stats", a.stats, "Write sizes, errors and timings as JSON");
   app.add_option("--hatch", a.hatch,
                  "Write the frame field as cross-hatching over the source (FILE) and over the "
@@ -62,17 +50,15 @@ void add_flags(CLI::App& app, Args& a) {
   app.add_option("--min-angle", o.triangulate.min_angle_deg,
                  "Minimum triangle angle of the refinement, degrees")
       ->check(CLI::Range(1.0, 20.7));
-  const std::map<std::string, ff::Interpolation> interp = {
-      {"nearest", ff::Interpolation::nearest},
-      {"linear", ff::Interpolation::linear},
-      {"cubic", ff::Interpolation::cubic},
-      {"lanczos", ff::Interpolation::lanczos}};
+  const std::map<std::string, ff::Interpolation> interp = {{"nearest", ff::Interpolation::nearest},
+                                                           {"linear", ff::Interpolation::linear},
+                                                           {"cubic", ff::Interpolation::cubic},
+                                                           {"lanczos", ff::Interpolation::lanczos}};
   app.add_option("--interp", o.resample.interpolation, "Resampling filter")
       ->transform(CLI::CheckedTransformer(interp, CLI::ignore_case))
       ->default_str("linear");
   const std::map<std::string, ff::WarpOptions::CanvasMode> canvas = {
-      {"bbox", ff::WarpOptions::CanvasMode::bbox},
-      {"source", ff::WarpOptions::CanvasMode::source}};
+      {"bbox", ff::WarpOptions::CanvasMode::bbox}, {"source", ff::WarpOptions::CanvasMode::source}};
   app.add_option("--canvas", o.canvas,
                  "Output frame: the warped mesh's bounding box, or the source's size and place")
       ->transform(CLI::CheckedTransformer(canvas, CLI::ignore_case))
@@ -157,8 +143,10 @@ int run(const Args& a) {
     deformed.V.col(0).array() -= canvas.origin_x;
     deformed.V.col(1).array() -= canvas.origin_y;
     ff::update_geometry(deformed, "deformed mesh");
-    const ff::DeformedField moved = ff::deformed_frame_field(solution.mesh, deformed, solution.field);
-    ff::write_image(with_suffix(a.hatch, "_warped"), ff::hatch_image(warped, deformed, moved.frames));
+    const ff::DeformedField moved =
+        ff::deformed_frame_field(solution.mesh, deformed, solution.field);
+    ff::write_image(ff::app::with_suffix(a.hatch, "_warped"),
+                    ff::hatch_image(warped, deformed, moved.frames));
   }
   io += now_seconds() - t;
   if (!a.stats.empty()) ff::write_warp_stats(a.stats, solution, canvas, io);
@@ -185,24 +173,12 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "framewarp " FRAMEFIELD_VERSION);
   Args args;
   add_flags(app, args);
-  try {
-    app.parse(argc, argv);
-    if (args.constraints.empty() && args.map_in.empty())
-      throw CLI::ValidationError("--constraints", "one of --constraints or --map-in is required");
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : kExitUsage;
-  }
-  try {
-    return run(args);
-  } catch (const ff::SolverError& e) {
-    std::fprintf(stderr, "framewarp: error: %s\n", e.what());
-    return kExitSolver;
-  } catch (const ff::Error& e) {
-    std::fprintf(stderr, "framewarp: error: %s\n", e.what());
-    return kExitInput;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "framewarp: error: %s\n", e.what());
-    return kExitInput;
-  }
+  return ff::app::main_guarded(
+      app, argc, argv, "framewarp",
+      [&] {
+        if (args.constraints.empty() && args.map_in.empty())
+          throw CLI::ValidationError("--constraints",
+                                     "one of --constraints or --map-in is required");
+      },
+      [&] { return run(args); });
 }

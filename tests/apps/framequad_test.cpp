@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "app_runner.h"
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -14,36 +16,17 @@
 
 namespace fs = std::filesystem;
 
+using framefield::test::Outcome;
+using framefield::test::run_app;
+using framefield::test::unique_name;
+
 namespace {
 
-const std::string kBin = std::string(FRAMEFIELD_BIN_DIR) + "/framequad";
 const std::string kMeshes = std::string(FRAMEFIELD_SOURCE_DIR) + "/meshes";
 const std::string kBad = std::string(FRAMEFIELD_SOURCE_DIR) + "/tests/data/mesh";
 
-/// A file name private to the running test, so tests can run in parallel.
-std::string unique_name(const std::string& what) {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  std::string name = std::string(info->test_suite_name()) + "_" + info->name();
-  for (char& c : name)
-    if (c == '/') c = '_';
-  return name + "_" + what;
-}
-
-struct Outcome {
-  int code = -1;
-  std::string err;
-};
-
 Outcome framequad(const std::string& args) {
-  const std::string err_file = unique_name("stderr.txt");
-  const int status = std::system((kBin + " " + args + " 2> " + err_file + " > /dev/null").c_str());
-  Outcome r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(err_file);
-  std::stringstream s;
-  s << in.rdbuf();
-  r.err = s.str();
-  return r;
+  return run_app("framequad", args);
 }
 
 nlohmann::json read_json(const std::string& path) {

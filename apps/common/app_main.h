@@ -1,0 +1,54 @@
+#pragma once
+/// \file app_main.h
+/// What every framefield command line shares: the exit codes, the mapping of
+/// parse errors and library exceptions to them with one line on stderr, and
+/// the naming of derived output files.
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include "framefield/core/error.h"
+
+namespace framefield::app {
+
+constexpr int kExitOk = 0;
+constexpr int kExitUsage = 1;   ///< bad flags or flag values
+constexpr int kExitInput = 2;   ///< bad input or an I/O error
+constexpr int kExitSolver = 3;  ///< a solver failed
+
+/// Parses the command line with `validate` run after parsing (it throws
+/// CLI::ValidationError for combinations CLI11 cannot express); then runs `run`,
+/// mapping framefield::SolverError to 3 and every other error to 2, each with one
+/// line "name: error: message" on stderr.
+template <class Validate, class Run>
+int main_guarded(CLI::App& app, int argc, char** argv, const char* name, Validate validate,
+                 Run run) {
+  try {
+    app.parse(argc, argv);
+    validate();
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitUsage;
+  }
+  try {
+    return run();
+  } catch (const SolverError& e) {
+    std::fprintf(stderr, "%s: error: %s\n", name, e.what());
+    return kExitSolver;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s\n", name, e.what());
+    return kExitInput;
+  }
+}
+
+/// "dir/name.png" + "_warped" -> "dir/name_warped.png" (suffix appended when
+/// there is no extension).
+inline std::string with_suffix(const std::string& path, const std::string& suffix) {
+  const auto dot = path.find_last_of('.');
+  const auto slash = path.find_last_of('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return path + suffix;
+  return path.substr(0, dot) + suffix + path.substr(dot);
+}
+
+}  // namespace framefield::app

@@ -1,0 +1,44 @@
+#pragma once
+// Running a framefield command line from a test: its exit code and stderr, with
+// file names private to the running test so that ctest can run tests in parallel.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace framefield::test {
+
+/// A file name private to the running test.
+inline std::string unique_name(const std::string& what) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string name = std::string(info->test_suite_name()) + "_" + info->name();
+  for (char& c : name)
+    if (c == '/') c = '_';
+  return name + "_" + what;
+}
+
+struct Outcome {
+  int code = -1;    ///< exit code, -1 if the program did not exit normally (a crash)
+  std::string err;  ///< everything it wrote to stderr
+};
+
+/// Runs `FRAMEFIELD_BIN_DIR/app args`, stdout discarded.
+inline Outcome run_app(const std::string& app, const std::string& args) {
+  const std::string err_file = unique_name("stderr.txt");
+  const std::string cmd =
+      std::string(FRAMEFIELD_BIN_DIR) + "/" + app + " " + args + " 2> " + err_file + " > /dev/null";
+  const int status = std::system(cmd.c_str());
+  Outcome r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(err_file);
+  std::stringstream s;
+  s << in.rdbuf();
+  r.err = s.str();
+  return r;
+}
+
+}  // namespace framefield::test
