@@ -122,7 +122,17 @@ TEST(ConstraintJson, ErrorsNameItemAndField) {
   expect_error<InvalidInput>([&] { parse("[1]"); }, {"c.json", "object"});
   expect_error<InvalidInput>([&] { parse(R"({"faces":[]})"); }, {"'version'"});
   expect_error<InvalidInput>([&] { parse(R"({"version":2,"faces":[]})"); }, {"unsupported"});
-  expect_error<InvalidInput>([&] { parse(R"({"version":1})"); }, {"'faces'"});
+  expect_error<InvalidInput>([&] { parse(R"({"version":1})"); }, {"'faces'", "'quads'"});
+  expect_error<InvalidInput>([&] { parse(R"({"version":1,"faces":[],"colour":1})"); },
+                             {"c.json", "unknown field 'colour'"});
+  expect_error<InvalidInput>(
+      [&] { parse(R"({"version":1,"faces":[{"face":1,"u":[1,0,0],"v":[0,1,0],"w":2}]})"); },
+      {"faces[0]", "unknown field 'w'"});
+  expect_error<InvalidInput>([&] { parse(R"({"version":1,"quads":[{"corners":[[0,0,0]]}]})"); },
+                             {"quads[0]", "'corners'"});
+  expect_error<InvalidInput>(
+      [&] { parse(R"({"version":1,"quads":[{"corners":[[0,0,0],[1,0,0],[1,1,0],[0,1,"x"]]}]})"); },
+      {"quads[0]", "'corners'[3][2]"});
   const std::string ok = R"({"face":1,"u":[1,0,0],"v":[0,1,0]},)";
   auto items = [&](const std::string& bad) {
     return R"({"version":1,"faces":[)" + ok + bad + "]}";
@@ -379,6 +389,29 @@ TEST(QuadConstraints, ParallelogramOnRealMesh) {
   }
   EXPECT_TRUE(found);
   EXPECT_NO_THROW(interpolate_frame_field(m, c));
+}
+
+TEST(QuadConstraints, FromJsonMatchTheLibraryAndYieldToFaceItems) {
+  const TriMesh m = make_grid(8, 8, 8.0, 8.0);
+  const std::string quad = R"({"corners":[[1,1,0],[7,1,0],[6,7,0],[2,7,0]]})";
+  const FrameConstraints j =
+      parse_face_constraints_json(R"({"version":1,"quads":[)" + quad + "]}", m, "q.json");
+  ConstraintQuad q;
+  q.corners = {Vec3(1, 1, 0), Vec3(7, 1, 0), Vec3(6, 7, 0), Vec3(2, 7, 0)};
+  const FrameConstraints lib = quad_constraints(m, {q});
+  ASSERT_FALSE(lib.faces.empty());
+  ASSERT_EQ(j.faces, lib.faces);
+  for (size_t i = 0; i < lib.faces.size(); ++i)
+    EXPECT_LT((j.frames[i] - lib.frames[i]).norm(), 1e-12);
+  // An explicit face item wins over the quad on its face.
+  const int f = lib.faces[0];
+  const FrameConstraints both =
+      parse_face_constraints_json(R"({"version":1,"faces":[{"face":)" + std::to_string(f) +
+                                      R"(,"u":[2,0,0],"v":[0,2,0]}],"quads":[)" + quad + "]}",
+                                  m, "q.json");
+  EXPECT_EQ(both.faces.size(), lib.faces.size());
+  EXPECT_EQ(both.faces[0], f);
+  EXPECT_NEAR(both.frames[0].determinant(), 4.0, 1e-12);
 }
 
 TEST(QuadConstraints, RejectsBadInput) {

@@ -110,16 +110,40 @@ FrameConstraints parse_face_constraints_json(const std::string& text, const TriM
   if (doc["version"].get<long>() != 1)
     throw InvalidInput(name + ": field 'version': unsupported version " +
                        std::to_string(doc["version"].get<long>()) + " (expected 1)");
-  if (!doc.contains("faces") || !doc["faces"].is_array())
-    throw InvalidInput(name + ": field 'faces' is missing or not an array");
+  for (const auto& kv : doc.items())
+    if (kv.key() != "version" && kv.key() != "faces" && kv.key() != "quads")
+      throw InvalidInput(name + ": unknown field '" + kv.key() +
+                         "' (expected 'version', 'faces', 'quads')");
+  if (!doc.contains("faces") && !doc.contains("quads"))
+    throw InvalidInput(name + ": neither 'faces' nor 'quads' is given");
+  if (doc.contains("faces") && !doc["faces"].is_array())
+    throw InvalidInput(name + ": field 'faces' is not an array");
+  if (doc.contains("quads") && !doc["quads"].is_array())
+    throw InvalidInput(name + ": field 'quads' is not an array");
+  // A 3-vector of finite numbers at `x`, named `what` in messages.
+  auto vec3 = [](const nlohmann::json& x, const std::string& what) {
+    if (!x.is_array() || x.size() != 3) throw InvalidInput(what + " must be an array of 3 numbers");
+    Vec3 p;
+    for (int d = 0; d < 3; ++d) {
+      if (!x[d].is_number())
+        throw InvalidInput(what + "[" + std::to_string(d) + "] is not a number");
+      p(d) = x[d].get<double>();
+      if (!std::isfinite(p(d)))
+        throw InvalidInput(what + "[" + std::to_string(d) + "] is not finite");
+    }
+    return p;
+  };
   const int nf = mesh.num_faces();
   std::vector<int> item_of_face(nf, -1);
   FrameConstraints c;
-  const json& items = doc["faces"];
+  const json items = doc.value("faces", json::array());
   for (size_t i = 0; i < items.size(); ++i) {
     const std::string where = name + ": faces[" + std::to_string(i) + "]";
     const json& item = items[i];
     if (!item.is_object()) throw InvalidInput(where + " is not an object");
+    for (const auto& kv : item.items())
+      if (kv.key() != "face" && kv.key() != "u" && kv.key() != "v")
+        throw InvalidInput(where + ": unknown field '" + kv.key() + "'");
     if (!item.contains("face") || !item["face"].is_number_integer())
       throw InvalidInput(where + ": field 'face' is missing or not an integer");
     const long face = item["face"].get<long>();
@@ -129,18 +153,9 @@ FrameConstraints parse_face_constraints_json(const std::string& text, const TriM
     Vec3 uv[2];
     const char* keys[2] = {"u", "v"};
     for (int k = 0; k < 2; ++k) {
-      if (!item.contains(keys[k]) || !item[keys[k]].is_array() || item[keys[k]].size() != 3)
+      if (!item.contains(keys[k]))
         throw InvalidInput(where + ": field '" + keys[k] + "' must be an array of 3 numbers");
-      for (int d = 0; d < 3; ++d) {
-        const json& x = item[keys[k]][d];
-        if (!x.is_number())
-          throw InvalidInput(where + ": field '" + keys[k] + "'[" + std::to_string(d) +
-                             "] is not a number");
-        uv[k](d) = x.get<double>();
-        if (!std::isfinite(uv[k](d)))
-          throw InvalidInput(where + ": field '" + keys[k] + "'[" + std::to_string(d) +
-                             "] is not finite");
-      }
+      uv[k] = vec3(item[keys[k]], where + ": field '" + keys[k] + "'");
     }
     const int f = static_cast<int>(face);
     if (item_of_face[f] >= 0)
@@ -153,6 +168,36 @@ FrameConstraints parse_face_constraints_json(const std::string& text, const TriM
                          std::to_string(f));
     c.faces.push_back(f);
     c.frames.push_back(frame);
+  }
+  // Constraint quads (paper §8) constrain the faces they cover that no 'faces' item names.
+  const json quads_json = doc.value("quads", json::array());
+  std::vector<ConstraintQuad> quads;
+  for (size_t q = 0; q < quads_json.size(); ++q) {
+    const std::string where = name + ": quads[" + std::to_string(q) + "]";
+    const json& item = quads_json[q];
+    if (!item.is_object() || !item.contains("corners") || !item["corners"].is_array() ||
+        item["corners"].size() != 4)
+      throw InvalidInput(where + ": field 'corners' must be an array of 4 points");
+    for (const auto& kv : item.items())
+      if (kv.key() != "corners") throw InvalidInput(where + ": unknown field '" + kv.key() + "'");
+    ConstraintQuad quad;
+    for (int k = 0; k < 4; ++k)
+      quad.corners[k] =
+          vec3(item["corners"][k], where + ": field 'corners'[" + std::to_string(k) + "]");
+    quads.push_back(quad);
+  }
+  if (!quads.empty()) {
+    FrameConstraints from_quads;
+    try {
+      from_quads = quad_constraints(mesh, quads);
+    } catch (const InvalidInput& e) {
+      throw InvalidInput(name + ": " + e.what());
+    }
+    for (size_t k = 0; k < from_quads.faces.size(); ++k)
+      if (item_of_face[from_quads.faces[k]] < 0) {
+        c.faces.push_back(from_quads.faces[k]);
+        c.frames.push_back(from_quads.frames[k]);
+      }
   }
   return c;
 }

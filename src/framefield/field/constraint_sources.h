@@ -29,12 +29,16 @@ namespace framefield {
 FrameConstraints read_face_constraints_text(const std::string& path, const TriMesh& mesh);
 
 /// Parses the JSON form
-/// `{"version": 1, "faces": [{"face": id, "u": [x, y, z], "v": [x, y, z]}, ...]}`
-/// (world-space vectors, handled as in read_face_constraints_text).
+/// `{"version": 1, "faces": [{"face": id, "u": [x, y, z], "v": [x, y, z]}, ...],
+///   "quads": [{"corners": [[x, y, z], [x, y, z], [x, y, z], [x, y, z]]}, ...]}`
+/// (world-space vectors, handled as in read_face_constraints_text). Either list may be
+/// left out. Quads constrain the faces they cover (quad_constraints) unless a `faces`
+/// item names the face.
 /// \param name names the input in error messages (a file name, say).
 /// \throw IoError on malformed JSON; InvalidInput on a missing/unsupported version,
-///   a missing or mistyped field, an id out of range, a non-finite value, parallel
-///   vectors or a repeated face. Messages name the input, `faces[i]` and the field.
+///   an unknown or mistyped field, an id out of range, a non-finite value, parallel
+///   vectors, a repeated face or a degenerate quad. Messages name the input, `faces[i]`
+///   or `quads[i]`, and the field.
 FrameConstraints parse_face_constraints_json(const std::string& text, const TriMesh& mesh,
                                              const std::string& name = "json");
 
