@@ -19,8 +19,10 @@ using namespace framefield::test;
 
 namespace {
 
+/// A file in the working directory, private to the running test (ctest runs tests in parallel).
 std::string temp_path(const std::string& name) {
-  return std::string(FRAMEFIELD_BIN_DIR) + "/field_test_" + name;
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  return std::string("field_test_") + info->test_suite_name() + "_" + info->name() + "_" + name;
 }
 
 std::string write_text(const std::string& name, const std::string& text) {
