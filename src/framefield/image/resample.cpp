@@ -24,6 +24,9 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 #include "framefield/core/error.h"
 
@@ -76,12 +79,36 @@ void for_each_band(i64 bands, int threads, Fn&& fn) {
   for (auto& t : pool) t.join();
 }
 
+/// Makes room for n elements in `v` (its contents are dropped when it has to grow). A new
+/// allocation of many megabytes is advised to use transparent huge pages: where page faults are
+/// expensive (virtual machines), faulting in tens of megabytes 4 KiB at a time costs several times
+/// the sampling itself, with 2 MiB pages little more than writing the memory.
+template <class T>
+void reserve_storage(std::vector<T>& v, std::size_t n) {
+  if (v.capacity() >= n) return;
+  std::vector<T>().swap(v);  // release first: no peak of old + new
+  v.reserve(n);
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  constexpr std::uintptr_t kHuge = std::uintptr_t{1} << 21;
+  const std::size_t bytes = n * sizeof(T);
+  if (bytes >= 4 * kHuge) {
+    const auto begin = reinterpret_cast<std::uintptr_t>(v.data());
+    const std::uintptr_t lo = (begin + kHuge - 1) & ~(kHuge - 1);
+    const std::uintptr_t hi = (begin + bytes) & ~(kHuge - 1);
+    if (hi > lo) madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);  // a hint only
+  }
+#endif
+}
+
 /// Taps along one footprint axis of squared length `len2` (source pixels^2): ceil(length), so
 /// taps are at most one source pixel apart; 1 when the axis is not shrunk.
-int footprint_taps(double len2, bool antialias) {
+inline int footprint_taps(double len2, bool antialias) {
   constexpr double one = (1.0 + 1e-3) * (1.0 + 1e-3);
   if (!antialias || !(len2 > one)) return 1;
-  return static_cast<int>(std::min<double>(kMaxTapsPerAxis, std::ceil(std::sqrt(len2) - 1e-3)));
+  const double e = std::sqrt(len2) - 1e-3;  // > 1
+  if (!(e < kMaxTapsPerAxis)) return kMaxTapsPerAxis;
+  const int n = static_cast<int>(e);  // ceil(e) without a library call
+  return double(n) < e ? n + 1 : n;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -632,47 +659,128 @@ inline bool fixed_position(double x, i64& X) {
   return true;
 }
 
-/// Tap offsets of a footprint in fixed point (kFracBits), for the integer path.
-struct TapTable {
-  static constexpr int kMax = 64;
+/// Most footprint taps of the integer path: every tap adds less than 255 * 2^14 to a 32-bit sum.
+constexpr int kMaxFixedTaps = 256;
+
+/// Footprint taps of the integer path: offsets from the sample position in fixed point
+/// (kFracBits), as x, y pairs, with their bounding box.
+struct FixedTaps {
+  const std::int32_t* xy = nullptr;
   int n = 0;
-  i64 dx[kMax], dy[kMax];
-  /// False when the footprint has more taps than the table holds.
-  bool build(const Footprint& f) {
-    if (f.na * f.nb > kMax) return false;
-    n = 0;
-    for (int q = 0; q < f.nb; ++q) {
-      const double vb = (q + 0.5) / f.nb - 0.5;
-      for (int p = 0; p < f.na; ++p, ++n) {
-        const double va = (p + 0.5) / f.na - 0.5;
-        dx[n] = std::llround((va * f.ax + vb * f.bx) * double(kFrac));
-        dy[n] = std::llround((va * f.ay + vb * f.by) * double(kFrac));
-      }
-    }
-    return true;
-  }
+  std::int32_t x_lo = 0, x_hi = 0, y_lo = 0, y_hi = 0;
+  float scale = 0.0f;  ///< 1 / (n * 2^kWeightBits): sum of the taps -> 8-bit value
 };
 
-/// The footprint supersampled on the integer path (8-bit opaque, bilinear taps, box weights).
+/// Writes the na x nb taps of the footprint with axes a, b (box-weighted regular grid, as
+/// shade_pixel) to `xy` (2 * na * nb values) and describes them in `t`. False when there are too
+/// many taps or they reach too far for the integer path.
+inline bool build_fixed_taps(double ax, double ay, double bx, double by, int na, int nb,
+                             std::int32_t* xy, FixedTaps& t) {
+  if (na * nb > kMaxFixedTaps) return false;
+  constexpr double kFar = double(1 << 29);
+  if (!(std::abs(ax) + std::abs(bx) < kFar / kFrac && std::abs(ay) + std::abs(by) < kFar / kFrac)) {
+    return false;
+  }
+  auto round = [](double v) {  // half away from zero, as llround
+    return static_cast<std::int32_t>(v < 0.0 ? v - 0.5 : v + 0.5);
+  };
+  t.xy = xy;
+  t.n = na * nb;
+  const double ua = 1.0 / na, ub = 1.0 / nb;
+  const double Ax = ax * double(kFrac), Ay = ay * double(kFrac);
+  const double Bx = bx * double(kFrac), By = by * double(kFrac);
+  for (int q = 0; q < nb; ++q) {
+    const double vb = (q + 0.5) * ub - 0.5;
+    const double cx = vb * Bx, cy = vb * By;
+    for (int p = 0; p < na; ++p, xy += 2) {
+      const double va = (p + 0.5) * ua - 0.5;
+      xy[0] = round(va * Ax + cx);
+      xy[1] = round(va * Ay + cy);
+    }
+  }
+  // The offsets are rounded affine functions of the grid: their extremes are at its corners.
+  const std::int32_t* c[4] = {t.xy, t.xy + 2 * (na - 1), t.xy + 2 * (na * (nb - 1)),
+                              t.xy + 2 * (na * nb - 1)};
+  t.x_lo = std::min({c[0][0], c[1][0], c[2][0], c[3][0]});
+  t.x_hi = std::max({c[0][0], c[1][0], c[2][0], c[3][0]});
+  t.y_lo = std::min({c[0][1], c[1][1], c[2][1], c[3][1]});
+  t.y_hi = std::max({c[0][1], c[1][1], c[2][1], c[3][1]});
+  --t.x_lo, ++t.x_hi, --t.y_lo, ++t.y_hi;  // margin for rounding inside the grid
+  t.scale = 1.0f / float(double(t.n) * double(1 << kWeightBits));
+  return true;
+}
+
+#if defined(__SSE2__)
+/// Bilinear sum (value * 2^14) of the RGB quad at p (row stride `stride` bytes) with fractions
+/// fx, fy, as 32-bit lanes R, G, B, (junk): interpolated down the columns in 16 bits (at most
+/// 255 * 128), then across. Same integers as bilinear_u8_fixed; reads one byte past each pixel.
+inline __m128i bilinear_rgb_tap(const std::uint8_t* p, i64 stride, std::uint32_t fx,
+                                std::uint32_t fy) {
+  auto load = [](const std::uint8_t* q) {
+    std::int32_t v;
+    std::memcpy(&v, q, 4);
+    return _mm_cvtsi32_si128(v);
+  };
+  const __m128i zero = _mm_setzero_si128();
+  // 16-bit lanes r0 r1 g0 g1 b0 b1 . . for the upper and the lower row.
+  const __m128i top = _mm_unpacklo_epi8(_mm_unpacklo_epi8(load(p), load(p + 3)), zero);
+  const __m128i bot =
+      _mm_unpacklo_epi8(_mm_unpacklo_epi8(load(p + stride), load(p + stride + 3)), zero);
+  const __m128i col = _mm_add_epi16(
+      _mm_slli_epi16(top, kFracBits),
+      _mm_mullo_epi16(_mm_sub_epi16(bot, top), _mm_set1_epi16(static_cast<short>(fy))));
+  return _mm_madd_epi16(col, _mm_set1_epi32(static_cast<int>((fx << 16) | (kFrac - fx))));
+}
+
+/// Stores R, G, B lanes scaled by `scale` (rounded) and an opaque alpha.
+inline void store_rgb_scaled(__m128i acc, __m128 scale, std::uint8_t* o) {
+  __m128i v = _mm_cvtps_epi32(_mm_mul_ps(_mm_cvtepi32_ps(acc), scale));
+  v = _mm_packus_epi16(_mm_packs_epi32(v, v), v);
+  const std::uint32_t rgba = std::uint32_t(_mm_cvtsi128_si32(v)) | 0xff000000u;
+  std::memcpy(o, &rgba, 4);  // little-endian: R, G, B, A
+}
+#endif
+
+/// The footprint supersampled on the integer path (8-bit opaque, bilinear taps, box weights) at
+/// fixed-point X = x - 0.5, Y = y - 0.5 (kFracBits).
 template <int C>
-inline void supersample_u8(const Source<std::uint8_t, C>& s, i64 X, i64 Y, const TapTable& taps,
+inline void supersample_u8(const Source<std::uint8_t, C>& s, i64 X, i64 Y, const FixedTaps& taps,
                            std::uint8_t* o) {
+#if defined(__SSE2__)
+  if constexpr (C == 3) {
+    // Every tap's quad inside the image, with a row below the lower one (the 4-byte loads).
+    if (X + taps.x_lo >= 0 && Y + taps.y_lo >= 0 && X + taps.x_hi < (s.w - 1) * i64{kFrac} &&
+        Y + taps.y_hi < (s.h - 2) * i64{kFrac}) {
+      const i64 stride = s.w * 3;
+      __m128i acc = _mm_setzero_si128();
+      const std::int32_t* d = taps.xy;
+      for (int k = 0; k < taps.n; ++k, d += 2) {
+        const i64 tx = X + d[0], ty = Y + d[1];
+        const std::uint8_t* p = s.px + (ty >> kFracBits) * stride + (tx >> kFracBits) * 3;
+        acc = _mm_add_epi32(acc, bilinear_rgb_tap(p, stride, std::uint32_t(tx) & (kFrac - 1),
+                                                  std::uint32_t(ty) & (kFrac - 1)));
+      }
+      store_rgb_scaled(acc, _mm_set1_ps(taps.scale), o);
+      return;
+    }
+  }
+#endif
   std::uint32_t acc[C] = {};
   for (int k = 0; k < taps.n; ++k) {
     std::uint32_t v[C];
-    bilinear_u8_fixed<C>(s, X + taps.dx[k], Y + taps.dy[k], v);
+    bilinear_u8_fixed<C>(s, X + taps.xy[2 * k], Y + taps.xy[2 * k + 1], v);
     for (int c = 0; c < C; ++c) acc[c] += v[c];
   }
-  // Each sum is below 255 * 2^14, so 64 taps stay below 2^31.
-  const std::uint32_t n = std::uint32_t(taps.n) << kWeightBits;
+  const std::uint32_t n = std::uint32_t(taps.n) << kWeightBits;  // sums stay below 2^31
   for (int c = 0; c < C; ++c) o[c] = static_cast<std::uint8_t>((acc[c] + n / 2) / n);
   o[C] = 255;
 }
 
-/// A span of an affine source position on the integer path (8-bit opaque, bilinear, one tap).
+/// A span of an affine source position on the integer path (8-bit opaque, bilinear taps): one
+/// tap per pixel without `taps`, else the footprint. False when the span is too far out.
 template <int C>
 inline bool bilinear_u8_span(const Source<std::uint8_t, C>& s, double x, double y, double ax,
-                             double ay, i64 n, std::uint8_t* o) {
+                             double ay, i64 n, const FixedTaps* taps, std::uint8_t* o) {
   constexpr double kOne = 4294967296.0;  // 32 fractional bits while stepping
   const double xe = x + double(n) * ax, ye = y + double(n) * ay;
   constexpr double kLimit = 1e9;
@@ -682,11 +790,20 @@ inline bool bilinear_u8_span(const Source<std::uint8_t, C>& s, double x, double 
   }
   // 32 fractional bits while stepping; rounded to kFracBits by adding half a unit, then shifting.
   constexpr int shift = 32 - kFracBits;
-  i64 X = std::llround((x - 0.5) * kOne) + (i64{1} << (shift - 1));
-  i64 Y = std::llround((y - 0.5) * kOne) + (i64{1} << (shift - 1));
-  const i64 DX = std::llround(ax * kOne), DY = std::llround(ay * kOne);
-  for (i64 i = 0; i < n; ++i, X += DX, Y += DY, o += C + 1) {
-    bilinear_u8<C>(s, X >> shift, Y >> shift, o);
+  auto round = [](double v) {  // half away from zero, as llround, without a library call
+    return static_cast<i64>(v < 0.0 ? v - 0.5 : v + 0.5);
+  };
+  i64 X = round((x - 0.5) * kOne) + (i64{1} << (shift - 1));
+  i64 Y = round((y - 0.5) * kOne) + (i64{1} << (shift - 1));
+  const i64 DX = round(ax * kOne), DY = round(ay * kOne);
+  if (taps) {
+    for (i64 i = 0; i < n; ++i, X += DX, Y += DY, o += C + 1) {
+      supersample_u8<C>(s, X >> shift, Y >> shift, *taps, o);
+    }
+  } else {
+    for (i64 i = 0; i < n; ++i, X += DX, Y += DY, o += C + 1) {
+      bilinear_u8<C>(s, X >> shift, Y >> shift, o);
+    }
   }
   return true;
 }
@@ -781,6 +898,30 @@ struct WarpShader {
     const i64 W = canvas.width;
     dispatch_kernel(interpolation, [&](auto kernel) {
       using Kernel = decltype(kernel);
+      // The footprint taps of every filtered face, for the integer path (n = 0: float path).
+      std::vector<FixedTaps> face_taps;
+      std::vector<std::int32_t> tap_xy;
+      if constexpr (std::is_same_v<T, std::uint8_t> && !Source<T, C>::has_alpha &&
+                    std::is_same_v<Kernel, LinearKernel>) {
+        std::size_t total = 0;
+        for (const RasterTri& t : tris) {
+          const int n = t.taps_a * t.taps_b;
+          if (n > 1 && n <= kMaxFixedTaps) total += static_cast<std::size_t>(2 * n);
+        }
+        if (total > 0) {
+          face_taps.resize(tris.size());
+          tap_xy.resize(total);
+          std::int32_t* xy = tap_xy.data();
+          for (std::size_t k = 0; k < tris.size(); ++k) {
+            const RasterTri& t = tris[k];
+            const int n = t.taps_a * t.taps_b;
+            if (n > 1 && n <= kMaxFixedTaps) {
+              build_fixed_taps(t.ax, t.ay, t.bx, t.by, t.taps_a, t.taps_b, xy, face_taps[k]);
+              xy += 2 * n;
+            }
+          }
+        }
+      }
       auto clear = [&](i64 r0, i64 r1) {  // outside the mesh: transparent black
         std::memset(dst + r0 * W * CO, 0, static_cast<std::size_t>((r1 - r0) * W * CO) * sizeof(T));
       };
@@ -790,26 +931,14 @@ struct WarpShader {
         const double rx = t.ox + double(j) * t.bx, ry = t.oy + double(j) * t.by;
         if constexpr (std::is_same_v<T, std::uint8_t> && !Source<T, C>::has_alpha &&
                       std::is_same_v<Kernel, LinearKernel>) {
-          if (t.taps_a == 1 && t.taps_b == 1) {
-            if (bilinear_u8_span<C>(s, rx + double(i0) * t.ax, ry + double(i0) * t.ay, t.ax, t.ay,
-                                    i1 - i0, o)) {
-              return;
-            }
-          } else {
-            TapTable taps;
-            if (taps.build(f)) {
-              for (i64 i = i0; i < i1; ++i, o += CO) {
-                f.x = rx + double(i) * t.ax;
-                f.y = ry + double(i) * t.ay;
-                i64 X = 0, Y = 0;
-                if (fixed_position(f.x, X) && fixed_position(f.y, Y)) {
-                  supersample_u8<C>(s, X, Y, taps, o);
-                } else {
-                  shade_pixel<Kernel>(s, f, o);
-                }
-              }
-              return;
-            }
+          const FixedTaps* taps = nullptr;
+          if (t.taps_a > 1 || t.taps_b > 1) {
+            taps = &face_taps[static_cast<std::size_t>(&t - tris.data())];
+          }
+          if ((!taps || taps->n > 0) &&
+              bilinear_u8_span<C>(s, rx + double(i0) * t.ax, ry + double(i0) * t.ay, t.ax, t.ay,
+                                  i1 - i0, taps, o)) {
+            return;
           }
         }
         for (i64 i = i0; i < i1; ++i, o += CO) {
@@ -843,6 +972,14 @@ struct MapShader {
       const i64 bands = (H + kBandRows - 1) / kBandRows;
       for_each_band(bands, threads, [&](i64 band) {
         const i64 j0 = band * kBandRows, j1 = std::min(H, j0 + kBandRows);
+        std::int32_t tap_xy[2 * kMaxFixedTaps];
+        FixedTaps taps;  // of the footprint taps_key (na, nb, quantised axes)
+        std::array<std::int32_t, 6> taps_key{};
+        constexpr double kQuantum = 1.0 / (16 * kFrac);
+        constexpr double kFarAxis = 1e6;
+        auto quantise = [&](double v) {
+          return static_cast<std::int32_t>(std::floor(v / kQuantum + 0.5));
+        };
         for (i64 j = j0; j < j1; ++j) {
           const float* row = xy + j * W * 2;
           T* o = dst + j * W * CO;
@@ -880,14 +1017,26 @@ struct MapShader {
             if constexpr (std::is_same_v<T, std::uint8_t> && !Source<T, C>::has_alpha &&
                           std::is_same_v<Kernel, LinearKernel>) {
               i64 X = 0, Y = 0;
-              if (f.na == 1 && f.nb == 1) {
+              const int na = f.na, nb = f.nb;  // both >= 1; tested in registers (no stall)
+              if ((na | nb) == 1) {
                 if (fixed_position(f.x, X) && fixed_position(f.y, Y)) {
                   bilinear_u8<C>(s, X, Y, o);
                   continue;
                 }
-              } else {
-                TapTable taps;
-                if (taps.build(f) && fixed_position(f.x, X) && fixed_position(f.y, Y)) {
+              } else if (std::abs(f.ax) + std::abs(f.ay) + std::abs(f.bx) + std::abs(f.by) <
+                         kFarAxis) {
+                // Axes quantised to 1/16 of the tap grid (a map's differences vary in the last
+                // float bits): neighbours then share their taps, which are built once.
+                const std::array<std::int32_t, 6> key{
+                    f.na, f.nb, quantise(f.ax), quantise(f.ay), quantise(f.bx), quantise(f.by)};
+                if (key != taps_key) {
+                  taps_key = key;
+                  if (!build_fixed_taps(key[2] * kQuantum, key[3] * kQuantum, key[4] * kQuantum,
+                                        key[5] * kQuantum, f.na, f.nb, tap_xy, taps)) {
+                    taps.n = 0;
+                  }
+                }
+                if (taps.n > 0 && fixed_position(f.x, X) && fixed_position(f.y, Y)) {
                   supersample_u8<C>(s, X, Y, taps, o);
                   continue;
                 }
@@ -935,8 +1084,10 @@ void reshape(Image& out, std::int64_t w, std::int64_t h, int channels, PixelType
   out.height = h;
   out.channels = channels;
   out.type = type;
-  out.data.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) *
-                  static_cast<std::size_t>(channels) * bytes_per_channel(type));
+  const std::size_t bytes = static_cast<std::size_t>(w) * static_cast<std::size_t>(h) *
+                            static_cast<std::size_t>(channels) * bytes_per_channel(type);
+  reserve_storage(out.data, bytes);
+  out.data.resize(bytes);
 }
 
 }  // namespace
@@ -982,9 +1133,10 @@ WarpMap rasterize_warp_map(const MatXd& source_pos, const MatXd& deformed_pos, c
   map.height = canvas.height;
   map.source_width = source_width;
   map.source_height = source_height;
-  map.xy.assign(
-      static_cast<std::size_t>(canvas.width) * static_cast<std::size_t>(canvas.height) * 2,
-      std::numeric_limits<float>::quiet_NaN());
+  const std::size_t floats =
+      static_cast<std::size_t>(canvas.width) * static_cast<std::size_t>(canvas.height) * 2;
+  reserve_storage(map.xy, floats);
+  map.xy.assign(floats, std::numeric_limits<float>::quiet_NaN());
   float* xy = map.xy.data();
   rasterize(
       tris, canvas, n, [](i64, i64) {},
@@ -1007,8 +1159,11 @@ std::vector<std::uint8_t> coverage_count(const MatXd& deformed_pos, const MatXi&
   check_canvas(fn, canvas);
   const int n = resolve_threads(threads, fn);
   const std::vector<RasterTri> tris = setup_faces(fn, mesh, canvas, false);
-  std::vector<std::uint8_t> count(
-      static_cast<std::size_t>(canvas.width) * static_cast<std::size_t>(canvas.height), 0);
+  std::vector<std::uint8_t> count;
+  const std::size_t pixels =
+      static_cast<std::size_t>(canvas.width) * static_cast<std::size_t>(canvas.height);
+  reserve_storage(count, pixels);
+  count.resize(pixels);
   rasterize(
       tris, canvas, n, [](i64, i64) {},
       [&](const RasterTri&, i64 j, i64 i0, i64 i1) {
