@@ -175,7 +175,7 @@ void expect_count_near(const TriMesh& m, int target) {
 TEST(Triangulate, DefaultTriangleCount) {
   EXPECT_EQ(default_triangle_count(100, 100), 2000);
   EXPECT_EQ(default_triangle_count(1000, 1000), 10000);
-  EXPECT_EQ(default_triangle_count(4096, 4096), 20000);
+  EXPECT_EQ(default_triangle_count(4096, 4096), 12000);
 }
 
 TEST(Triangulate, BadInput) {

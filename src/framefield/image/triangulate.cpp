@@ -244,7 +244,7 @@ int count_domain_faces(const Cdt& cdt) {
 }  // namespace
 
 int default_triangle_count(double width, double height) {
-  const double n = std::clamp(width * height / 100.0, 2000.0, 20000.0);
+  const double n = std::clamp(width * height / 100.0, 2000.0, 12000.0);
   return std::isfinite(n) ? static_cast<int>(n) : 2000;
 }
 
