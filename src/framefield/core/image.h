@@ -16,6 +16,20 @@ enum class PixelType { u8, u16, f32 };
 /// Bytes per channel of a pixel type.
 inline int bytes_per_channel(PixelType t) { return t == PixelType::u8 ? 1 : t == PixelType::u16 ? 2 : 4; }
 
+/// Calls `f(T{})` with T the channel type of `type` (std::uint8_t, std::uint16_t or
+/// float), so that one generic lambda serves every pixel type.
+template <class F>
+decltype(auto) visit_pixel_type(PixelType type, F&& f) {
+  switch (type) {
+    case PixelType::u8:
+      return f(std::uint8_t{});
+    case PixelType::u16:
+      return f(std::uint16_t{});
+    default:
+      return f(float{});
+  }
+}
+
 /// An interleaved image: pixel (x, y) channel c is at ((y * width + x) * channels + c).
 /// x runs right, y runs down, pixel centres are at integer + 0.5 (docs/conventions.md).
 /// 1 channel = grey, 2 = grey + alpha, 3 = RGB, 4 = RGBA. Integer types are

@@ -79,17 +79,7 @@ Image composite_over_black(const Image& image) {
       }
     }
   };
-  switch (image.type) {
-    case PixelType::u8:
-      run(std::uint8_t{});
-      break;
-    case PixelType::u16:
-      run(std::uint16_t{});
-      break;
-    case PixelType::f32:
-      run(float{});
-      break;
-  }
+  visit_pixel_type(image.type, run);
   return out;
 }
 
@@ -116,17 +106,7 @@ void unpremultiply(Image& image) {
       }
     }
   };
-  switch (image.type) {
-    case PixelType::u8:
-      run(std::uint8_t{});
-      break;
-    case PixelType::u16:
-      run(std::uint16_t{});
-      break;
-    case PixelType::f32:
-      run(float{});
-      break;
-  }
+  visit_pixel_type(image.type, run);
 }
 
 /// Premultiplied copy of a float image with alpha (for OpenEXR, whose convention it is).

@@ -846,17 +846,7 @@ void dispatch_pixel(const Image& image, Fn&& fn) {
         break;
     }
   };
-  switch (image.type) {
-    case PixelType::u8:
-      by_channels(std::uint8_t{});
-      break;
-    case PixelType::u16:
-      by_channels(std::uint16_t{});
-      break;
-    case PixelType::f32:
-      by_channels(float{});
-      break;
-  }
+  visit_pixel_type(image.type, by_channels);
 }
 
 template <class Fn>
