@@ -55,14 +55,18 @@ void add_flags(CLI::App& app, Args& a) {
                                                            {"cubic", ff::Interpolation::cubic},
                                                            {"lanczos", ff::Interpolation::lanczos}};
   app.add_option("--interp", o.resample.interpolation, "Resampling filter")
-      ->transform(CLI::CheckedTransformer(interp, CLI::ignore_case))
-      ->default_str("linear");
+      // CLI11 runs the validators last-added first: the name is checked, then mapped.
+      ->transform(CLI::Transformer(interp, CLI::ignore_case).description(""))
+      ->check(CLI::IsMember({"nearest", "linear", "cubic", "lanczos"}, CLI::ignore_case)
+                  .description(""))
+      ->option_text("{nearest,linear,cubic,lanczos}=linear");
   const std::map<std::string, ff::WarpOptions::CanvasMode> canvas = {
       {"bbox", ff::WarpOptions::CanvasMode::bbox}, {"source", ff::WarpOptions::CanvasMode::source}};
   app.add_option("--canvas", o.canvas,
                  "Output frame: the warped mesh's bounding box, or the source's size and place")
-      ->transform(CLI::CheckedTransformer(canvas, CLI::ignore_case))
-      ->default_str("bbox");
+      ->transform(CLI::Transformer(canvas, CLI::ignore_case).description(""))
+      ->check(CLI::IsMember({"bbox", "source"}, CLI::ignore_case).description(""))
+      ->option_text("{bbox,source}=bbox");
   app.add_flag("!--no-antialias", o.resample.antialias,
                "Do not filter shrunk regions (faster, aliases)");
   app.add_option("--lambda", o.deform.lambda, "Weight of the smoothness regulariser (paper Eq. 8)")
@@ -75,6 +79,9 @@ void add_flags(CLI::App& app, Args& a) {
   app.add_option("--tolerance", o.deform.tolerance,
                  "Stop when the relative energy decrease falls below this")
       ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--perturbation", o.deform.perturbation,
+                 "Seeded perturbation of the initial rotations, radians")
+      ->check(CLI::Range(0.0, 3.2));
   app.add_option("--seed", o.deform.seed, "Seed of the initial rotation perturbation");
   app.add_flag("!--allow-flips", o.deform.prevent_flips,
                "Do not limit the deformation steps that would invert triangles");
