@@ -5,8 +5,10 @@
 /// the naming of derived output files.
 
 #include <CLI/CLI.hpp>
+#include <cctype>
 #include <cstdio>
 #include <exception>
+#include <map>
 #include <string>
 
 #include "framefield/core/error.h"
@@ -40,6 +42,25 @@ int main_guarded(CLI::App& app, int argc, char** argv, const char* name, Validat
     std::fprintf(stderr, "%s: error: %s\n", name, e.what());
     return kExitInput;
   }
+}
+
+/// A flag value chosen by name (case-insensitive) from `choices`; the value becomes
+/// the enum's number for CLI11 to store, and a wrong name is a usage error that
+/// lists the names.
+template <class Enum>
+CLI::Validator choice(const std::map<std::string, Enum>& choices) {
+  std::string names;
+  for (const auto& kv : choices) names += (names.empty() ? "" : ", ") + kv.first;
+  return CLI::Validator(
+      [choices, names](std::string& value) -> std::string {
+        std::string key = value;
+        for (char& c : key) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+        const auto it = choices.find(key);
+        if (it == choices.end()) return "'" + value + "' is not one of " + names;
+        value = std::to_string(static_cast<int>(it->second));
+        return std::string();
+      },
+      "", "choice");
 }
 
 /// "dir/name.png" + "_warped" -> "dir/name_warped.png" (suffix appended when

@@ -55,17 +55,13 @@ void add_flags(CLI::App& app, Args& a) {
                                                            {"cubic", ff::Interpolation::cubic},
                                                            {"lanczos", ff::Interpolation::lanczos}};
   app.add_option("--interp", o.resample.interpolation, "Resampling filter")
-      // CLI11 runs the validators last-added first: the name is checked, then mapped.
-      ->transform(CLI::Transformer(interp, CLI::ignore_case).description(""))
-      ->check(CLI::IsMember({"nearest", "linear", "cubic", "lanczos"}, CLI::ignore_case)
-                  .description(""))
+      ->transform(ff::app::choice(interp))
       ->option_text("{nearest,linear,cubic,lanczos}=linear");
   const std::map<std::string, ff::WarpOptions::CanvasMode> canvas = {
       {"bbox", ff::WarpOptions::CanvasMode::bbox}, {"source", ff::WarpOptions::CanvasMode::source}};
   app.add_option("--canvas", o.canvas,
                  "Output frame: the warped mesh's bounding box, or the source's size and place")
-      ->transform(CLI::Transformer(canvas, CLI::ignore_case).description(""))
-      ->check(CLI::IsMember({"bbox", "source"}, CLI::ignore_case).description(""))
+      ->transform(ff::app::choice(canvas))
       ->option_text("{bbox,source}=bbox");
   app.add_flag("!--no-antialias", o.resample.antialias,
                "Do not filter shrunk regions (faster, aliases)");

@@ -99,6 +99,19 @@ TEST(Framewarp, UsageErrorsExitWithOne) {
   EXPECT_EQ(framewarp(small_image() + " -c x.json -o o.png --frobnicate").code, 1);
 }
 
+TEST(Framewarp, ChoicesAreReadByName) {
+  const std::string c = write_file(unique_name("c.json"), R"({"version": 1, "constraints": []})");
+  for (const char* flags : {"--interp nearest --canvas bbox", "--interp CUBIC --canvas Source",
+                            "--interp lanczos", "--interp linear --canvas source"}) {
+    const Outcome r =
+        framewarp(small_image() + " -c " + c + " -o " + unique_name("o.png") + " " + flags);
+    EXPECT_EQ(r.code, 0) << flags << ": " << r.err;
+  }
+  const Outcome r = framewarp(small_image() + " -c " + c + " -o o.png --interp bogus");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("'bogus' is not one of"), std::string::npos) << r.err;
+}
+
 TEST(Framewarp, MissingOrUnreadableImage) {
   const std::string c =
       write_file(unique_name("empty.json"), R"({"version": 1, "constraints": []})");

@@ -8,6 +8,8 @@ framefield_add_module(core
     primitives.cpp
     sparse_solver.cpp
     atomic_file.cpp
+    image.cpp
+    storage.cpp
   PUBLIC_DEPS Eigen3::Eigen)
 
 find_package(CHOLMOD)

@@ -42,9 +42,8 @@ struct Image {
   std::vector<std::uint8_t> data;  ///< width * height * channels * bytes_per_channel(type) bytes
 
   Image() = default;
-  Image(std::int64_t w, std::int64_t h, int c, PixelType t)
-      : width(w), height(h), channels(c), type(t),
-        data(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * c * bytes_per_channel(t)) {}
+  /// A zero-filled image; large ones are backed by huge pages (core/storage.h).
+  Image(std::int64_t w, std::int64_t h, int c, PixelType t);
 
   bool empty() const { return width == 0 || height == 0; }
   bool has_alpha() const { return channels == 2 || channels == 4; }

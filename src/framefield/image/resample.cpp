@@ -24,11 +24,9 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
 
 #include "framefield/core/error.h"
+#include "framefield/core/storage.h"
 
 namespace framefield {
 namespace {
@@ -77,27 +75,6 @@ void for_each_band(i64 bands, int threads, Fn&& fn) {
   for (int t = 1; t < n; ++t) pool.emplace_back(work);
   work();
   for (auto& t : pool) t.join();
-}
-
-/// Makes room for n elements in `v` (its contents are dropped when it has to grow). A new
-/// allocation of many megabytes is advised to use transparent huge pages: where page faults are
-/// expensive (virtual machines), faulting in tens of megabytes 4 KiB at a time costs several times
-/// the sampling itself, with 2 MiB pages little more than writing the memory.
-template <class T>
-void reserve_storage(std::vector<T>& v, std::size_t n) {
-  if (v.capacity() >= n) return;
-  std::vector<T>().swap(v);  // release first: no peak of old + new
-  v.reserve(n);
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-  constexpr std::uintptr_t kHuge = std::uintptr_t{1} << 21;
-  const std::size_t bytes = n * sizeof(T);
-  if (bytes >= 4 * kHuge) {
-    const auto begin = reinterpret_cast<std::uintptr_t>(v.data());
-    const std::uintptr_t lo = (begin + kHuge - 1) & ~(kHuge - 1);
-    const std::uintptr_t hi = (begin + bytes) & ~(kHuge - 1);
-    if (hi > lo) madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);  // a hint only
-  }
-#endif
 }
 
 /// Taps along one footprint axis of squared length `len2` (source pixels^2): ceil(length), so
