@@ -77,8 +77,9 @@ std::optional<Image> read_pnm(const std::string& path) {
   return image;
 }
 
-bool write_pnm(const std::string& path, const std::string& tmp, const Image& image) {
+bool write_pnm(const std::string& path, const Image& image) {
   if (image.type == PixelType::f32) return false;
+  const std::string tmp = path + ".part";
   const int colour = image.channels >= 3 ? 3 : 1;
   const int bpc = bytes_per_channel(image.type);
   const std::uint32_t max = image.type == PixelType::u8 ? 255u : 65535u;
@@ -126,7 +127,7 @@ bool write_pnm(const std::string& path, const std::string& tmp, const Image& ima
       if (std::fwrite(row.data(), 1, row.size(), f.get()) != row.size()) fail();
     }
   }
-  if (std::fclose(f.release()) != 0) {
+  if (std::fclose(f.release()) != 0 || std::rename(tmp.c_str(), path.c_str()) != 0) {
     std::remove(tmp.c_str());
     throw IoError("write_image: cannot write '" + path + "'");
   }

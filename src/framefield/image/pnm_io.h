@@ -23,8 +23,9 @@ std::optional<Image> read_pnm(const std::string& path);
 
 /// Writes u8 or u16 grey (P5) or RGB (P6); alpha is composited over black first, as
 /// for other formats without alpha. Returns false for f32 images, which the caller
-/// hands to the general writer. Written to `tmp`; the caller renames it.
+/// hands to the general writer. Written to `path + ".part"` and renamed, so a
+/// failure never leaves a half-written file.
 /// \throw IoError naming `path` if the file cannot be written.
-bool write_pnm(const std::string& path, const std::string& tmp, const Image& image);
+bool write_pnm(const std::string& path, const Image& image);
 
 }  // namespace framefield

@@ -1,4 +1,7 @@
-// Warp maps as 2-channel 32-bit float OpenEXR files. OIIO types stay in this file.
+// Warp maps as 2-channel 32-bit float OpenEXR files (part of the OpenImageIO plugin, see
+// oiio_codec.h).
+
+#include "framefield/image/oiio_codec.h"
 
 #include <OpenImageIO/imageio.h>
 
@@ -39,7 +42,7 @@ bool has_exr_extension(const fs::path& p) {
 
 }  // namespace
 
-void write_warp_map(const std::string& path, const WarpMap& map) {
+void oiio_write_warp_map(const std::string& path, const WarpMap& map) {
   if (map.width <= 0 || map.height <= 0 ||
       map.xy.size() !=
           static_cast<std::size_t>(map.width) * static_cast<std::size_t>(map.height) * 2) {
@@ -81,7 +84,7 @@ void write_warp_map(const std::string& path, const WarpMap& map) {
   if (ec) fail(ec.message());
 }
 
-WarpMap read_warp_map(const std::string& path) {
+WarpMap oiio_read_warp_map(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw IoError("read_warp_map: '" + path + "' does not exist");
   auto in = OIIO::ImageInput::open(path);
