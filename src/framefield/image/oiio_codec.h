@@ -18,6 +18,10 @@ Image oiio_read_image(const std::string& path);
 void oiio_write_image(const std::string& path, const Image& image);
 WarpMap oiio_read_warp_map(const std::string& path);
 void oiio_write_warp_map(const std::string& path, const WarpMap& map);
+/// A hidden sibling of `path` with the same extension (the writers pick the format by
+/// extension), unique to this process and call: where a file is written before it is
+/// renamed into place.
+std::string oiio_temporary_sibling(const std::string& path);
 
 /// What a plugin call reports: no error, or the framefield error it would throw.
 enum class CodecStatus { ok = 0, io_error = 1, invalid_input = 2, other = 3 };

@@ -32,18 +32,6 @@ OIIO::TypeDesc type_desc(PixelType t) {
   return OIIO::TypeDesc::UINT8;
 }
 
-/// A sibling of `target` with the same extension (plugins pick the format by extension), hidden
-/// and unique to this process and call.
-fs::path temporary_sibling(const fs::path& target) {
-  static std::atomic<unsigned> counter{0};
-  const auto tick = std::chrono::steady_clock::now().time_since_epoch().count();
-  const std::string unique = std::to_string(tick) + "-" + std::to_string(counter.fetch_add(1));
-  fs::path dir = target.parent_path();
-  const std::string name =
-      "." + target.stem().string() + ".tmp-" + unique + target.extension().string();
-  return dir.empty() ? fs::path(name) : dir / name;
-}
-
 /// Float copy of an integer image, normalised to [0, 1].
 Image to_float(const Image& image) {
   Image out(image.width, image.height, image.channels, PixelType::f32);
@@ -119,6 +107,17 @@ Image premultiplied(const Image& image) {
 }
 
 }  // namespace
+
+std::string oiio_temporary_sibling(const std::string& path) {
+  const fs::path target(path);
+  static std::atomic<unsigned> counter{0};
+  const auto tick = std::chrono::steady_clock::now().time_since_epoch().count();
+  const std::string unique = std::to_string(tick) + "-" + std::to_string(counter.fetch_add(1));
+  fs::path dir = target.parent_path();
+  const std::string name =
+      "." + target.stem().string() + ".tmp-" + unique + target.extension().string();
+  return (dir.empty() ? fs::path(name) : dir / name).string();
+}
 
 Image oiio_read_image(const std::string& path) {
   std::error_code ec;
@@ -228,7 +227,7 @@ void oiio_write_image(const std::string& path, const Image& image) {
     spec.attribute("png:filter", 0x10 | 0x20);  // PNG_FILTER_SUB | PNG_FILTER_UP
   }
 
-  const fs::path tmp = temporary_sibling(target);
+  const fs::path tmp = fs::path(oiio_temporary_sibling(target.string()));
   auto fail = [&](const std::string& why) {
     out.reset();
     std::error_code ec;

@@ -5,9 +5,7 @@
 
 #include <OpenImageIO/imageio.h>
 
-#include <atomic>
 #include <cctype>
-#include <chrono>
 #include <climits>
 #include <filesystem>
 #include <string>
@@ -24,15 +22,6 @@ namespace fs = std::filesystem;
 
 constexpr const char* kSourceWidth = "framefield:source_width";
 constexpr const char* kSourceHeight = "framefield:source_height";
-
-fs::path temporary_sibling(const fs::path& target) {
-  static std::atomic<unsigned> counter{0};
-  const auto tick = std::chrono::steady_clock::now().time_since_epoch().count();
-  const std::string name = "." + target.stem().string() + ".tmp-" + std::to_string(tick) + "-" +
-                           std::to_string(counter.fetch_add(1)) + target.extension().string();
-  const fs::path dir = target.parent_path();
-  return dir.empty() ? fs::path(name) : dir / name;
-}
 
 bool has_exr_extension(const fs::path& p) {
   std::string ext = p.extension().string();
@@ -68,7 +57,7 @@ void oiio_write_warp_map(const std::string& path, const WarpMap& map) {
   spec.attribute(kSourceWidth, static_cast<int>(map.source_width));
   spec.attribute(kSourceHeight, static_cast<int>(map.source_height));
 
-  const fs::path tmp = temporary_sibling(target);
+  const fs::path tmp = oiio_temporary_sibling(target.string());
   auto fail = [&](const std::string& why) {
     out.reset();
     std::error_code ec;
