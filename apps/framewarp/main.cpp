@@ -79,6 +79,8 @@ void add_flags(CLI::App& app, Args& a) {
                  "Seeded perturbation of the initial rotations, radians")
       ->check(CLI::Range(0.0, 3.2));
   app.add_option("--seed", o.deform.seed, "Seed of the initial rotation perturbation");
+  app.add_flag("--soft-pins", o.deform.soft_pins,
+               "Pull pins towards their place instead of holding them exactly");
   app.add_flag("!--allow-flips", o.deform.prevent_flips,
                "Do not limit the deformation steps that would invert triangles");
   app.add_option("--threads", o.resample.threads, "Resampling threads (0: all cores)")

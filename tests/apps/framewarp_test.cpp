@@ -302,3 +302,26 @@ TEST(Framewarp, SavedMapAppliesTheSameWarpToALabelMask) {
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_FALSE(fs::exists(unique_name("no.png")));
 }
+
+TEST(Framewarp, HardPinsStayExactlySoftPinsNearly) {
+  const std::string c = write_file(unique_name("c.json"), R"({"version": 1, "border": "free",
+      "constraints": [{"point": [32, 24], "radius": 10, "scale": [1.5, 1.5]}],
+      "pins": [[6, 24], [58, 24]]})");
+  for (const bool soft : {false, true}) {
+    const std::string stats = unique_name(soft ? "soft.json" : "hard.json");
+    const Outcome r = framewarp(small_image() + " -c " + c + " -o " + unique_name("o.png") +
+                                " --stats " + stats + (soft ? " --soft-pins" : ""));
+    ASSERT_EQ(r.code, 0) << r.err;
+    std::ifstream in(stats);
+    const nlohmann::json s = nlohmann::json::parse(in);
+    ASSERT_EQ(s["pin_error"].size(), 2u);
+    double worst = 0.0;
+    for (const auto& e : s["pin_error"]) worst = std::max(worst, e.get<double>());
+    if (soft) {
+      EXPECT_GT(worst, 1e-6);  // pulled, not held: the magnified disk pushes them a little
+      EXPECT_LT(worst, 1.0);
+    } else {
+      EXPECT_LT(worst, 1e-9);
+    }
+  }
+}
