@@ -44,6 +44,21 @@ int main_guarded(CLI::App& app, int argc, char** argv, const char* name, Validat
   }
 }
 
+/// A number in [lo, hi]; unlike CLI::Range it also refuses NaN (for which every
+/// comparison is false).
+inline CLI::Validator finite_range(double lo, double hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& value) -> std::string {
+        double x = 0.0;
+        if (!CLI::detail::lexical_cast(value, x)) return "'" + value + "' is not a number";
+        if (!(x >= lo && x <= hi))
+          return "'" + value + "' is not in [" + CLI::detail::to_string(lo) + ", " +
+                 CLI::detail::to_string(hi) + "]";
+        return std::string();
+      },
+      "", "finite_range");
+}
+
 /// A flag value chosen by name (case-insensitive) from `choices`; the value becomes
 /// the enum's number for CLI11 to store, and a wrong name is a usage error that
 /// lists the names.

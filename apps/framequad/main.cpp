@@ -65,26 +65,27 @@ void add_flags(CLI::App& app, Args& a) {
                  "with its cross field (FILE with _deformed before the extension)");
   app.add_option("--stats", a.stats, "Write sizes, E_d, singularities and timings as JSON");
   app.add_option("--lambda", a.deform.lambda, "Weight of the smoothness regulariser (Eq. 8)")
-      ->check(CLI::Range(0.0, 1e6));
+      ->check(ff::app::finite_range(0.0, 1e6));
   app.add_option("--iterations", a.deform.max_iterations, "Iteration cap of the deformation")
       ->check(CLI::Range(0, 1000000));
   app.add_option("--tolerance", a.deform.tolerance,
                  "Stop when the relative energy decrease falls below this")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(ff::app::finite_range(0.0, 1.0));
   app.add_option("--perturbation", a.deform.perturbation,
                  "Seeded perturbation of the initial rotations, radians")
-      ->check(CLI::Range(0.0, 3.2));
+      ->check(ff::app::finite_range(0.0, 3.2));
   app.add_option("--seed", a.deform.seed, "Seed of the perturbation");
   app.add_option("--uv-scale", a.uv_scale, "UV length of one cell for --uv-jacobian")
-      ->check(CLI::Range(1e-9, 1e9));
+      ->check(ff::app::finite_range(1e-9, 1e9));
   app.add_option("--anisotropy", a.curvature_options.anisotropy,
                  "--curvature: minimum (|k1| - |k2|) / |k1| of a constrained face")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(ff::app::finite_range(0.0, 1.0));
   app.add_flag("--keep-largest-component", a.keep_largest,
                "Keep only the largest connected component instead of refusing the mesh");
-  app.add_option("--yaw", a.render.yaw_deg, "Camera yaw of the pictures, degrees");
+  app.add_option("--yaw", a.render.yaw_deg, "Camera yaw of the pictures, degrees")
+      ->check(ff::app::finite_range(-360.0, 360.0));
   app.add_option("--pitch", a.render.pitch_deg, "Camera pitch of the pictures, degrees")
-      ->check(CLI::Range(-89.0, 89.0));
+      ->check(ff::app::finite_range(-89.0, 89.0));
   app.add_option("--size", a.render.width, "Width and height of the pictures, pixels")
       ->check(CLI::Range(16, 16384));
   app.add_flag("-q,--quiet", a.quiet, "Print nothing but errors");

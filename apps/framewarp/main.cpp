@@ -49,7 +49,7 @@ void add_flags(CLI::App& app, Args& a) {
       ->check(CLI::Range(0, 5000000));
   app.add_option("--min-angle", o.triangulate.min_angle_deg,
                  "Minimum triangle angle of the refinement, degrees")
-      ->check(CLI::Range(1.0, 20.7));
+      ->check(ff::app::finite_range(1.0, 20.7));
   const std::map<std::string, ff::Interpolation> interp = {{"nearest", ff::Interpolation::nearest},
                                                            {"linear", ff::Interpolation::linear},
                                                            {"cubic", ff::Interpolation::cubic},
@@ -66,18 +66,18 @@ void add_flags(CLI::App& app, Args& a) {
   app.add_flag("!--no-antialias", o.resample.antialias,
                "Do not filter shrunk regions (faster, aliases)");
   app.add_option("--lambda", o.deform.lambda, "Weight of the smoothness regulariser (paper Eq. 8)")
-      ->check(CLI::Range(0.0, 1e6));
+      ->check(ff::app::finite_range(0.0, 1e6));
   app.add_option("--fidelity", o.deform.fidelity,
                  "Weight of the constrained faces in the deformation (1: the paper's energy)")
-      ->check(CLI::Range(1e-3, 1e6));
+      ->check(ff::app::finite_range(1e-3, 1e6));
   app.add_option("--iterations", o.deform.max_iterations, "Iteration cap of the deformation")
       ->check(CLI::Range(0, 1000000));
   app.add_option("--tolerance", o.deform.tolerance,
                  "Stop when the relative energy decrease falls below this")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(ff::app::finite_range(0.0, 1.0));
   app.add_option("--perturbation", o.deform.perturbation,
                  "Seeded perturbation of the initial rotations, radians")
-      ->check(CLI::Range(0.0, 3.2));
+      ->check(ff::app::finite_range(0.0, 3.2));
   app.add_option("--seed", o.deform.seed, "Seed of the initial rotation perturbation");
   app.add_flag("--soft-pins", o.deform.soft_pins,
                "Pull pins towards their place instead of holding them exactly");

@@ -99,6 +99,8 @@ TEST(Framequad, UsageErrors) {
   EXPECT_EQ(framequad(kMeshes + "/hand.off --curvature").code, 1);   // no --field-only
   EXPECT_EQ(framequad(kMeshes + "/hand.off --curvature --uv-jacobian --field-only").code, 1);
   EXPECT_EQ(framequad(kMeshes + "/hand.off --curvature --field-only --lambda -1").code, 1);
+  EXPECT_EQ(framequad(kMeshes + "/hand.off --curvature --field-only --lambda nan").code, 1);
+  EXPECT_EQ(framequad(kMeshes + "/hand.off --curvature --field-only --yaw nan").code, 1);
   EXPECT_EQ(framequad(kMeshes + "/hand.off --curvature --field-only --anisotropy 2").code, 1);
 }
 

@@ -94,6 +94,9 @@ TEST(Framewarp, UsageErrorsExitWithOne) {
   EXPECT_EQ(framewarp(small_image() + " -o out.png").code, 1);  // no -c / --map-in
   EXPECT_EQ(framewarp(small_image() + " -c x.json -o o.png --interp bogus").code, 1);
   EXPECT_EQ(framewarp(small_image() + " -c x.json -o o.png --lambda -1").code, 1);
+  EXPECT_EQ(framewarp(small_image() + " -c x.json -o o.png --lambda nan").code, 1);
+  EXPECT_EQ(framewarp(small_image() + " -c x.json -o o.png --tolerance nan").code, 1);
+  EXPECT_EQ(framewarp(small_image() + " -c x.json -o o.png --fidelity inf").code, 1);
   EXPECT_EQ(framewarp(small_image() + " -c x.json -o o.png --canvas nowhere").code, 1);
   EXPECT_EQ(framewarp(small_image() + " -c x.json -o o.png --iterations -3").code, 1);
   EXPECT_EQ(framewarp(small_image() + " -c x.json -o o.png --frobnicate").code, 1);
