@@ -56,7 +56,8 @@ inline CLI::Validator finite_range(double lo, double hi) {
                  CLI::detail::to_string(hi) + "]";
         return std::string();
       },
-      "", "finite_range");
+      "in [" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]",
+      "finite_range");
 }
 
 /// A flag value chosen by name (case-insensitive) from `choices`; the value becomes
