@@ -5,6 +5,7 @@
 //     framefield's warp_image (rasterise + sample, no map) against cv::remap INTER_LINEAR on the
 //     same float map, best of `runs` (default 5) in one process, and the ratio. threads 0 = all
 //     cores for both. FRAMEFIELD_BENCH_CPU_TIME=1 reports process CPU time instead of wall time.
+//     Then the same for an RGBA u8 image (premultiplied alpha) against cv::remap on 4 channels.
 //   resample_bench --end-to-end in.png out.png
 //     read_image -> warp_image -> write_image with the same kind of mesh; the time of each
 //     stage and the peak resident memory against the decoded input.
@@ -108,6 +109,24 @@ ff::Image test_image(std::int64_t w, std::int64_t h) {
       p[0] = std::uint8_t((x * 255) / w);
       p[1] = std::uint8_t((y * 255) / h);
       p[2] = std::uint8_t(((x / 64 + y / 64) % 2) * 200 + ((x * 7 + y * 13) & 31));
+    }
+  }
+  return im;
+}
+
+/// test_image with an alpha channel: opaque, graded and fully transparent regions.
+ff::Image test_image_rgba(std::int64_t w, std::int64_t h) {
+  const ff::Image rgb = test_image(w, h);
+  ff::Image im(w, h, 4, ff::PixelType::u8);
+  const std::uint8_t* s = rgb.pixels<std::uint8_t>();
+  std::uint8_t* p = im.pixels<std::uint8_t>();
+  for (std::int64_t y = 0; y < h; ++y) {
+    for (std::int64_t x = 0; x < w; ++x, s += 3, p += 4) {
+      p[0] = s[0];
+      p[1] = s[1];
+      p[2] = s[2];
+      const std::int64_t band = (x + y) * 4 / (w + h);  // opaque, graded, transparent, graded
+      p[3] = band == 0 ? 255 : band == 2 ? 0 : std::uint8_t(((x * 3 + y * 5) / 7) & 255);
     }
   }
   return im;
@@ -227,6 +246,25 @@ int compare(std::int64_t size, int runs, int threads) {
   std::printf("outside pixels %.1f%%; mean |ours - OpenCV| inside %.3f levels (8-bit)\n",
               100.0 * double(outside) / double(cv_xy.size()),
               diff / double(std::max<std::size_t>(n, 1)));
+
+  // RGBA u8 (the premultiplied-alpha fast path) against cv::remap on 4 channels, same map.
+  const ff::Image rgba = test_image_rgba(size, size);
+  const cv::Mat cv_rgba(static_cast<int>(size), static_cast<int>(size), CV_8UC4,
+                        const_cast<std::uint8_t*>(rgba.pixels<std::uint8_t>()));
+  cv::Mat cv_dst4;
+  const double t_cv4 = best_ms(runs, [&] {
+    cv::remap(cv_rgba, cv_dst4, cv_map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+  });
+  const double t_rgba = best_ms(runs, [&] {
+    ff::warp_image_into(rgba, mesh.source, mesh.deformed, mesh.F, canvas, aa, out);
+  });
+  const double t_rgba_plain = best_ms(runs, [&] {
+    ff::warp_image_into(rgba, mesh.source, mesh.deformed, mesh.F, canvas, plain, out);
+  });
+  std::printf("RGBA u8 (premultiplied alpha), same map\n");
+  row("cv::remap INTER_LINEAR 4ch (reused)", t_cv4, t_cv4);
+  row("warp_image RGBA default AA (reused)", t_rgba, t_cv4);
+  row("warp_image RGBA AA off (reused)", t_rgba_plain, t_cv4);
   std::printf("peak RSS %.0f MB (source %.0f MB)\n", peak_rss_mb(), src.data.size() / 1048576.0);
   return 0;
 }

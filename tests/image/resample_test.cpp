@@ -665,3 +665,79 @@ TEST(Resample, ResultDoesNotDependOnTheThreadCount) {
   const Image b = warp_image(src, g.V, D, g.F, bounding_canvas(D), many);
   EXPECT_EQ(a.data, b.data);
 }
+
+TEST(Resample, EightBitAlphaFastPathMatchesTheFloatPath) {
+  // 8-bit grey + alpha and RGBA with bilinear taps take a fast path; a u16 copy of the same image
+  // (v * 257) takes the float path. Under a warp that both shrinks (footprint taps) and magnifies,
+  // rescaled to 8 bits the two agree to within 1 level, also where the alpha is 0.
+  const int w = 97, h = 83;
+  const Grid g = grid_mesh(0, 0, w, h, 8, 7, 0.35, 3);
+  MatXd D = g.V;
+  for (int v = 0; v < D.rows(); ++v) {
+    const double x = g.V(v, 0), y = g.V(v, 1);
+    const double k =
+        0.3 + 1.2 * x / w;  // the left shrinks (up to ~3 taps per axis), the right grows
+    const double c = std::cos(0.35), s = std::sin(0.35);
+    D(v, 0) = 5.3 + k * (c * x - s * y);
+    D(v, 1) = 40.7 + k * (s * x + c * y) + 0.1 * x;
+  }
+  const Canvas canvas = bounding_canvas(D);
+  const WarpMap map = rasterize_warp_map(g.V, D, g.F, canvas, w, h);
+  for (int channels : {2, 4}) {
+    Image src = random_image(w, h, channels, PixelType::u8, 20 + channels);
+    std::uint8_t* p = src.pixels<std::uint8_t>();
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        std::uint8_t& a = p[(y * w + x) * channels + channels - 1];
+        if ((x / 9 + y / 9) % 5 == 0 || (x + 3 * y) % 7 == 0) a = 0;  // transparent blocks, dots
+        if ((x + y) % 11 == 0) a = 255;
+        if ((x * 5 + y) % 13 == 0) a = 1 + (x + y) % 4;  // nearly transparent
+      }
+    }
+    Image wide(w, h, channels, PixelType::u16);
+    for (std::size_t k = 0; k < src.pixel_count() * channels; ++k) {
+      wide.pixels<std::uint16_t>()[k] = std::uint16_t(p[k] * 257);
+    }
+    for (bool aa : {false, true}) {
+      ResampleOptions opt;
+      opt.antialias = aa;
+      const Image fast[2] = {warp_image(src, g.V, D, g.F, canvas, opt),
+                             apply_warp_map(src, map, opt)};
+      const Image ref[2] = {warp_image(wide, g.V, D, g.F, canvas, opt),
+                            apply_warp_map(wide, map, opt)};
+      for (int m = 0; m < 2; ++m) {
+        ASSERT_EQ(fast[m].channels, channels);
+        ASSERT_EQ(fast[m].data.size() * 2, ref[m].data.size());
+        int worst = 0, differ = 0, black = 0, transparent_mismatch = 0, partial = 0;
+        const std::uint8_t* a = fast[m].pixels<std::uint8_t>();
+        const std::uint16_t* b = ref[m].pixels<std::uint16_t>();
+        for (std::size_t q = 0; q < fast[m].pixel_count(); ++q) {
+          bool all_black = true, same = true;
+          for (int c = 0; c < channels; ++c) {
+            const std::size_t k = q * channels + c;
+            const int d = std::abs(int(a[k]) - int(std::lround(b[k] / 257.0)));
+            worst = std::max(worst, d);
+            differ += d != 0;
+            same = same && d == 0;
+            all_black = all_black && a[k] == 0;
+          }
+          const int alpha = a[q * channels + channels - 1];
+          if (alpha == 0) {
+            // Zero premultiplied alpha stores black; an exact copy of a pixel centre (or an
+            // alpha that rounds to 0) keeps its colour, as on the float path.
+            transparent_mismatch += !same;
+            black += all_black && !std::isnan(map.xy[2 * q]);  // inside the mesh
+          }
+          partial += alpha > 0 && alpha < 32;
+        }
+        const std::string what = "channels " + std::to_string(channels) + " antialias " +
+                                 std::to_string(aa) + (m ? " map" : " mesh");
+        EXPECT_LE(worst, 1) << what;
+        EXPECT_LT(differ * 100, int(fast[m].pixel_count()) * channels) << what;  // under 1%
+        EXPECT_GT(black, 100) << what;
+        EXPECT_GT(partial, 100) << what << ": the test must sample nearly transparent pixels";
+        EXPECT_EQ(transparent_mismatch, 0) << what;
+      }
+    }
+  }
+}

@@ -7,7 +7,8 @@
 //  2. faces are binned into bands of output rows;
 //  3. threads take bands; for every face of a band and every row, the pixel-centre span is found
 //     with exact integer edge functions (top-left fill rule) and shaded at once.
-// Sampling is done in premultiplied alpha in float, and stored back unpremultiplied.
+// Sampling is done in premultiplied alpha in float, and stored back unpremultiplied. 8-bit
+// bilinear sampling has faster paths: integer for opaque images, SSE2 with alpha.
 
 #include "framefield/image/resample.h"
 
@@ -785,6 +786,212 @@ inline bool bilinear_u8_span(const Source<std::uint8_t, C>& s, double x, double 
   return true;
 }
 
+#if defined(__SSE2__)
+// SSE2 path for 8-bit images with alpha (grey + alpha, RGBA) and bilinear taps. Every tap is
+// premultiplied exactly in integers (colour * alpha, alpha * 255), weighted in float, the
+// footprint accumulated, and the sum unpremultiplied once per output pixel, as the float path
+// does (shade_pixel with LinearKernel): the two agree up to rounding. Positions have 32
+// fractional bits, not the opaque path's 7: unpremultiplying divides by the interpolated alpha,
+// which makes the colour of a mostly transparent pixel very sensitive to a position error (a
+// 1/256-pixel shift between alphas 255 and 1 moves the colour by about 127 levels).
+constexpr int kAlphaFracBits = 32;
+constexpr double kAlphaOne = 4294967296.0;  // 2^kAlphaFracBits
+constexpr i64 kAlphaFracMask = (i64{1} << kAlphaFracBits) - 1;
+/// Fractions within kSnap of a pixel centre, in fixed point (as tap_origin).
+constexpr i64 kAlphaSnapLo = static_cast<i64>(kSnap * kAlphaOne);
+constexpr i64 kAlphaSnapHi = (i64{1} << kAlphaFracBits) - kAlphaSnapLo;
+/// Largest |position| (source pixels) of the path: the fixed point stays far from overflow.
+constexpr double kAlphaLimit = 1e9;
+
+/// Fixed point (kAlphaFracBits) of x - 0.5; |x| < kAlphaLimit. Truncation: at most 2^-32 off.
+inline i64 alpha_fixed(double x) {
+  return static_cast<i64>((x - 0.5) * kAlphaOne);
+}
+
+/// Snaps a fraction within kSnap of a pixel centre onto it, as tap_origin.
+inline i64 alpha_snap(i64 X) {
+  const i64 f = X & kAlphaFracMask;
+  if (f < kAlphaSnapLo) return X - f;
+  if (f > kAlphaSnapHi) return X - f + (i64{1} << kAlphaFracBits);
+  return X;
+}
+
+/// Premultiplies the 16-bit lanes of two pixels in one register: colour * alpha, alpha * 255.
+template <int C>
+inline __m128i premultiply_u16(__m128i v) {
+  __m128i a;
+  if constexpr (C == 4) {  // r0 g0 b0 a0 r1 g1 b1 a1
+    a = _mm_shufflehi_epi16(_mm_shufflelo_epi16(v, _MM_SHUFFLE(3, 3, 3, 3)),
+                            _MM_SHUFFLE(3, 3, 3, 3));
+    a = _mm_or_si128(_mm_and_si128(a, _mm_set_epi16(0, -1, -1, -1, 0, -1, -1, -1)),
+                     _mm_set_epi16(255, 0, 0, 0, 255, 0, 0, 0));
+  } else {  // g0 a0 g1 a1 g2 a2 g3 a3
+    a = _mm_shufflehi_epi16(_mm_shufflelo_epi16(v, _MM_SHUFFLE(3, 3, 1, 1)),
+                            _MM_SHUFFLE(3, 3, 1, 1));
+    a = _mm_or_si128(_mm_and_si128(a, _mm_set_epi16(0, -1, 0, -1, 0, -1, 0, -1)),
+                     _mm_set_epi16(255, 0, 255, 0, 255, 0, 255, 0));
+  }
+  return _mm_mullo_epi16(v, a);  // at most 255 * 255: exact as unsigned 16 bits
+}
+
+/// The weighted premultiplied bilinear tap at fixed-point X = x - 0.5, Y = y - 0.5 (snapped).
+/// RGBA: lanes R, G, B, A. Grey + alpha: lanes G, A of the left and of the right column, added
+/// by store_alpha_u8. Units: colour * alpha and alpha * 255 (8-bit values). Clamp = false: the
+/// quad is known to be inside the image.
+template <int C, bool Clamp = true>
+inline __m128 bilinear_alpha_tap(const Source<std::uint8_t, C>& s, i64 X, i64 Y) {
+  const i64 xi = X >> kAlphaFracBits, yi = Y >> kAlphaFracBits;  // arithmetic shift: floor
+  const float tx = float(X & kAlphaFracMask) * float(1.0 / kAlphaOne);
+  const float ty = float(Y & kAlphaFracMask) * float(1.0 / kAlphaOne);
+  const std::uint8_t *p00, *p01, *p10, *p11;
+  if (!Clamp || (xi >= 0 && yi >= 0 && xi + 1 < s.w && yi + 1 < s.h)) {
+    p00 = s.px + (yi * s.w + xi) * C;
+    p01 = p00 + C;
+    p10 = p00 + s.w * C;
+    p11 = p10 + C;
+  } else {
+    const i64 x0 = s.cx(xi), x1 = s.cx(xi + 1), y0 = s.cy(yi), y1 = s.cy(yi + 1);
+    p00 = s.at(x0, y0);
+    p01 = s.at(x1, y0);
+    p10 = s.at(x0, y1);
+    p11 = s.at(x1, y1);
+  }
+  auto load = [](const std::uint8_t* p) {
+    std::int32_t q;
+    std::memcpy(&q, p, 4);
+    return _mm_cvtsi32_si128(q);
+  };
+  const __m128i zero = _mm_setzero_si128();
+  const float wx0 = 1.0f - tx, wy0 = 1.0f - ty;
+  if constexpr (C == 4) {
+    const __m128i top =
+        premultiply_u16<4>(_mm_unpacklo_epi8(_mm_unpacklo_epi32(load(p00), load(p01)), zero));
+    const __m128i bot =
+        premultiply_u16<4>(_mm_unpacklo_epi8(_mm_unpacklo_epi32(load(p10), load(p11)), zero));
+    const __m128 q00 = _mm_cvtepi32_ps(_mm_unpacklo_epi16(top, zero));
+    const __m128 q01 = _mm_cvtepi32_ps(_mm_unpackhi_epi16(top, zero));
+    const __m128 q10 = _mm_cvtepi32_ps(_mm_unpacklo_epi16(bot, zero));
+    const __m128 q11 = _mm_cvtepi32_ps(_mm_unpackhi_epi16(bot, zero));
+    const __m128 a =
+        _mm_add_ps(_mm_mul_ps(_mm_set1_ps(wx0), q00), _mm_mul_ps(_mm_set1_ps(tx), q01));
+    const __m128 b =
+        _mm_add_ps(_mm_mul_ps(_mm_set1_ps(wx0), q10), _mm_mul_ps(_mm_set1_ps(tx), q11));
+    return _mm_add_ps(_mm_mul_ps(_mm_set1_ps(wy0), a), _mm_mul_ps(_mm_set1_ps(ty), b));
+  } else {
+    std::uint16_t q0, q1, q2, q3;
+    std::memcpy(&q0, p00, 2);
+    std::memcpy(&q1, p01, 2);
+    std::memcpy(&q2, p10, 2);
+    std::memcpy(&q3, p11, 2);
+    const __m128i v = premultiply_u16<2>(_mm_unpacklo_epi8(
+        _mm_set_epi16(0, 0, 0, 0, short(q3), short(q2), short(q1), short(q0)), zero));
+    // Lanes 0..3: G, A of p00, p01; 4..7: of p10, p11.
+    const __m128 top = _mm_cvtepi32_ps(_mm_unpacklo_epi16(v, zero));
+    const __m128 bot = _mm_cvtepi32_ps(_mm_unpackhi_epi16(v, zero));
+    const __m128 wx = _mm_set_ps(tx, tx, wx0, wx0);
+    return _mm_mul_ps(
+        wx, _mm_add_ps(_mm_mul_ps(_mm_set1_ps(wy0), top), _mm_mul_ps(_mm_set1_ps(ty), bot)));
+  }
+}
+
+/// Stores an accumulated premultiplied footprint of n taps unpremultiplied, as Source::store
+/// (zero alpha: transparent black).
+template <int C>
+inline void store_alpha_u8(__m128 acc, int n, std::uint8_t* o) {
+  if constexpr (C == 4) {
+    const float a = _mm_cvtss_f32(_mm_shuffle_ps(acc, acc, _MM_SHUFFLE(3, 3, 3, 3)));
+    if (!(a > 0.0f)) {
+      std::memset(o, 0, 4);
+      return;
+    }
+    // colour * alpha / (alpha * 255) * 255 -> 8-bit colour; alpha * 255 / (255 n) -> 8-bit alpha.
+    const float inv = 255.0f / a;
+    __m128 v = _mm_mul_ps(acc, _mm_set_ps(1.0f / float(255 * n), inv, inv, inv));
+    v = _mm_min_ps(_mm_max_ps(v, _mm_setzero_ps()), _mm_set1_ps(255.0f));
+    __m128i q = _mm_cvttps_epi32(_mm_add_ps(v, _mm_set1_ps(0.5f)));
+    q = _mm_packus_epi16(_mm_packs_epi32(q, q), q);
+    const std::int32_t rgba = _mm_cvtsi128_si32(q);
+    std::memcpy(o, &rgba, 4);
+  } else {
+    acc = _mm_add_ps(acc, _mm_movehl_ps(acc, acc));  // lanes G, A
+    alignas(16) float v[4];
+    _mm_store_ps(v, acc);
+    const float a = v[1];
+    if (!(a > 0.0f)) {
+      o[0] = o[1] = 0;
+      return;
+    }
+    v[0] *= 255.0f / a;
+    v[1] = a / float(255 * n);
+    for (int c = 0; c < 2; ++c) {
+      o[c] = static_cast<std::uint8_t>(std::min(std::max(v[c], 0.0f), 255.0f) + 0.5f);
+    }
+  }
+}
+
+/// One output pixel of one bilinear tap at fixed-point X, Y (unsnapped).
+template <int C>
+inline void alpha_pixel_u8(const Source<std::uint8_t, C>& s, i64 X, i64 Y, std::uint8_t* o) {
+  X = alpha_snap(X);
+  Y = alpha_snap(Y);
+  if (((X | Y) & kAlphaFracMask) == 0) {  // on a pixel centre: exact copy
+    Source<std::uint8_t, C>::copy(s.at(s.cx(X >> kAlphaFracBits), s.cy(Y >> kAlphaFracBits)), o);
+    return;
+  }
+  store_alpha_u8<C>(bilinear_alpha_tap<C>(s, X, Y), 1, o);
+}
+
+/// Footprint taps of the alpha path: offsets from the sample position in fixed point
+/// (kAlphaFracBits), as x, y pairs, on the grid of shade_pixel.
+inline void build_alpha_taps(double ax, double ay, double bx, double by, int na, int nb, i64* xy) {
+  auto round = [](double v) {  // half away from zero, as llround, without a library call
+    return static_cast<i64>(v < 0.0 ? v - 0.5 : v + 0.5);
+  };
+  const double ua = 1.0 / na, ub = 1.0 / nb;
+  for (int q = 0; q < nb; ++q) {
+    const double vb = (q + 0.5) * ub - 0.5;
+    for (int p = 0; p < na; ++p, xy += 2) {
+      const double va = (p + 0.5) * ua - 0.5;
+      xy[0] = round((va * ax + vb * bx) * kAlphaOne);
+      xy[1] = round((va * ay + vb * by) * kAlphaOne);
+    }
+  }
+}
+
+/// One supersampled output pixel at fixed-point X, Y with the na x nb taps at offsets xy.
+template <int C>
+inline void alpha_footprint_u8(const Source<std::uint8_t, C>& s, i64 X, i64 Y, const i64* xy,
+                               int na, int nb, std::uint8_t* o) {
+  const int n = na * nb;
+  // The offsets are rounded affine functions of the grid: their extremes are at its corners.
+  const i64* c[4] = {xy, xy + 2 * (na - 1), xy + 2 * (na * (nb - 1)), xy + 2 * (n - 1)};
+  const i64 x_lo = std::min({c[0][0], c[1][0], c[2][0], c[3][0]}) - 1;
+  const i64 x_hi = std::max({c[0][0], c[1][0], c[2][0], c[3][0]}) + 1;
+  const i64 y_lo = std::min({c[0][1], c[1][1], c[2][1], c[3][1]}) - 1;
+  const i64 y_hi = std::max({c[0][1], c[1][1], c[2][1], c[3][1]}) + 1;
+  __m128 acc = _mm_setzero_ps();
+  // Every quad inside the image, also after snapping up a pixel.
+  if (X + x_lo >= 0 && Y + y_lo >= 0 && ((X + x_hi) >> kAlphaFracBits) + 2 < s.w &&
+      ((Y + y_hi) >> kAlphaFracBits) + 2 < s.h) {
+    for (int k = 0; k < n; ++k, xy += 2) {
+      acc = _mm_add_ps(
+          acc, bilinear_alpha_tap<C, false>(s, alpha_snap(X + xy[0]), alpha_snap(Y + xy[1])));
+    }
+  } else {
+    for (int k = 0; k < n; ++k, xy += 2) {
+      acc = _mm_add_ps(acc, bilinear_alpha_tap<C>(s, alpha_snap(X + xy[0]), alpha_snap(Y + xy[1])));
+    }
+  }
+  store_alpha_u8<C>(acc, n, o);
+}
+
+/// Whether a footprint of the alpha path stays within its fixed-point range.
+inline bool alpha_path_fits(double x, double y, double ax, double ay, double bx, double by) {
+  return std::abs(x) + std::abs(ax) + std::abs(bx) < kAlphaLimit &&
+         std::abs(y) + std::abs(ay) + std::abs(by) < kAlphaLimit;
+}
+#endif
+
 void check_source(const char* fn, const Image& source) {
   const std::string f(fn);
   if (source.width <= 0 || source.height <= 0) {
@@ -889,6 +1096,37 @@ struct WarpShader {
           }
         }
       }
+#if defined(__SSE2__)
+      // The footprint taps of every filtered face, for the alpha path (npos: float path).
+      constexpr bool alpha_path = std::is_same_v<T, std::uint8_t> && Source<T, C>::has_alpha &&
+                                  std::is_same_v<Kernel, LinearKernel>;
+      constexpr std::size_t npos = std::numeric_limits<std::size_t>::max();
+      std::vector<std::size_t> alpha_first;
+      std::vector<i64> alpha_xy;
+      if constexpr (alpha_path) {
+        std::size_t total = 0;
+        for (const RasterTri& t : tris) {
+          const int n = t.taps_a * t.taps_b;
+          if (n > 1 && n <= kMaxFixedTaps) total += static_cast<std::size_t>(2 * n);
+        }
+        if (total > 0) {
+          alpha_first.assign(tris.size(), npos);
+          alpha_xy.resize(total);
+          std::size_t at = 0;
+          for (std::size_t k = 0; k < tris.size(); ++k) {
+            const RasterTri& t = tris[k];
+            const int n = t.taps_a * t.taps_b;
+            if (n > 1 && n <= kMaxFixedTaps &&
+                alpha_path_fits(0.0, 0.0, t.ax * t.taps_a, t.ay * t.taps_a, t.bx * t.taps_b,
+                                t.by * t.taps_b)) {
+              build_alpha_taps(t.ax, t.ay, t.bx, t.by, t.taps_a, t.taps_b, alpha_xy.data() + at);
+              alpha_first[k] = at;
+              at += static_cast<std::size_t>(2 * n);
+            }
+          }
+        }
+      }
+#endif
       auto clear = [&](i64 r0, i64 r1) {  // outside the mesh: transparent black
         std::memset(dst + r0 * W * CO, 0, static_cast<std::size_t>((r1 - r0) * W * CO) * sizeof(T));
       };
@@ -908,6 +1146,39 @@ struct WarpShader {
             return;
           }
         }
+#if defined(__SSE2__)
+        if constexpr (alpha_path) {
+          const double x0 = rx + double(i0) * t.ax, y0 = ry + double(i0) * t.ay;
+          const double x1 = rx + double(i1) * t.ax, y1 = ry + double(i1) * t.ay;
+          const double ex = std::abs(t.ax) + std::abs(t.bx), ey = std::abs(t.ay) + std::abs(t.by);
+          const int n = t.taps_a * t.taps_b;
+          const i64* xy = nullptr;
+          if (n > 1) {
+            const std::size_t k = static_cast<std::size_t>(&t - tris.data());
+            if (!alpha_first.empty() && alpha_first[k] != npos)
+              xy = alpha_xy.data() + alpha_first[k];
+          }
+          if ((n == 1 || xy) &&
+              alpha_path_fits(x0, y0, kMaxTapsPerAxis * ex, kMaxTapsPerAxis * ey, 0, 0) &&
+              alpha_path_fits(x1, y1, kMaxTapsPerAxis * ex, kMaxTapsPerAxis * ey, 0, 0)) {
+            auto round = [](double v) {  // half away from zero, as llround
+              return static_cast<i64>(v < 0.0 ? v - 0.5 : v + 0.5);
+            };
+            i64 X = alpha_fixed(x0), Y = alpha_fixed(y0);
+            const i64 DX = round(t.ax * kAlphaOne), DY = round(t.ay * kAlphaOne);
+            if (xy) {
+              for (i64 i = i0; i < i1; ++i, X += DX, Y += DY, o += CO) {
+                alpha_footprint_u8<C>(s, X, Y, xy, t.taps_a, t.taps_b, o);
+              }
+            } else {
+              for (i64 i = i0; i < i1; ++i, X += DX, Y += DY, o += CO) {
+                alpha_pixel_u8<C>(s, X, Y, o);
+              }
+            }
+            return;
+          }
+        }
+#endif
         for (i64 i = i0; i < i1; ++i, o += CO) {
           f.x = rx + double(i) * t.ax;
           f.y = ry + double(i) * t.ay;
@@ -940,6 +1211,9 @@ struct MapShader {
       for_each_band(bands, threads, [&](i64 band) {
         const i64 j0 = band * kBandRows, j1 = std::min(H, j0 + kBandRows);
         std::int32_t tap_xy[2 * kMaxFixedTaps];
+#if defined(__SSE2__)
+        i64 alpha_xy[2 * kMaxFixedTaps];
+#endif
         FixedTaps taps;  // of the footprint taps_key (na, nb, quantised axes)
         std::array<std::int32_t, 6> taps_key{};
         constexpr double kQuantum = 1.0 / (16 * kFrac);
@@ -1009,6 +1283,25 @@ struct MapShader {
                 }
               }
             }
+#if defined(__SSE2__)
+            if constexpr (std::is_same_v<T, std::uint8_t> && Source<T, C>::has_alpha &&
+                          std::is_same_v<Kernel, LinearKernel>) {
+              const int n = f.na * f.nb;
+              if (n <= kMaxFixedTaps &&
+                  alpha_path_fits(f.x, f.y, f.na * (std::abs(f.ax) + std::abs(f.bx)),
+                                  f.na * (std::abs(f.ay) + std::abs(f.by)), f.nb * std::abs(f.bx),
+                                  f.nb * std::abs(f.by))) {
+                if (n == 1) {
+                  alpha_pixel_u8<C>(s, alpha_fixed(f.x), alpha_fixed(f.y), o);
+                } else {
+                  build_alpha_taps(f.ax, f.ay, f.bx, f.by, f.na, f.nb, alpha_xy);
+                  alpha_footprint_u8<C>(s, alpha_fixed(f.x), alpha_fixed(f.y), alpha_xy, f.na, f.nb,
+                                        o);
+                }
+                continue;
+              }
+            }
+#endif
             shade_pixel<Kernel>(s, f, o);
           }
         }
