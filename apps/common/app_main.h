@@ -12,6 +12,7 @@
 #include <string>
 
 #include "framefield/core/error.h"
+#include "framefield/deform/frame_deformer.h"
 
 namespace framefield::app {
 
@@ -77,6 +78,22 @@ CLI::Validator choice(const std::map<std::string, Enum>& choices) {
         return std::string();
       },
       "", "choice");
+}
+
+/// The flags of the frame-driven deformation that every app offers, written
+/// straight into the library's options (the defaults shown are the struct's).
+inline void add_deform_flags(CLI::App& app, DeformOptions& o) {
+  app.add_option("--lambda", o.lambda, "Weight of the smoothness regulariser (paper Eq. 8)")
+      ->check(finite_range(0.0, 1e6));
+  app.add_option("--iterations", o.max_iterations, "Iteration cap of the deformation")
+      ->check(CLI::Range(0, 1000000));
+  app.add_option("--tolerance", o.tolerance,
+                 "Stop when the relative energy decrease falls below this")
+      ->check(finite_range(0.0, 1.0));
+  app.add_option("--perturbation", o.perturbation,
+                 "Seeded perturbation of the initial rotations, radians")
+      ->check(finite_range(0.0, 3.2));
+  app.add_option("--seed", o.seed, "Seed of the initial rotation perturbation");
 }
 
 /// "dir/name.png" + "_warped" -> "dir/name_warped.png" (suffix appended when

@@ -64,17 +64,7 @@ void add_flags(CLI::App& app, Args& a) {
                  "Write cross-hatching pictures: the input field (FILE) and the deformed mesh "
                  "with its cross field (FILE with _deformed before the extension)");
   app.add_option("--stats", a.stats, "Write sizes, E_d, singularities and timings as JSON");
-  app.add_option("--lambda", a.deform.lambda, "Weight of the smoothness regulariser (Eq. 8)")
-      ->check(ff::app::finite_range(0.0, 1e6));
-  app.add_option("--iterations", a.deform.max_iterations, "Iteration cap of the deformation")
-      ->check(CLI::Range(0, 1000000));
-  app.add_option("--tolerance", a.deform.tolerance,
-                 "Stop when the relative energy decrease falls below this")
-      ->check(ff::app::finite_range(0.0, 1.0));
-  app.add_option("--perturbation", a.deform.perturbation,
-                 "Seeded perturbation of the initial rotations, radians")
-      ->check(ff::app::finite_range(0.0, 3.2));
-  app.add_option("--seed", a.deform.seed, "Seed of the perturbation");
+  ff::app::add_deform_flags(app, a.deform);
   app.add_option("--uv-scale", a.uv_scale, "UV length of one cell for --uv-jacobian")
       ->check(ff::app::finite_range(1e-9, 1e9));
   app.add_option("--anisotropy", a.curvature_options.anisotropy,

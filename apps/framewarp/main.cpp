@@ -65,20 +65,10 @@ void add_flags(CLI::App& app, Args& a) {
       ->option_text("{bbox,source}=bbox");
   app.add_flag("!--no-antialias", o.resample.antialias,
                "Do not filter shrunk regions (faster, aliases)");
-  app.add_option("--lambda", o.deform.lambda, "Weight of the smoothness regulariser (paper Eq. 8)")
-      ->check(ff::app::finite_range(0.0, 1e6));
+  ff::app::add_deform_flags(app, o.deform);
   app.add_option("--fidelity", o.deform.fidelity,
                  "Weight of the constrained faces in the deformation (1: the paper's energy)")
       ->check(ff::app::finite_range(1e-3, 1e6));
-  app.add_option("--iterations", o.deform.max_iterations, "Iteration cap of the deformation")
-      ->check(CLI::Range(0, 1000000));
-  app.add_option("--tolerance", o.deform.tolerance,
-                 "Stop when the relative energy decrease falls below this")
-      ->check(ff::app::finite_range(0.0, 1.0));
-  app.add_option("--perturbation", o.deform.perturbation,
-                 "Seeded perturbation of the initial rotations, radians")
-      ->check(ff::app::finite_range(0.0, 3.2));
-  app.add_option("--seed", o.deform.seed, "Seed of the initial rotation perturbation");
   app.add_flag("--soft-pins", o.deform.soft_pins,
                "Pull pins towards their place instead of holding them exactly");
   app.add_flag("!--allow-flips", o.deform.prevent_flips,
