@@ -304,25 +304,16 @@ void rasterize(const std::vector<RasterTri>& tris, const Canvas& canvas, int thr
 // ---------------------------------------------------------------------------------------------
 // Sampling
 
+/// Integer channels are normalised by their maximum; float channels are used as they are.
 template <class T>
-struct PixelTraits;
-template <>
-struct PixelTraits<std::uint8_t> {
-  static float to_float(std::uint8_t v) { return float(v) * (1.0f / 255.0f); }
-  static std::uint8_t from_float(float v) {
+struct PixelTraits {
+  static constexpr float kMax = static_cast<float>(std::numeric_limits<T>::max());
+  static float to_float(T v) { return float(v) * (1.0f / kMax); }
+  static T from_float(float v) {
     v = std::min(std::max(v, 0.0f), 1.0f);
-    return static_cast<std::uint8_t>(v * 255.0f + 0.5f);
+    return static_cast<T>(v * kMax + 0.5f);
   }
-  static constexpr std::uint8_t opaque = 255;
-};
-template <>
-struct PixelTraits<std::uint16_t> {
-  static float to_float(std::uint16_t v) { return float(v) * (1.0f / 65535.0f); }
-  static std::uint16_t from_float(float v) {
-    v = std::min(std::max(v, 0.0f), 1.0f);
-    return static_cast<std::uint16_t>(v * 65535.0f + 0.5f);
-  }
-  static constexpr std::uint16_t opaque = 65535;
+  static constexpr T opaque = std::numeric_limits<T>::max();
 };
 template <>
 struct PixelTraits<float> {
