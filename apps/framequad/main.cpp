@@ -11,7 +11,7 @@
 #include <string>
 
 #include "app_main.h"
-#include "framefield/core/atomic_file.h"
+#include "framefield/core/file_io.h"
 #include "framefield/core/error.h"
 #include "framefield/core/mesh_io.h"
 #include "framefield/deform/frame_deformer.h"

@@ -7,7 +7,7 @@ framefield_add_module(core
     mesh_io.cpp
     primitives.cpp
     sparse_solver.cpp
-    atomic_file.cpp
+    file_io.cpp
     image.cpp
     storage.cpp
   PUBLIC_DEPS Eigen3::Eigen)

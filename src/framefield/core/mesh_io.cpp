@@ -16,7 +16,7 @@
 #include <string_view>
 #include <vector>
 
-#include "framefield/core/atomic_file.h"
+#include "framefield/core/file_io.h"
 #include "framefield/core/error.h"
 
 namespace framefield {

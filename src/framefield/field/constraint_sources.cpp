@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "framefield/core/error.h"
+#include "framefield/core/file_io.h"
 #include "framefield/core/frame.h"
 
 namespace framefield {
@@ -203,11 +204,7 @@ FrameConstraints parse_face_constraints_json(const std::string& text, const TriM
 }
 
 FrameConstraints read_face_constraints_json(const std::string& path, const TriMesh& mesh) {
-  std::ifstream in(path);
-  if (!in) throw IoError(path + ": cannot open constraint file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parse_face_constraints_json(buffer.str(), mesh, path);
+  return parse_face_constraints_json(read_file(path, "constraint file"), mesh, path);
 }
 
 void write_face_constraints_json(const std::string& path, const TriMesh& mesh,
@@ -227,17 +224,7 @@ void write_face_constraints_json(const std::string& path, const TriMesh& mesh,
     items.push_back({{"face", f}, {"u", {u(0), u(1), u(2)}}, {"v", {v(0), v(1), v(2)}}});
   }
   const nlohmann::json doc = {{"version", 1}, {"faces", items}};
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw IoError(path + ": cannot write constraint file");
-    out << doc.dump(1) << "\n";
-    if (!out) throw IoError(path + ": write failed");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw IoError(path + ": cannot rename temporary file");
-  }
+  write_file_atomically(path, doc.dump(1) + "\n");
 }
 
 FaceCurvature face_curvature(const TriMesh& mesh, int smoothing) {

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <set>
@@ -13,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "framefield/core/error.h"
+#include "framefield/core/file_io.h"
 #include "framefield/core/frame.h"
 
 namespace framefield {
@@ -885,12 +885,8 @@ ConstraintSet parse_constraints(const std::string& json_text, const std::string&
 }
 
 ConstraintSet read_constraints(const std::string& path, double image_width, double image_height) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(path + ": cannot open the constraints file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw IoError(path + ": cannot read the constraints file");
-  return parse_constraints(text.str(), path, image_width, image_height);
+  return parse_constraints(read_file(path, "the constraints file"), path, image_width,
+                           image_height);
 }
 
 std::string constraints_to_json(const ConstraintSet& set) {

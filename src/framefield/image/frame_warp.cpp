@@ -7,7 +7,7 @@
 
 #include "framefield/core/error.h"
 #include "framefield/core/frame.h"
-#include "framefield/core/atomic_file.h"
+#include "framefield/core/file_io.h"
 #include "framefield/core/mesh_io.h"
 
 #include <nlohmann/json.hpp>

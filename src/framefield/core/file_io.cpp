@@ -1,11 +1,21 @@
-#include "framefield/core/atomic_file.h"
+#include "framefield/core/file_io.h"
 
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 
 #include "framefield/core/error.h"
 
 namespace framefield {
+
+std::string read_file(const std::string& path, const std::string& what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path + ": cannot open " + what);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw IoError(path + ": cannot read " + what);
+  return text.str();
+}
 
 void write_file_atomically(const std::string& path, const std::string& bytes) {
   const std::string tmp = path + ".part";
