@@ -174,6 +174,18 @@ struct UnionFind {
 
 }  // namespace
 
+const char* to_string(DeformStatus status) {
+  switch (status) {
+    case DeformStatus::converged:
+      return "converged";
+    case DeformStatus::iteration_cap:
+      return "iteration_cap";
+    case DeformStatus::stalled:
+      return "stalled";
+  }
+  return "unknown";
+}
+
 bool is_planar(const TriMesh& mesh) {
   if (mesh.num_vertices() == 0 || mesh.N.rows() != mesh.num_faces()) return false;
   const double tol = 1e-12 * std::max(1.0, mesh.bbox_diagonal());
@@ -684,6 +696,7 @@ DeformResult FrameDeformer::solve() {
         o.progress("deform", static_cast<double>(it) / o.max_iterations, o.progress_user);
       if (stop) {
         res.converged = true;
+        res.status = DeformStatus::converged;
         break;
       }
       if (it == o.max_iterations) break;
@@ -693,6 +706,7 @@ DeformResult FrameDeformer::solve() {
     }
   } else if (n == 0) {
     res.converged = true;
+    res.status = DeformStatus::converged;
   }
 
   if (m.planar) P.col(2).setZero();

@@ -109,11 +109,22 @@ struct DeformOptions {
   void* progress_user = nullptr;  ///< passed to `progress`
 };
 
+/// Why a deformation stopped.
+enum class DeformStatus {
+  converged,      ///< the relative energy decrease fell below the tolerance
+  iteration_cap,  ///< options.max_iterations were done first
+  stalled,        ///< no step lowers the energy any more (the line search found none)
+};
+
+/// "converged", "iteration_cap" or "stalled" (the names used in --stats).
+const char* to_string(DeformStatus status);
+
 /// Progress and outcome of a deformation.
 struct DeformResult {
   MatXd V;  ///< #V x 3 deformed positions (z = 0 for planar input)
   int iterations = 0;
-  bool converged = false;       ///< the tolerance was reached before the cap
+  DeformStatus status = DeformStatus::iteration_cap;  ///< why the iteration stopped
+  bool converged = false;       ///< status == DeformStatus::converged
   std::vector<double> energy;   ///< E(p) after every iteration (`iterations` entries)
   double initial_energy = 0.0;  ///< E at the start shape with the initial (perturbed) rotations
   int accelerated_steps = 0;    ///< iterations that used the Anderson iterate
