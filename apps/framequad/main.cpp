@@ -65,6 +65,8 @@ void add_flags(CLI::App& app, Args& a) {
                  "with its cross field (FILE with _deformed before the extension)");
   app.add_option("--stats", a.stats, "Write sizes, E_d, singularities and timings as JSON");
   ff::app::add_deform_flags(app, a.deform);
+  app.add_flag("--prevent-flips", a.deform.prevent_flips,
+               "Fold-free deformation with the injectivity barrier (experimental on surfaces)");
   app.add_option("--uv-scale", a.uv_scale, "UV length of one cell for --uv-jacobian")
       ->check(ff::app::finite_range(1e-9, 1e9));
   app.add_option("--anisotropy", a.curvature_options.anisotropy,
@@ -154,6 +156,8 @@ int run(const Args& a) {
     j["flipped_triangles"] = deformed.flipped_triangles;
     j["iterations"] = deformed.iterations;
     j["converged"] = deformed.converged;
+    j["status"] = ff::to_string(deformed.status);
+    j["folded_edges"] = deformed.folded_edges;
     j["singularities"] = {
         {"positive", sing.positive}, {"negative", sing.negative}, {"index_sum", sing.index_sum}};
     j["euler_characteristic"] = ff::euler_characteristic(mesh);
@@ -172,8 +176,8 @@ int run(const Args& a) {
                  deformed.flipped_triangles, sing.positive, sing.negative, sing.index_sum,
                  ff::euler_characteristic(mesh));
   if (a.verbose)
-    std::fprintf(stderr, "  interpolate %.3f s, deform %.3f s (%d iterations%s)\n", t_interpolate,
-                 t_deform, deformed.iterations, deformed.converged ? ", converged" : "");
+    std::fprintf(stderr, "  interpolate %.3f s, deform %.3f s (%d iterations, %s)\n", t_interpolate,
+                 t_deform, deformed.iterations, ff::to_string(deformed.status));
   return 0;
 }
 

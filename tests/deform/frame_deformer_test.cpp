@@ -297,15 +297,65 @@ TEST(FrameDeformer, PreventFlipsKeepsEveryTriangleAndDecreasesTheEnergy) {
   }
 }
 
-TEST(FrameDeformer, PreventFlipsRefusesAFlippedStartAndSurfaces) {
+TEST(FrameDeformer, PreventFlipsRefusesAFlippedStart) {
   const TriMesh m = make_grid(4, 4);
   DeformOptions o;
   o.prevent_flips = true;
   // Pin vertex 6 (interior) across its neighbours: the start shape is inverted.
   const std::vector<Pin> pins = {{6, Vec3(0.9, 0.9, 0.0)}};
   EXPECT_THROW(FrameDeformer(m, identity_frame_field(m.num_faces()), {}, pins, o), InvalidInput);
-  const TriMesh s = make_icosphere(1);
-  EXPECT_THROW(FrameDeformer(s, identity_frame_field(s.num_faces()), {}, {}, o), InvalidInput);
+}
+
+TEST(FrameDeformer, FoldFreeKeepsTheScaleLawsOnSurfaces) {
+  // W = I leaves a surface unchanged and W = 2 I halves it (lambda = 0) with the
+  // fold-free solver too: the barrier is zero at these targets.
+  const TriMesh s = make_icosphere(2);
+  DeformOptions o;
+  o.prevent_flips = true;
+  o.lambda = 0.0;
+  o.tolerance = 1e-12;
+  const DeformResult same = deform_to_frame_field(s, identity_frame_field(s.num_faces()), {}, {}, o);
+  EXPECT_LT(max_abs(same.V - s.V), 1e-9);
+  EXPECT_EQ(same.status, DeformStatus::converged);
+  const DeformResult half =
+      deform_to_frame_field(s, constant_local_field(s.num_faces(), 2.0 * Mat2::Identity()), {}, {}, o);
+  expect_scaled_copy(s, half.V, 0.5, 1e-6);
+  EXPECT_EQ(half.flipped_triangles, 0);
+}
+
+TEST(FrameDeformer, FoldFreeDoesNotStallOnAPinnedSqueeze) {
+  // The squeeze case with every border vertex pinned: a bare step limit lets one
+  // triangle collapse and stops; the barrier keeps every face away from zero area
+  // and the energy keeps falling until the tolerance is met.
+  SqueezeCase sc;
+  DeformOptions o;
+  o.fidelity = 10.0;
+  o.max_iterations = 300;
+  o.prevent_flips = true;
+  const DeformResult r = deform_to_frame_field(sc.mesh, sc.field, sc.weighted, sc.pins, o);
+  EXPECT_EQ(r.flipped_triangles, 0);
+  // 32:1 anisotropy inside a pinned square converges slowly; what matters is
+  // that the iteration never stalls: every step still lowers the energy.
+  EXPECT_NE(r.status, DeformStatus::stalled);
+  for (size_t i = 1; i < r.energy.size(); ++i) ASSERT_LE(r.energy[i], r.energy[i - 1]);
+  EXPECT_LT(r.energy.back(), 0.98 * r.energy[r.energy.size() / 2]);
+  double smallest = 1e300;
+  for (int f = 0; f < sc.mesh.num_faces(); ++f) {
+    const Mat2 J = face_jacobian(sc.mesh, r.V, f).topRows<2>();
+    smallest = std::min(smallest, J.determinant() * sc.field.tensor(f).determinant());
+  }
+  EXPECT_GT(smallest, 1e-3);
+  EXPECT_LT(r.energy.back(), 0.5 * r.initial_energy);
+}
+
+TEST(CountFoldedEdges, CountsCreasesBentOver) {
+  const TriMesh g = make_grid(4, 4);
+  EXPECT_EQ(count_folded_edges(g, g.V), 0);
+  MatXd V = g.V;
+  V.row(6) << 0.9, 0.9, 0.0;  // drags triangles over their neighbours
+  EXPECT_GT(count_folded_edges(g, V), 0);
+  const TriMesh s = make_icosphere(2);
+  EXPECT_EQ(count_folded_edges(s, 3.0 * s.V), 0);
 }
 
 TEST(CountFlippedTriangles, PlanarAndSurfaceDefinitions) {

@@ -11,3 +11,10 @@ framefield_add_test(image_constraints_test
 framefield_add_test(image_resample_test
   SOURCES image_io_test.cpp resample_test.cpp
   LIBS framefield::image)
+
+# The fold-free deformation over the constraint sets of tests/data/flipfree.
+if(TARGET framefield_warp)
+  framefield_add_test(warp_fold_free_test
+    SOURCES fold_free_warp_test.cpp
+    LIBS framefield::warp)
+endif()

@@ -52,6 +52,17 @@ void SpdSolver::factor(const SpMat& A, const std::string& what) {
   impl_->factored = true;
 }
 
+void SpdSolver::refactor(const SpMat& A) {
+  if (!impl_->factored) throw SolverError(what_ + ": refactor() before factor()");
+  if (A.rows() != impl_->solver.rows() || A.cols() != impl_->solver.cols())
+    throw SolverError(what_ + ": refactor() with a matrix of another size");
+  impl_->solver.factorize(A);
+  if (impl_->solver.info() != Eigen::Success) {
+    impl_->factored = false;
+    throw SolverError(what_ + ": Cholesky factorisation failed (matrix not positive definite)");
+  }
+}
+
 MatXd SpdSolver::solve(const MatXd& B) const {
   if (!impl_->factored) throw SolverError(what_ + ": solve() before factor()");
   MatXd X = impl_->solver.solve(B);

@@ -23,6 +23,11 @@ class SpdSolver {
   /// \throw SolverError if A is not positive definite or the factorisation fails.
   void factor(const SpMat& A, const std::string& what);
 
+  /// Factors a matrix with the sparsity pattern of the last factor() call again,
+  /// reusing its ordering and symbolic analysis (only the numeric factorisation).
+  /// \throw SolverError as factor(), or if factor() was never called or the size differs.
+  void refactor(const SpMat& A);
+
   /// Solves A X = B for every column of B. \throw SolverError
   MatXd solve(const MatXd& B) const;
 

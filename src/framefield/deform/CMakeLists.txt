@@ -2,4 +2,7 @@ framefield_add_module(deform
   SOURCES
     frame_deformer.cpp
     anderson.cpp
+    barrier.cpp
+    injectivity.cpp
+    lbfgs.cpp
   PUBLIC_DEPS framefield::core)

@@ -16,6 +16,9 @@
 #include "framefield/core/laplacian.h"
 #include "framefield/core/sparse_solver.h"
 #include "framefield/deform/anderson.h"
+#include "framefield/deform/barrier.h"
+#include "framefield/deform/injectivity.h"
+#include "framefield/deform/lbfgs.h"
 
 namespace framefield {
 namespace {
@@ -105,30 +108,6 @@ Mat32 polar_factor(const Mat32& M) {
   }
   Eigen::JacobiSVD<Mat32> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
   return svd.matrixU().leftCols<2>() * svd.matrixV().transpose();
-}
-
-/// Smallest positive root of q a^2 + b a + c (c > 0), +inf if there is none.
-double first_positive_root(double q, double b, double c) {
-  constexpr double inf = std::numeric_limits<double>::infinity();
-  const double scale = std::max(std::abs(b), std::abs(c));
-  if (std::abs(q) <= 1e-14 * scale) return b < 0.0 ? -c / b : inf;
-  const double disc = b * b - 4.0 * q * c;
-  if (disc < 0.0) return inf;
-  const double t = -0.5 * (b + std::copysign(std::sqrt(disc), b));
-  double best = inf;
-  if (t != 0.0) {
-    const double r1 = t / q, r2 = c / t;
-    if (r1 > 0.0) best = std::min(best, r1);
-    if (r2 > 0.0) best = std::min(best, r2);
-  }
-  return best;
-}
-
-/// Twice the signed (x, y) area of face f under positions P (#V x >= 2).
-double signed_area2(const MatXd& P, const MatXi& F, int f) {
-  const double ax = P(F(f, 1), 0) - P(F(f, 0), 0), ay = P(F(f, 1), 1) - P(F(f, 0), 1);
-  const double bx = P(F(f, 2), 0) - P(F(f, 0), 0), by = P(F(f, 2), 1) - P(F(f, 0), 1);
-  return ax * by - ay * bx;
 }
 
 bool has_flip_2d(const MatXd& P, const MatXi& F, int* first = nullptr) {
@@ -236,8 +215,199 @@ struct FrameDeformer::Impl {
     check_field(mesh, f, "FrameDeformer");
     field = f;
     Winv.resize(nf);
-    for (int t = 0; t < nf; ++t) Winv[t] = field.tensor(t).inverse();
+    Wt.resize(nf);
+    barrier_scale.resize(nf);
+    for (int t = 0; t < nf; ++t) {
+      Wt[t] = field.tensor(t);
+      Winv[t] = Wt[t].inverse();
+      // The data term is ||(M - Q) W^-1||^2 with M = J W; ||W^-1||^2 / 2 is its
+      // scale (1 / k^2 for W = k I), so the barrier weighs like the data term.
+      barrier_scale[t] = 0.5 * Winv[t].squaredNorm();
+    }
   }
+
+  SpMat soft_pin_matrix;   // #V x #V, mu on soft-pinned vertices (empty without)
+  SpMat precond_const;     // #free x #free: regulariser and soft pins
+  VecXd precond_weight;    // #F: face weights of the factored preconditioner
+  SpdSolver precond;       // factored preconditioner_matrix(precond_weight)
+
+  /// The rows and columns of the free vertices of a #V x #V matrix.
+  SpMat restrict_to_free(const SpMat& A) const {
+    std::vector<Triplet> ff;
+    ff.reserve(A.nonZeros());
+    for (int j = 0; j < A.outerSize(); ++j)
+      for (SpMat::InnerIterator it(A, j); it; ++it) {
+        const int fr = free_id[it.row()], fc = free_id[it.col()];
+        if (fr >= 0 && fc >= 0) ff.emplace_back(fr, fc, it.value());
+      }
+    SpMat out(n_free, n_free);
+    out.setFromTriplets(ff.begin(), ff.end());
+    return out;
+  }
+
+  /// The global matrix on the free vertices with face t's data term scaled by
+  /// omega(t): the Hessian of the quadratic model with the barrier's curvature.
+  /// Every entry of the pattern is kept (explicit zeros included) so that the
+  /// symbolic factorisation can be reused.
+  SpMat preconditioner_matrix(const VecXd& omega) const {
+    std::vector<Triplet> trip;
+    trip.reserve(9 * nf + precond_const.nonZeros());
+    for (int t = 0; t < nf; ++t) {
+      const Mat3 C = omega(t) * (wG[t] * G[t].transpose());
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+          const int r = free_id[mesh.F(t, i)], c = free_id[mesh.F(t, j)];
+          if (r >= 0 && c >= 0) trip.emplace_back(r, c, C(i, j));
+        }
+    }
+    for (int j = 0; j < precond_const.outerSize(); ++j)
+      for (SpMat::InnerIterator it(precond_const, j); it; ++it)
+        trip.emplace_back(it.row(), it.col(), it.value());
+    SpMat A(n_free, n_free);
+    A.setFromTriplets(trip.begin(), trip.end());
+    return A;
+  }
+
+  /// Face weights for the preconditioner at P: 1 + the barrier's curvature along the
+  /// face's most compressed direction relative to the data term's (2 w_t per unit of J).
+  VecXd barrier_curvature_weights(const MatXd& P) const {
+    VecXd omega = VecXd::Ones(nf);
+    const double t0 = opt.barrier_threshold;
+    for (int t = 0; t < nf; ++t) {
+      const Mat2 M = orientation_frame(t).transpose() * jacobian(P, t) * Wt[t];
+      const SignedSvd2 d = signed_svd(M);
+      const double s = d.s2;
+      if (!(s < t0) || !(s > 0.0)) continue;
+      const double phi2 = 2.0 * t0 / (s * s * s) * (3.0 * t0 / s - 2.0);
+      const double wmax = Wt[t].eigenvalues().real().maxCoeff();
+      omega(t) += 0.5 * opt.barrier_weight * barrier_scale[t] * wmax * wmax * phi2;
+    }
+    return omega;
+  }
+
+  std::vector<Mat2> Wt;               // per-face W
+  std::vector<double> barrier_scale;  // per-face scale of the barrier (see set_targets)
+  MatXd frame_normal;                 // #F x 3: plane in which orientation is kept
+
+  /// Jacobian of face t at positions P (3 x 2, from the rest face basis).
+  Mat32 jacobian(const MatXd& P, int t) const {
+    const int a = mesh.F(t, 0), b = mesh.F(t, 1), c = mesh.F(t, 2);
+    Mat32 J;
+    for (int k = 0; k < 3; ++k) {
+      J(k, 0) = P(a, k) * G[t](0, 0) + P(b, k) * G[t](1, 0) + P(c, k) * G[t](2, 0);
+      J(k, 1) = P(a, k) * G[t](0, 1) + P(b, k) * G[t](1, 1) + P(c, k) * G[t](2, 1);
+    }
+    return J;
+  }
+
+  /// Orthonormal 3 x 2 basis (t1, t2) of the plane normal to frame_normal.row(t),
+  /// t1 x t2 = the normal. Planar meshes: the (x, y) plane.
+  Mat32 orientation_frame(int t) const {
+    Mat32 Fr = Mat32::Zero();
+    if (planar) {
+      Fr(0, 0) = Fr(1, 1) = 1.0;
+      return Fr;
+    }
+    const Vec3 n = frame_normal.row(t).transpose();
+    Vec3 t1 = mesh.B1.row(t).transpose();
+    t1 -= t1.dot(n) * n;
+    if (!(t1.norm() > 1e-8)) t1 = n.unitOrthogonal();
+    t1.normalize();
+    Fr.col(0) = t1;
+    Fr.col(1) = n.cross(t1);
+    return Fr;
+  }
+
+  /// Surfaces: the plane in which each face keeps its orientation during the next
+  /// line search, the area-weighted mean normal of its edge neighbours at P (so a
+  /// face cannot turn over against its neighbourhood); the face's own normal where
+  /// that mean is undefined or already more than ~84 degrees away.
+  void update_frame_normals(const MatXd& P) {
+    if (planar) return;
+    MatXd N(nf, 3);
+    for (int t = 0; t < nf; ++t) {
+      const Vec3 p0 = P.row(mesh.F(t, 0)).transpose();
+      const Vec3 e1 = P.row(mesh.F(t, 1)).transpose() - p0;
+      const Vec3 e2 = P.row(mesh.F(t, 2)).transpose() - p0;
+      N.row(t) = e1.cross(e2).transpose();
+    }
+    frame_normal.resize(nf, 3);
+    for (int t = 0; t < nf; ++t) {
+      Vec3 own = N.row(t).transpose(), mean = Vec3::Zero();
+      for (int i = 0; i < 3; ++i)
+        if (mesh.TT(t, i) >= 0) mean += N.row(mesh.TT(t, i)).transpose();
+      const double on = own.norm(), mn = mean.norm();
+      Vec3 n = own;
+      if (mn > 0.0 && on > 0.0 && own.dot(mean) > 0.1 * on * mn) n = mean;
+      frame_normal.row(t) = (n.norm() > 0.0 ? n.normalized() : Vec3::UnitZ()).transpose();
+    }
+  }
+
+  /// The fold-free objective at P: the energy of local_step plus the injectivity
+  /// barrier of every face (barrier.h) in its orientation frame, weighted like the
+  /// data term. +inf if a face is degenerate or inverted in its frame. If `grad` is
+  /// given, it receives dE/dP (#V x dim) where the value is finite.
+  double objective(const MatXd& P, std::vector<Mat32>& T, MatXd* grad) const {
+    const double E = local_step(P, T, nullptr);
+    if (!std::isfinite(E)) return E;
+    if (grad) grad->setZero(nv, dim);
+    const double t0 = opt.barrier_threshold, beta = opt.barrier_weight;
+    double barrier = 0.0;
+    for (int t = 0; t < nf; ++t) {
+      const Mat32 J = jacobian(P, t);
+      const Mat32 Fr = orientation_frame(t);
+      const Mat2 M = Fr.transpose() * J * Wt[t];
+      Mat2 dM;
+      const double b = injectivity_barrier(M, t0, grad ? &dM : nullptr);
+      if (!std::isfinite(b)) return std::numeric_limits<double>::infinity();
+      const double c = beta * w(t) * barrier_scale[t];
+      barrier += c * b;
+      if (!grad) continue;
+      // d/dJ of w ||J - T||^2 (T = Q W^-1 at its optimum) and of c b(Fr^T J W).
+      Mat32 dJ = 2.0 * w(t) * (J - T[t]);
+      if (b > 0.0) dJ += c * Fr * dM * Wt[t];
+      const Mat3 C = dJ * G[t].transpose();  // coordinate x corner
+      for (int i = 0; i < 3; ++i)
+        for (int k = 0; k < dim; ++k) (*grad)(mesh.F(t, i), k) += C(k, i);
+    }
+    if (grad) {
+      if (opt.lambda > 0.0) {
+        const MatXd Z = Dinv.asDiagonal() * (K * (P - P0).leftCols(dim));
+        *grad += 2.0 * opt.lambda * (K.transpose() * Z);
+      }
+      if (opt.soft_pins)
+        for (const Pin& p : pins)
+          grad->row(p.vertex) +=
+              2.0 * mu * (P.row(p.vertex).leftCols(dim) - p.position.head(dim).transpose());
+    }
+    return E + barrier;
+  }
+
+  /// Solves A X = B with the factored global matrix (B: #free x dim).
+  MatXd solve_global(const MatXd& B) const {
+    switch (kind) {
+      case GlobalSolver::direct:
+        return solver.solve(B);
+      case GlobalSolver::direct_simplicial:
+        return llt.solve(B);
+      case GlobalSolver::augmented: {
+        MatXd Baug = MatXd::Zero(ldlt.rows(), B.cols());
+        Baug.topRows(B.rows()) = B;
+        return MatXd(ldlt.solve(Baug)).topRows(B.rows());
+      }
+    }
+    return B;
+  }
+
+  /// Free coordinates of P, column-major (x of every free vertex, then y, ...).
+  VecXd flatten(const MatXd& P) const;
+  /// Pstart with the free coordinates replaced by x.
+  MatXd unflatten(const VecXd& x) const;
+  /// The paper's local/global iteration with Anderson acceleration (may fold).
+  void solve_local_global(MatXd& P, DeformResult& res) const;
+  /// L-BFGS on the energy plus the injectivity barrier, preconditioned by the
+  /// global matrix, with steps limited to before the first inversion.
+  void solve_fold_free(MatXd& P, DeformResult& res);
 
   /// Local step at P: fills T_t = Q_t W_t^-1 and returns E(P, Q).
   double local_step(const MatXd& P, std::vector<Mat32>& T, std::mt19937* rng) const {
@@ -287,17 +457,10 @@ struct FrameDeformer::Impl {
       }
     }
     MatXd X;
-    switch (kind) {
-      case GlobalSolver::direct:
-        X = solver.solve(b);
-        break;
-      case GlobalSolver::direct_simplicial:
-        X = llt.solve(b);
-        break;
-      case GlobalSolver::augmented:
-        X = ldlt.solve(b);
-        break;
-    }
+    if (kind == GlobalSolver::augmented)
+      X = ldlt.solve(b);  // b holds the regulariser rows too
+    else
+      X = solve_global(b);
     MatXd P = Pstart;
     for (int i = 0; i < n_free; ++i)
       for (int k = 0; k < dim; ++k) P(free_vertices[i], k) = X(i, k);
@@ -342,9 +505,16 @@ FrameDeformer::FrameDeformer(const TriMesh& mesh, const FrameField& field,
     m.nf = mesh.num_faces();
     m.planar = is_planar(mesh);
     m.dim = m.planar ? 2 : 3;
-    if (o.prevent_flips && !m.planar)
-      throw InvalidInput(
-          "FrameDeformer: options.prevent_flips needs a planar mesh (z = 0, normals +z)");
+    if (!std::isfinite(o.barrier_threshold) || !(o.barrier_threshold > 0.0) ||
+        o.barrier_threshold > 1.0)
+      throw InvalidInput("FrameDeformer: options.barrier_threshold must be in (0, 1], got " +
+                         std::to_string(o.barrier_threshold));
+    if (!std::isfinite(o.barrier_weight) || !(o.barrier_weight > 0.0))
+      throw InvalidInput("FrameDeformer: options.barrier_weight must be finite and > 0, got " +
+                         std::to_string(o.barrier_weight));
+    if (o.lbfgs_memory < 1)
+      throw InvalidInput("FrameDeformer: options.lbfgs_memory must be >= 1, got " +
+                         str(o.lbfgs_memory));
     m.set_targets(field);
 
     std::vector<char> weighted(m.nf, 0);
@@ -438,6 +608,7 @@ FrameDeformer::FrameDeformer(const TriMesh& mesh, const FrameField& field,
       SpMat Pm(m.nv, m.nv);
       Pm.setFromTriplets(pt.begin(), pt.end());
       A += Pm;
+      m.soft_pin_matrix = Pm;
     } else {
       for (const Pin& p : pins) fixed[p.vertex] = 1;
     }
@@ -571,6 +742,17 @@ FrameDeformer::FrameDeformer(const TriMesh& mesh, const FrameField& field,
     }
 
     if (o.prevent_flips) {
+      // The fold-free solver's preconditioner: the global matrix with per-face
+      // weights (all 1 to start), refactored with the same pattern as they change.
+      SpMat C = m.soft_pin_matrix.rows() == m.nv ? m.soft_pin_matrix : SpMat(m.nv, m.nv);
+      if (regularise) C += o.lambda * (SpMat(m.K.transpose()) * (m.Dinv.asDiagonal() * m.K));
+      m.precond_const = m.restrict_to_free(C);
+      m.precond_weight = VecXd::Ones(m.nf);
+      if (n_free > 0)
+        m.precond.factor(m.preconditioner_matrix(m.precond_weight),
+                         "FrameDeformer: fold-free preconditioner");
+    }
+    if (o.prevent_flips && m.planar) {
       int f = -1;
       if (has_flip_2d(m.Pstart, mesh.F, &f))
         throw InvalidInput(
@@ -605,115 +787,223 @@ void FrameDeformer::set_field(const FrameField& field) {
   impl_->set_targets(field);
 }
 
+namespace {
+
+void check_finite(double E, const MatXd& P, int it) {
+  if (!std::isfinite(E) || !P.allFinite())
+    throw SolverError("FrameDeformer::solve: iteration " + str(it) +
+                      " produced non-finite positions or energy");
+}
+
+}  // namespace
+
+VecXd FrameDeformer::Impl::flatten(const MatXd& P) const {
+  VecXd x(n_free * dim);
+  for (int i = 0; i < n_free; ++i)
+    for (int k = 0; k < dim; ++k) x(k * n_free + i) = P(free_vertices[i], k);
+  return x;
+}
+
+MatXd FrameDeformer::Impl::unflatten(const VecXd& x) const {
+  MatXd P = Pstart;
+  for (int i = 0; i < n_free; ++i)
+    for (int k = 0; k < dim; ++k) P(free_vertices[i], k) = x(k * n_free + i);
+  return P;
+}
+
+void FrameDeformer::Impl::solve_local_global(MatXd& P, DeformResult& res) const {
+  const DeformOptions& o = opt;
+  std::mt19937 rng(o.seed);
+  std::vector<Mat32> T(nf), Tc(nf);
+  double E = local_step(P, T, &rng);
+  check_finite(E, P, 0);
+  res.initial_energy = E;
+  if (n_free == 0 || o.max_iterations == 0) {
+    res.status = n_free == 0 ? DeformStatus::converged : DeformStatus::iteration_cap;
+    return;
+  }
+  AndersonAcceleration aa(o.anderson_depth);
+  MatXd Pg = global_step(T);
+  check_finite(0.0, Pg, 0);
+  if (o.perturbation == 0.0) aa.push(flatten(P), flatten(Pg));
+  for (int it = 1; it <= o.max_iterations; ++it) {
+    MatXd C;
+    double Ec = 0.0;
+    bool accepted = false;
+    if (o.accelerate && aa.ready()) {
+      C = unflatten(aa.extrapolate());
+      if (C.allFinite()) {
+        Ec = local_step(C, Tc, nullptr);
+        accepted = std::isfinite(Ec) && Ec < E;
+      }
+      if (!accepted) {
+        aa.clear();
+        aa.push(flatten(P), flatten(Pg));
+      }
+    }
+    if (accepted) {
+      ++res.accelerated_steps;
+    } else {
+      C = Pg;
+      Ec = local_step(C, Tc, nullptr);
+    }
+    check_finite(Ec, C, it);
+    P.swap(C);
+    T.swap(Tc);
+    res.energy.push_back(Ec);
+    res.iterations = it;
+    const bool stop = (E - Ec) <= o.tolerance * std::abs(E);
+    E = Ec;
+    if (o.progress)
+      o.progress("deform", static_cast<double>(it) / o.max_iterations, o.progress_user);
+    if (stop) {
+      res.status = DeformStatus::converged;
+      return;
+    }
+    if (it == o.max_iterations) break;
+    Pg = global_step(T);
+    check_finite(0.0, Pg, it);
+    aa.push(flatten(P), flatten(Pg));
+  }
+  res.status = DeformStatus::iteration_cap;
+}
+
+void FrameDeformer::Impl::solve_fold_free(MatXd& P, DeformResult& res) {
+  const DeformOptions& o = opt;
+  std::vector<Mat32> T(nf), Tc(nf);
+  MatXd grad, grad_c;
+  update_frame_normals(P);
+  double E = objective(P, T, &grad);
+  if (!std::isfinite(E))
+    throw SolverError(
+        "FrameDeformer::solve: the start shape has a degenerate or inverted triangle");
+  res.initial_energy = E;
+  if (n_free == 0 || o.max_iterations == 0) {
+    res.status = n_free == 0 ? DeformStatus::converged : DeformStatus::iteration_cap;
+    return;
+  }
+  // H0 = (1/2) A^-1: A is the Hessian of the quadratic model of one local/global
+  // step (gradient 2 (A x - b)), so the first full step is a local/global step.
+  const auto apply_h0 = [this](const VecXd& g) {
+    MatXd B(n_free, dim);
+    for (int k = 0; k < dim; ++k) B.col(k) = g.segment(k * n_free, n_free);
+    const MatXd X = precond.solve(B);
+    VecXd r(g.size());
+    for (int k = 0; k < dim; ++k) r.segment(k * n_free, n_free) = 0.5 * X.col(k);
+    return r;
+  };
+  const auto free_part = [this](const MatXd& full) {
+    VecXd x(n_free * dim);
+    for (int i = 0; i < n_free; ++i)
+      for (int k = 0; k < dim; ++k) x(k * n_free + i) = full(free_vertices[i], k);
+    return x;
+  };
+  const auto full_motion = [this](const VecXd& d) {
+    MatXd D = MatXd::Zero(nv, 3);
+    for (int i = 0; i < n_free; ++i)
+      for (int k = 0; k < dim; ++k) D(free_vertices[i], k) = d(k * n_free + i);
+    return D;
+  };
+
+  LbfgsHistory history(o.lbfgs_memory);
+  VecXd g = free_part(grad);
+  int quiet_iterations = 0;
+  for (int it = 1; it <= o.max_iterations; ++it) {
+    // Refactor the preconditioner where the barrier's curvature has changed a face's
+    // weight by more than 2x since the last factorisation.
+    const VecXd omega = barrier_curvature_weights(P);
+    if (((omega.array() / precond_weight.array()).log().abs() > std::log(2.0)).any()) {
+      precond_weight = omega;
+      precond.refactor(preconditioner_matrix(precond_weight));
+      res.refactorisations++;
+    }
+    VecXd d;
+    if (it == 1 && o.perturbation > 0.0) {
+      // A seeded perturbation of the first rotations: the first direction is the
+      // perturbed local/global step.
+      std::mt19937 rng(o.seed);
+      std::vector<Mat32> Tp(nf);
+      local_step(P, Tp, &rng);
+      d = flatten(global_step(Tp)) - flatten(P);
+    } else {
+      d = history.direction(g, apply_h0);
+    }
+    if (!(g.dot(d) < 0.0)) {
+      history.clear();
+      d = -apply_h0(g);
+    }
+    const MatXd D = full_motion(d);
+    const double a_max = planar ? max_step_keeping_orientation_2d(P, D, mesh.F)
+                                : max_step_keeping_orientation(P, D, mesh.F, frame_normal);
+    const double slope = g.dot(d);
+    double a = std::min(1.0, 0.9 * a_max);
+    MatXd C;
+    double Ec = std::numeric_limits<double>::infinity();
+    bool found = false;
+    for (int k = 0; k < 60 && a > 0.0; ++k, a *= 0.5) {
+      C = P + a * D;
+      Ec = objective(C, Tc, &grad_c);
+      if (std::isfinite(Ec) && Ec <= E + 1e-4 * a * slope) {
+        found = true;
+        break;
+      }
+    }
+    if (!found) {
+      if (history.size() > 0) {  // retry once along the preconditioned gradient
+        history.clear();
+        --it;
+        continue;
+      }
+      res.status = DeformStatus::stalled;
+      return;
+    }
+    check_finite(Ec, C, it);
+    if (!planar) {  // new orientation planes for the next step
+      update_frame_normals(C);
+      Ec = objective(C, Tc, &grad_c);
+      check_finite(Ec, C, it);
+    }
+    const VecXd gc = free_part(grad_c);
+    history.push(a * d, gc - g);
+    const double decrease = E - Ec;
+    res.energy.push_back(Ec);
+    res.iterations = it;
+    P.swap(C);
+    T.swap(Tc);
+    g = gc;
+    const double E_before = E;
+    E = Ec;
+    if (o.progress)
+      o.progress("deform", static_cast<double>(it) / o.max_iterations, o.progress_user);
+    // Two quiet iterations in a row: a single short step can follow a bad direction.
+    if (decrease <= o.tolerance * std::abs(E_before)) {
+      if (++quiet_iterations >= 2) {
+        res.status = DeformStatus::converged;
+        return;
+      }
+    } else {
+      quiet_iterations = 0;
+    }
+  }
+  res.status = DeformStatus::iteration_cap;
+}
+
 DeformResult FrameDeformer::solve() {
   if (!impl_) throw InvalidInput("FrameDeformer::solve: deformer was moved from");
   Impl& m = *impl_;
-  const DeformOptions& o = m.opt;
-  const int n = static_cast<int>(m.free_vertices.size()) * m.dim;
-  auto flatten = [&](const MatXd& P) {
-    VecXd x(n);
-    for (size_t i = 0; i < m.free_vertices.size(); ++i)
-      for (int k = 0; k < m.dim; ++k) x(k * m.free_vertices.size() + i) = P(m.free_vertices[i], k);
-    return x;
-  };
-  auto unflatten = [&](const VecXd& x) {
-    MatXd P = m.Pstart;
-    for (size_t i = 0; i < m.free_vertices.size(); ++i)
-      for (int k = 0; k < m.dim; ++k) P(m.free_vertices[i], k) = x(k * m.free_vertices.size() + i);
-    return P;
-  };
-  auto check_finite = [](double E, const MatXd& P, int it) {
-    if (!std::isfinite(E) || !P.allFinite())
-      throw SolverError("FrameDeformer::solve: iteration " + str(it) +
-                        " produced non-finite positions or energy");
-  };
-
   DeformResult res;
-  std::mt19937 rng(o.seed);
   MatXd P = m.Pstart;
-  std::vector<Mat32> T(m.nf), Tc(m.nf);
-  double E = m.local_step(P, T, &rng);
-  check_finite(E, P, 0);
-  res.initial_energy = E;
-
-  if (n > 0 && o.max_iterations > 0) {
-    AndersonAcceleration aa(o.anderson_depth);
-    MatXd Pg = m.global_step(T);
-    check_finite(0.0, Pg, 0);
-    if (o.perturbation == 0.0) aa.push(flatten(P), flatten(Pg));
-    for (int it = 1; it <= o.max_iterations; ++it) {
-      MatXd C;
-      double Ec = 0.0;
-      bool accepted = false;
-      if (o.accelerate && aa.ready()) {
-        C = unflatten(aa.extrapolate());
-        if (C.allFinite() && (!o.prevent_flips || !has_flip_2d(C, m.mesh.F))) {
-          Ec = m.local_step(C, Tc, nullptr);
-          accepted = std::isfinite(Ec) && Ec < E;
-        }
-        if (!accepted) {
-          aa.clear();
-          aa.push(flatten(P), flatten(Pg));
-        }
-      }
-      if (accepted) {
-        ++res.accelerated_steps;
-      } else {
-        C = Pg;
-        if (o.prevent_flips) {
-          double a_max = std::numeric_limits<double>::infinity();
-          for (int f = 0; f < m.nf; ++f) {
-            const int i0 = m.mesh.F(f, 0), i1 = m.mesh.F(f, 1), i2 = m.mesh.F(f, 2);
-            const double px = P(i1, 0) - P(i0, 0), py = P(i1, 1) - P(i0, 1);
-            const double qx = P(i2, 0) - P(i0, 0), qy = P(i2, 1) - P(i0, 1);
-            const double ux = (Pg(i1, 0) - Pg(i0, 0)) - px, uy = (Pg(i1, 1) - Pg(i0, 1)) - py;
-            const double vx = (Pg(i2, 0) - Pg(i0, 0)) - qx, vy = (Pg(i2, 1) - Pg(i0, 1)) - qy;
-            // det([p + a u, q + a v]) = c + b a + q2 a^2
-            const double c = px * qy - py * qx;
-            const double b = px * vy - py * vx + ux * qy - uy * qx;
-            const double q2 = ux * vy - uy * vx;
-            a_max = std::min(a_max, first_positive_root(q2, b, c));
-          }
-          double a = std::min(1.0, 0.9 * a_max);
-          MatXd D = Pg - P;
-          C = P + a * D;
-          for (int halve = 0; halve < 60 && has_flip_2d(C, m.mesh.F); ++halve) {
-            a *= 0.5;
-            C = P + a * D;
-          }
-          if (has_flip_2d(C, m.mesh.F)) C = P;
-        }
-        Ec = m.local_step(C, Tc, nullptr);
-      }
-      check_finite(Ec, C, it);
-      P.swap(C);
-      T.swap(Tc);
-      res.energy.push_back(Ec);
-      res.iterations = it;
-      const bool stop = (E - Ec) <= o.tolerance * std::abs(E);
-      E = Ec;
-      if (o.progress)
-        o.progress("deform", static_cast<double>(it) / o.max_iterations, o.progress_user);
-      if (stop) {
-        res.converged = true;
-        res.status = DeformStatus::converged;
-        break;
-      }
-      if (it == o.max_iterations) break;
-      Pg = m.global_step(T);
-      check_finite(0.0, Pg, it);
-      aa.push(flatten(P), flatten(Pg));
-    }
-  } else if (n == 0) {
-    res.converged = true;
-    res.status = DeformStatus::converged;
-  }
-
+  if (m.opt.prevent_flips)
+    m.solve_fold_free(P, res);
+  else
+    m.solve_local_global(P, res);
+  res.converged = res.status == DeformStatus::converged;
   if (m.planar) P.col(2).setZero();
-  if (m.pins.empty() && o.rigid_placement) place_rigidly(P, m.P0, m.mass, m.planar);
+  if (m.pins.empty() && m.opt.rigid_placement) place_rigidly(P, m.P0, m.mass, m.planar);
   res.V = P;
   res.E_d = deformation_error(m.mesh, P, m.field);
   res.flipped_triangles = count_flipped_triangles(m.mesh, P);
+  res.folded_edges = count_folded_edges(m.mesh, P);
   return res;
 }
 
@@ -804,6 +1094,28 @@ int count_flipped_triangles(const TriMesh& rest, const MatXd& V_deformed) {
     if (!(n.dot(R * rest.N.row(f).transpose()) > 0.0)) ++flipped;
   }
   return flipped;
+}
+
+int count_folded_edges(const TriMesh& rest, const MatXd& V_deformed) {
+  check_mesh(rest, "count_folded_edges");
+  check_positions(rest, V_deformed, "count_folded_edges", "V_deformed");
+  const int nf = rest.num_faces();
+  MatXd N(nf, 3);
+  for (int f = 0; f < nf; ++f) {
+    const Vec3 p0 = vertex_of(V_deformed, rest.F(f, 0));
+    N.row(f) = (vertex_of(V_deformed, rest.F(f, 1)) - p0)
+                   .cross(vertex_of(V_deformed, rest.F(f, 2)) - p0)
+                   .transpose();
+  }
+  int folded = 0;
+  for (int f = 0; f < nf; ++f)
+    for (int i = 0; i < 3; ++i) {
+      const int g = rest.TT(f, i);
+      if (g <= f) continue;  // each interior edge once
+      const bool was_open = rest.N.row(f).dot(rest.N.row(g)) > 0.0;
+      if (was_open && !(N.row(f).dot(N.row(g)) > 0.0)) ++folded;
+    }
+  return folded;
 }
 
 DeformedField deformed_frame_field(const TriMesh& rest, const TriMesh& deformed,

@@ -85,12 +85,19 @@ struct DeformOptions {
   /// [-perturbation, perturbation] drawn from std::mt19937(seed).
   double perturbation = 0.0;
   unsigned seed = 1;  ///< seed of the perturbation
-  /// Limit every step so that no triangle inverts (planar meshes only; InvalidInput
-  /// otherwise). Each plain step p -> p + a d uses a = min(1, 0.9 a_max), a_max the
-  /// first root of det J_t(p + a d) = 0 over all faces (Smith & Schaefer 2015); an
-  /// accelerated step that would flip a triangle is rejected. The start shape (rest
-  /// shape with the hard pins at their targets) must be flip-free.
+  /// Fold-free deformation: minimise the energy plus an injectivity barrier
+  /// (barrier.h: zero while every face keeps at least `barrier_threshold` of its
+  /// requested size in each direction, unbounded as a face collapses) by L-BFGS
+  /// preconditioned with the global matrix, every step limited to before the first
+  /// inversion (Smith & Schaefer 2015) and then backtracked until the energy drops.
+  /// Planar meshes keep every triangle's orientation; on surfaces each face keeps its
+  /// orientation against the mean normal of its edge neighbours. The start shape
+  /// (rest shape with hard pins at their targets) must be flip-free (planar meshes:
+  /// InvalidInput otherwise). Off: the paper's local/global iteration, which may fold.
   bool prevent_flips = false;
+  double barrier_threshold = 0.25;  ///< size fraction below which the barrier acts, (0, 1]
+  double barrier_weight = 1.0;      ///< weight of the barrier relative to the data term, > 0
+  int lbfgs_memory = 8;             ///< (s, y) pairs of the fold-free solver, >= 1
   /// Anderson acceleration of the fixed point p -> global(local(p)), safeguarded:
   /// an accelerated iterate is used only if it lowers the energy (and, with
   /// prevent_flips, flips nothing); otherwise the plain step is taken.
@@ -128,8 +135,10 @@ struct DeformResult {
   std::vector<double> energy;   ///< E(p) after every iteration (`iterations` entries)
   double initial_energy = 0.0;  ///< E at the start shape with the initial (perturbed) rotations
   int accelerated_steps = 0;    ///< iterations that used the Anderson iterate
+  int refactorisations = 0;     ///< fold-free solver: numeric refactorisations of its preconditioner
   double E_d = 0.0;             ///< paper §8 error of the deformed frame field
   int flipped_triangles = 0;    ///< see count_flipped_triangles
+  int folded_edges = 0;         ///< see count_folded_edges
 };
 
 /// Holds the factorised global matrix; solve() may be called repeatedly (the
@@ -188,6 +197,13 @@ double deformation_error(const TriMesh& rest, const MatXd& V_deformed, const Fra
 /// scaling flips nothing; a triangle folded over its neighbours does.
 /// \throw InvalidInput on a wrong size or non-finite V_deformed.
 int count_flipped_triangles(const TriMesh& rest, const MatXd& V_deformed);
+
+/// Interior edges whose dihedral angle (between the normals of its two faces) is
+/// at least 90 degrees in V_deformed but below 90 degrees in the rest mesh: the
+/// creases that the deformation bends over (0 for a planar rest mesh that stays
+/// flip-free).
+/// \throw InvalidInput on a wrong size or non-finite V_deformed.
+int count_folded_edges(const TriMesh& rest, const MatXd& V_deformed);
 
 /// The frame field carried to the deformed mesh (J_t f_t, in the deformed faces'
 /// bases) and its nearest cross field (the polar rotation, det < 0 handled: the
