@@ -94,6 +94,12 @@ inline void add_deform_flags(CLI::App& app, DeformOptions& o) {
                  "Seeded perturbation of the initial rotations, radians")
       ->check(finite_range(0.0, 3.2));
   app.add_option("--seed", o.seed, "Seed of the initial rotation perturbation");
+  app.add_option("--barrier-threshold", o.barrier_threshold,
+                 "Fold-free deformation: size fraction below which a face is pushed back")
+      ->check(finite_range(1e-6, 1.0));
+  app.add_option("--barrier-weight", o.barrier_weight,
+                 "Fold-free deformation: weight of the barrier against the data term")
+      ->check(finite_range(1e-9, 1e9));
 }
 
 /// "dir/name.png" + "_warped" -> "dir/name_warped.png" (suffix appended when

@@ -158,6 +158,7 @@ int run(const Args& a) {
     j["converged"] = deformed.converged;
     j["status"] = ff::to_string(deformed.status);
     j["folded_edges"] = deformed.folded_edges;
+    j["refactorisations"] = deformed.refactorisations;
     j["singularities"] = {
         {"positive", sing.positive}, {"negative", sing.negative}, {"index_sum", sing.index_sum}};
     j["euler_characteristic"] = ff::euler_characteristic(mesh);

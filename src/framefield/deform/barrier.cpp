@@ -23,6 +23,13 @@ SignedSvd2 signed_svd(const Mat2& M) {
   return out;
 }
 
+Vec2 signed_singular_values(const Mat2& M) {
+  const double E = 0.5 * (M(0, 0) + M(1, 1)), F = 0.5 * (M(0, 0) - M(1, 1));
+  const double G = 0.5 * (M(1, 0) + M(0, 1)), H = 0.5 * (M(1, 0) - M(0, 1));
+  const double q = std::sqrt(E * E + H * H), r = std::sqrt(F * F + G * G);
+  return Vec2(q + r, q - r);
+}
+
 namespace {
 
 /// phi and phi' of the file comment.
@@ -40,12 +47,13 @@ void barrier_1d(double s, double t, double& value, double& derivative) {
 
 double injectivity_barrier(const Mat2& M, double threshold, Mat2* gradient) {
   if (!(M.determinant() > 0.0)) return std::numeric_limits<double>::infinity();
-  const SignedSvd2 d = signed_svd(M);
-  if (!(d.s2 > 0.0)) return std::numeric_limits<double>::infinity();
-  if (d.s2 >= threshold) {  // s1 >= s2: both terms vanish
+  const Vec2 s = signed_singular_values(M);
+  if (!(s(1) > 0.0)) return std::numeric_limits<double>::infinity();
+  if (s(1) >= threshold) {  // s1 >= s2: both terms vanish
     if (gradient) gradient->setZero();
     return 0.0;
   }
+  const SignedSvd2 d = signed_svd(M);
   double v1, g1, v2, g2;
   barrier_1d(d.s1, threshold, v1, g1);
   barrier_1d(d.s2, threshold, v2, g2);

@@ -28,6 +28,9 @@ struct SignedSvd2 {
 };
 SignedSvd2 signed_svd(const Mat2& M);
 
+/// Only the signed singular values (s1, s2) of signed_svd(M), without trigonometry.
+Vec2 signed_singular_values(const Mat2& M);
+
 /// Value of the barrier b(M) (see the file comment); +inf if det M <= 0.
 /// \param threshold t in (0, 1].
 /// \param gradient if not null and the value is finite, receives db/dM.

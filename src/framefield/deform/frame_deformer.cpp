@@ -8,6 +8,7 @@
 #include <string>
 #include <utility>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <Eigen/SparseCholesky>
 
@@ -217,12 +218,20 @@ struct FrameDeformer::Impl {
     Winv.resize(nf);
     Wt.resize(nf);
     barrier_scale.resize(nf);
+    Wt_max.resize(nf);
     for (int t = 0; t < nf; ++t) {
-      Wt[t] = field.tensor(t);
-      Winv[t] = Wt[t].inverse();
-      // The data term is ||(M - Q) W^-1||^2 with M = J W; ||W^-1||^2 / 2 is its
-      // scale (1 / k^2 for W = k I), so the barrier weighs like the data term.
-      barrier_scale[t] = 0.5 * Winv[t].squaredNorm();
+      const Mat2 W = field.tensor(t);
+      Winv[t] = W.inverse();
+      // The barrier measures a face against the smaller of its rest size and its
+      // requested size in each direction: W with its eigenvalues raised to >= 1
+      // (a frame that asks a face to grow does not move the barrier closer).
+      const Eigen::SelfAdjointEigenSolver<Mat2> eig(W);
+      Wt[t] = eig.eigenvectors() * eig.eigenvalues().cwiseMax(1.0).asDiagonal() *
+              eig.eigenvectors().transpose();
+      // ||Wt^-1||^2 / 2 is the scale of J per unit of M = J Wt (1 / k^2 for k I), so
+      // the barrier weighs like the data term.
+      barrier_scale[t] = 0.5 * Wt[t].inverse().squaredNorm();
+      Wt_max[t] = eig.eigenvalues().cwiseMax(1.0).maxCoeff();
     }
   }
 
@@ -275,18 +284,18 @@ struct FrameDeformer::Impl {
     const double t0 = opt.barrier_threshold;
     for (int t = 0; t < nf; ++t) {
       const Mat2 M = orientation_frame(t).transpose() * jacobian(P, t) * Wt[t];
-      const SignedSvd2 d = signed_svd(M);
-      const double s = d.s2;
+      const double s = signed_singular_values(M)(1);
       if (!(s < t0) || !(s > 0.0)) continue;
       const double phi2 = 2.0 * t0 / (s * s * s) * (3.0 * t0 / s - 2.0);
-      const double wmax = Wt[t].eigenvalues().real().maxCoeff();
+      const double wmax = Wt_max[t];
       omega(t) += 0.5 * opt.barrier_weight * barrier_scale[t] * wmax * wmax * phi2;
     }
     return omega;
   }
 
-  std::vector<Mat2> Wt;               // per-face W
+  std::vector<Mat2> Wt;               // per-face barrier tensor (see set_targets)
   std::vector<double> barrier_scale;  // per-face scale of the barrier (see set_targets)
+  std::vector<double> Wt_max;         // largest eigenvalue of Wt
   MatXd frame_normal;                 // #F x 3: plane in which orientation is kept
 
   /// Jacobian of face t at positions P (3 x 2, from the rest face basis).
@@ -346,11 +355,35 @@ struct FrameDeformer::Impl {
   /// The fold-free objective at P: the energy of local_step plus the injectivity
   /// barrier of every face (barrier.h) in its orientation frame, weighted like the
   /// data term. +inf if a face is degenerate or inverted in its frame. If `grad` is
-  /// given, it receives dE/dP (#V x dim) where the value is finite.
-  double objective(const MatXd& P, std::vector<Mat32>& T, MatXd* grad) const {
+  /// given, it receives dE/dP (#V x dim) where the value is finite, and `data_grad`
+  /// (if given) the part of it without the barrier.
+  double objective(const MatXd& P, std::vector<Mat32>& T, MatXd* grad,
+                   MatXd* data_grad = nullptr) const {
     const double E = local_step(P, T, nullptr);
     if (!std::isfinite(E)) return E;
-    if (grad) grad->setZero(nv, dim);
+    if (grad) {
+      grad->setZero(nv, dim);
+      for (int t = 0; t < nf; ++t) {
+        // d/dJ of w ||J - T||^2 at the optimal rotation (T = Q W^-1).
+        const Mat3 C = (2.0 * w(t) * (jacobian(P, t) - T[t])) * G[t].transpose();
+        for (int i = 0; i < 3; ++i)
+          for (int k = 0; k < dim; ++k) (*grad)(mesh.F(t, i), k) += C(k, i);
+      }
+      if (opt.lambda > 0.0) {
+        const MatXd Z = Dinv.asDiagonal() * (K * (P - P0).leftCols(dim));
+        *grad += 2.0 * opt.lambda * (K.transpose() * Z);
+      }
+      if (opt.soft_pins)
+        for (const Pin& p : pins)
+          grad->row(p.vertex) +=
+              2.0 * mu * (P.row(p.vertex).leftCols(dim) - p.position.head(dim).transpose());
+      if (data_grad) *data_grad = *grad;
+    }
+    return E + barrier_term(P, grad);
+  }
+
+  /// The barrier part of objective(); adds its gradient to `grad` if given.
+  double barrier_term(const MatXd& P, MatXd* grad) const {
     const double t0 = opt.barrier_threshold, beta = opt.barrier_weight;
     double barrier = 0.0;
     for (int t = 0; t < nf; ++t) {
@@ -360,27 +393,15 @@ struct FrameDeformer::Impl {
       Mat2 dM;
       const double b = injectivity_barrier(M, t0, grad ? &dM : nullptr);
       if (!std::isfinite(b)) return std::numeric_limits<double>::infinity();
+      if (b == 0.0) continue;
       const double c = beta * w(t) * barrier_scale[t];
       barrier += c * b;
       if (!grad) continue;
-      // d/dJ of w ||J - T||^2 (T = Q W^-1 at its optimum) and of c b(Fr^T J W).
-      Mat32 dJ = 2.0 * w(t) * (J - T[t]);
-      if (b > 0.0) dJ += c * Fr * dM * Wt[t];
-      const Mat3 C = dJ * G[t].transpose();  // coordinate x corner
+      const Mat3 C = (c * Fr * dM * Wt[t]) * G[t].transpose();  // coordinate x corner
       for (int i = 0; i < 3; ++i)
         for (int k = 0; k < dim; ++k) (*grad)(mesh.F(t, i), k) += C(k, i);
     }
-    if (grad) {
-      if (opt.lambda > 0.0) {
-        const MatXd Z = Dinv.asDiagonal() * (K * (P - P0).leftCols(dim));
-        *grad += 2.0 * opt.lambda * (K.transpose() * Z);
-      }
-      if (opt.soft_pins)
-        for (const Pin& p : pins)
-          grad->row(p.vertex) +=
-              2.0 * mu * (P.row(p.vertex).leftCols(dim) - p.position.head(dim).transpose());
-    }
-    return E + barrier;
+    return barrier;
   }
 
   /// Solves A X = B with the factored global matrix (B: #free x dim).
@@ -871,7 +892,7 @@ void FrameDeformer::Impl::solve_local_global(MatXd& P, DeformResult& res) const 
 void FrameDeformer::Impl::solve_fold_free(MatXd& P, DeformResult& res) {
   const DeformOptions& o = opt;
   std::vector<Mat32> T(nf), Tc(nf);
-  MatXd grad, grad_c;
+  MatXd grad, grad_c, data_grad;
   update_frame_normals(P);
   double E = objective(P, T, &grad);
   if (!std::isfinite(E))
@@ -939,12 +960,13 @@ void FrameDeformer::Impl::solve_fold_free(MatXd& P, DeformResult& res) {
     double a = std::min(1.0, 0.9 * a_max);
     MatXd C;
     double Ec = std::numeric_limits<double>::infinity();
-    bool found = false;
+    bool found = false, first_trial = true;
     for (int k = 0; k < 60 && a > 0.0; ++k, a *= 0.5) {
       C = P + a * D;
-      Ec = objective(C, Tc, &grad_c);
+      Ec = objective(C, Tc, &grad_c, &data_grad);
       if (std::isfinite(Ec) && Ec <= E + 1e-4 * a * slope) {
         found = true;
+        first_trial = k == 0;
         break;
       }
     }
@@ -958,14 +980,18 @@ void FrameDeformer::Impl::solve_fold_free(MatXd& P, DeformResult& res) {
       return;
     }
     check_finite(Ec, C, it);
-    if (!planar) {  // new orientation planes for the next step
+    // The decrease is measured in the orientation planes of this step; on surfaces
+    // the planes then move with the surface, which changes the barrier's value.
+    const double decrease = E - Ec;
+    if (!planar) {
+      const double old_barrier = barrier_term(C, nullptr);
       update_frame_normals(C);
-      Ec = objective(C, Tc, &grad_c);
+      grad_c = data_grad;
+      Ec += barrier_term(C, &grad_c) - old_barrier;
       check_finite(Ec, C, it);
     }
     const VecXd gc = free_part(grad_c);
     history.push(a * d, gc - g);
-    const double decrease = E - Ec;
     res.energy.push_back(Ec);
     res.iterations = it;
     P.swap(C);
@@ -975,9 +1001,10 @@ void FrameDeformer::Impl::solve_fold_free(MatXd& P, DeformResult& res) {
     E = Ec;
     if (o.progress)
       o.progress("deform", static_cast<double>(it) / o.max_iterations, o.progress_user);
-    // Two quiet iterations in a row: a single short step can follow a bad direction.
+    // A quiet full step has converged; a step the line search had to shorten only
+    // counts if the next one is quiet too (it may have followed a poor direction).
     if (decrease <= o.tolerance * std::abs(E_before)) {
-      if (++quiet_iterations >= 2) {
+      if (first_trial || ++quiet_iterations >= 2) {
         res.status = DeformStatus::converged;
         return;
       }
