@@ -928,15 +928,20 @@ void FrameDeformer::Impl::solve_fold_free(MatXd& P, DeformResult& res) {
 
   LbfgsHistory history(o.lbfgs_memory);
   VecXd g = free_part(grad);
-  int quiet_iterations = 0;
+  int quiet_iterations = 0, last_refactor = 0;
+  bool last_step_full = true;
   for (int it = 1; it <= o.max_iterations; ++it) {
     // Refactor the preconditioner where the barrier's curvature has changed a face's
-    // weight by more than 2x since the last factorisation.
-    const VecXd omega = barrier_curvature_weights(P);
-    if (((omega.array() / precond_weight.array()).log().abs() > std::log(2.0)).any()) {
-      precond_weight = omega;
-      precond.refactor(preconditioner_matrix(precond_weight));
-      res.refactorisations++;
+    // weight by more than 2x since the last factorisation, at most every fourth
+    // iteration unless the last line search had to shorten its step.
+    if (it - last_refactor >= 4 || !last_step_full) {
+      const VecXd omega = barrier_curvature_weights(P);
+      if (((omega.array() / precond_weight.array()).log().abs() > std::log(2.0)).any()) {
+        precond_weight = omega;
+        precond.refactor(preconditioner_matrix(precond_weight));
+        res.refactorisations++;
+        last_refactor = it;
+      }
     }
     VecXd d;
     if (it == 1 && o.perturbation > 0.0) {
@@ -992,6 +997,7 @@ void FrameDeformer::Impl::solve_fold_free(MatXd& P, DeformResult& res) {
     }
     const VecXd gc = free_part(grad_c);
     history.push(a * d, gc - g);
+    last_step_full = first_trial;
     res.energy.push_back(Ec);
     res.iterations = it;
     P.swap(C);
