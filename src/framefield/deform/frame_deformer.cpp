@@ -1,6 +1,7 @@
 #include "framefield/deform/frame_deformer.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -382,8 +383,77 @@ struct FrameDeformer::Impl {
     return E + barrier_term(P, grad);
   }
 
+  /// Surfaces: interior edges whose dihedral angle is below 90 degrees at rest, as
+  /// (face, face) pairs, with the cosine below which their hinge barrier acts.
+  std::vector<std::array<int, 2>> hinges;
+  std::vector<double> hinge_threshold;
+
+  void find_hinges() {
+    hinges.clear();
+    hinge_threshold.clear();
+    if (planar) return;
+    for (int f = 0; f < nf; ++f)
+      for (int i = 0; i < 3; ++i) {
+        const int g = mesh.TT(f, i);
+        if (g <= f) continue;
+        const double c = mesh.N.row(f).dot(mesh.N.row(g));
+        if (!(c > 1e-3)) continue;
+        hinges.push_back({f, g});
+        hinge_threshold.push_back(std::min(0.25, 0.5 * c));
+      }
+  }
+
+  /// The hinge barrier: for every hinge, phi(cos of the angle between the two
+  /// deformed normals) with barrier.h's phi and the hinge's threshold, weighted like
+  /// the data terms of its faces; +inf once an edge bends to 90 degrees or more.
+  /// This keeps creases from folding over, which the per-face orientation alone
+  /// cannot (a band of faces can turn over together).
+  double hinge_term(const MatXd& P, MatXd* grad) const {
+    if (hinges.empty()) return 0.0;
+    std::vector<Vec3> n(nf);
+    for (int t = 0; t < nf; ++t) {
+      const Vec3 p0 = P.row(mesh.F(t, 0)).transpose();
+      const Vec3 e1 = P.row(mesh.F(t, 1)).transpose() - p0;
+      const Vec3 e2 = P.row(mesh.F(t, 2)).transpose() - p0;
+      n[t] = e1.cross(e2);
+    }
+    double total = 0.0;
+    for (size_t h = 0; h < hinges.size(); ++h) {
+      const int f = hinges[h][0], g = hinges[h][1];
+      const double lf = n[f].norm(), lg = n[g].norm();
+      if (!(lf > 0.0) || !(lg > 0.0)) return std::numeric_limits<double>::infinity();
+      const Vec3 uf = n[f] / lf, ug = n[g] / lg;
+      const double c = uf.dot(ug), t0 = hinge_threshold[h];
+      if (!(c > 0.0)) return std::numeric_limits<double>::infinity();
+      if (c >= t0) continue;
+      const double u = t0 / c - 1.0;
+      const double weight = opt.barrier_weight * 0.5 * (w(f) + w(g));
+      total += weight * u * u;
+      if (!grad) continue;
+      const double dc = weight * (-2.0 * u * t0 / (c * c));  // dE/dc
+      // dc/dn_f = (u_g - c u_f) / |n_f|, and n = e1 x e2 of each face.
+      const std::array<std::pair<int, Vec3>, 2> sides = {
+          std::make_pair(f, Vec3(dc * (ug - c * uf) / lf)),
+          std::make_pair(g, Vec3(dc * (uf - c * ug) / lg))};
+      for (const auto& [t, a] : sides) {
+        const Vec3 p0 = P.row(mesh.F(t, 0)).transpose();
+        const Vec3 e1 = P.row(mesh.F(t, 1)).transpose() - p0;
+        const Vec3 e2 = P.row(mesh.F(t, 2)).transpose() - p0;
+        const Vec3 g1 = e2.cross(a), g2 = a.cross(e1);
+        grad->row(mesh.F(t, 1)) += g1.transpose();
+        grad->row(mesh.F(t, 2)) += g2.transpose();
+        grad->row(mesh.F(t, 0)) -= (g1 + g2).transpose();
+      }
+    }
+    return total;
+  }
+
   /// The barrier part of objective(); adds its gradient to `grad` if given.
   double barrier_term(const MatXd& P, MatXd* grad) const {
+    return face_barrier_term(P, grad) + hinge_term(P, grad);
+  }
+
+  double face_barrier_term(const MatXd& P, MatXd* grad) const {
     const double t0 = opt.barrier_threshold, beta = opt.barrier_weight;
     double barrier = 0.0;
     for (int t = 0; t < nf; ++t) {
@@ -773,6 +843,7 @@ FrameDeformer::FrameDeformer(const TriMesh& mesh, const FrameField& field,
         m.precond.factor(m.preconditioner_matrix(m.precond_weight),
                          "FrameDeformer: fold-free preconditioner");
     }
+    if (o.prevent_flips) m.find_hinges();
     if (o.prevent_flips && m.planar) {
       int f = -1;
       if (has_flip_2d(m.Pstart, mesh.F, &f))
@@ -989,10 +1060,10 @@ void FrameDeformer::Impl::solve_fold_free(MatXd& P, DeformResult& res) {
     // the planes then move with the surface, which changes the barrier's value.
     const double decrease = E - Ec;
     if (!planar) {
-      const double old_barrier = barrier_term(C, nullptr);
+      const double old_barrier = face_barrier_term(C, nullptr);
       update_frame_normals(C);
       grad_c = data_grad;
-      Ec += barrier_term(C, &grad_c) - old_barrier;
+      Ec += face_barrier_term(C, &grad_c) - old_barrier + hinge_term(C, &grad_c);
       check_finite(Ec, C, it);
     }
     const VecXd gc = free_part(grad_c);
