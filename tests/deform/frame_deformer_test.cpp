@@ -4,7 +4,10 @@
 
 #include <cmath>
 #include <limits>
+#include <atomic>
+#include <chrono>
 #include <random>
+#include <thread>
 
 #include "framefield/core/error.h"
 #include "framefield/core/laplacian.h"
@@ -660,3 +663,68 @@ TEST(FrameDeformer, GlobalSolversComputeTheSameIterates) {
   const TriMesh m = make_grid(3, 3);
   EXPECT_THROW(FrameDeformer(m, identity_frame_field(m.num_faces()), {}, {}, bad), InvalidInput);
 }
+
+namespace framefield {
+namespace {
+
+TEST(FrameDeformer, WarmStartFromTheSolutionReproducesIt) {
+  const TriMesh m = make_grid(16, 16);
+  const FrameField f = wavy_field(m, 0.4);
+  const std::vector<Pin> pins = {{0, m.V.row(0).transpose()},
+                                 {m.num_vertices() - 1, m.V.row(m.num_vertices() - 1).transpose()}};
+  for (bool fold_free : {false, true}) {
+    DeformOptions o;
+    o.prevent_flips = fold_free;
+    o.tolerance = 1e-10;
+    o.max_iterations = 2000;
+    FrameDeformer d(m, f, {}, pins, o);
+    const DeformResult cold = d.solve();
+    ASSERT_EQ(cold.status, DeformStatus::converged) << fold_free;
+    const DeformResult warm = d.solve(cold.V);
+    // Started at the answer, the solve stays there and needs far fewer iterations.
+    EXPECT_LT(max_abs(warm.V - cold.V), 1e-6 * m.bbox_diagonal()) << fold_free;
+    EXPECT_LE(warm.iterations, std::max(3, cold.iterations / 4)) << fold_free;
+    EXPECT_THROW(d.solve(MatXd::Zero(3, 3)), InvalidInput);
+  }
+}
+
+TEST(FrameDeformer, WarmStartMovesUnpinnedComponentsBack) {
+  // A translated start of an unpinned mesh gives the same answer as a cold start.
+  const TriMesh m = make_grid(6, 6);
+  const FrameField f = constant_local_field(m.num_faces(), Vec2(1.5, 0.8).asDiagonal());
+  DeformOptions o;
+  o.prevent_flips = true;
+  o.tolerance = 1e-12;
+  FrameDeformer d(m, f, {}, {}, o);
+  const DeformResult cold = d.solve();
+  MatXd start = m.V;
+  start.col(0).array() += 5.0;
+  const DeformResult warm = d.solve(start);
+  EXPECT_LT(max_abs(warm.V - cold.V), 1e-7);
+}
+
+TEST(FrameDeformer, StopFromAnotherThreadEndsTheSolve) {
+  SqueezeCase sc;
+  DeformOptions o;
+  o.prevent_flips = true;
+  o.tolerance = 0.0;
+  o.max_iterations = 100000;
+  FrameDeformer d(sc.mesh, sc.field, sc.weighted, sc.pins, o);
+  std::atomic<int> seen{0};
+  o.progress = nullptr;
+  std::thread stopper([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    d.request_stop();
+    seen = 1;
+  });
+  const DeformResult r = d.solve();
+  stopper.join();
+  EXPECT_EQ(seen.load(), 1);
+  EXPECT_EQ(r.status, DeformStatus::stopped);
+  EXPECT_LT(r.iterations, 100000);
+  EXPECT_EQ(r.flipped_triangles, 0);
+  EXPECT_STREQ(to_string(r.status), "stopped");
+}
+
+}  // namespace
+}  // namespace framefield

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -163,6 +164,8 @@ const char* to_string(DeformStatus status) {
       return "iteration_cap";
     case DeformStatus::stalled:
       return "stalled";
+    case DeformStatus::stopped:
+      return "stopped";
   }
   return "unknown";
 }
@@ -212,6 +215,8 @@ struct FrameDeformer::Impl {
   Eigen::SimplicialLDLT<SpMat, Eigen::Lower> ldlt;  // augmented
   double mu = 0.0;                                  // soft pin weight
   std::vector<Pin> pins;
+  std::vector<int> anchor_of;    // #V: the fixed anchor vertex of v's unpinned component, or -1
+  std::atomic<bool> stop_requested{false};
 
   void set_targets(const FrameField& f) {
     check_field(mesh, f, "FrameDeformer");
@@ -494,8 +499,10 @@ struct FrameDeformer::Impl {
   VecXd flatten(const MatXd& P) const;
   /// Pstart with the free coordinates replaced by x.
   MatXd unflatten(const VecXd& x) const;
+  /// Runs the configured solver from P and fills the result.
+  DeformResult run(MatXd P);
   /// The paper's local/global iteration with Anderson acceleration (may fold).
-  void solve_local_global(MatXd& P, DeformResult& res) const;
+  void solve_local_global(MatXd& P, DeformResult& res);
   /// L-BFGS on the energy plus the injectivity barrier, preconditioned by the
   /// global matrix, with steps limited to before the first inversion.
   void solve_fold_free(MatXd& P, DeformResult& res);
@@ -717,6 +724,7 @@ FrameDeformer::FrameDeformer(const TriMesh& mesh, const FrameField& field,
       }
     std::vector<char> anchored(m.nv, 0);
     for (const Pin& p : pins) anchored[uf.find(p.vertex)] = 1;
+    std::vector<int> anchor_vertex(m.nv, -1);  // per root
     for (int v = 0; v < m.nv; ++v) {
       if (!used[v]) {
         fixed[v] = 1;
@@ -726,8 +734,12 @@ FrameDeformer::FrameDeformer(const TriMesh& mesh, const FrameField& field,
       if (!anchored[r]) {
         anchored[r] = 1;
         fixed[v] = 1;
+        anchor_vertex[r] = v;
       }
     }
+    m.anchor_of.assign(m.nv, -1);
+    for (int v = 0; v < m.nv; ++v)
+      if (used[v]) m.anchor_of[v] = anchor_vertex[uf.find(v)];
 
     m.free_id.assign(m.nv, -1);
     for (int v = 0; v < m.nv; ++v)
@@ -903,7 +915,7 @@ MatXd FrameDeformer::Impl::unflatten(const VecXd& x) const {
   return P;
 }
 
-void FrameDeformer::Impl::solve_local_global(MatXd& P, DeformResult& res) const {
+void FrameDeformer::Impl::solve_local_global(MatXd& P, DeformResult& res) {
   const DeformOptions& o = opt;
   std::mt19937 rng(o.seed);
   std::vector<Mat32> T(nf), Tc(nf);
@@ -919,6 +931,10 @@ void FrameDeformer::Impl::solve_local_global(MatXd& P, DeformResult& res) const 
   check_finite(0.0, Pg, 0);
   if (o.perturbation == 0.0) aa.push(flatten(P), flatten(Pg));
   for (int it = 1; it <= o.max_iterations; ++it) {
+    if (stop_requested) {
+      res.status = DeformStatus::stopped;
+      return;
+    }
     MatXd C;
     double Ec = 0.0;
     bool accepted = false;
@@ -1002,6 +1018,10 @@ void FrameDeformer::Impl::solve_fold_free(MatXd& P, DeformResult& res) {
   int quiet_iterations = 0, last_refactor = 0;
   bool last_step_full = true;
   for (int it = 1; it <= o.max_iterations; ++it) {
+    if (stop_requested) {
+      res.status = DeformStatus::stopped;
+      return;
+    }
     // Refactor the preconditioner where the barrier's curvature has changed a face's
     // weight by more than 2x since the last factorisation, at most every fourth
     // iteration unless the last line search had to shorten its step.
@@ -1092,11 +1112,47 @@ void FrameDeformer::Impl::solve_fold_free(MatXd& P, DeformResult& res) {
   res.status = DeformStatus::iteration_cap;
 }
 
+void FrameDeformer::request_stop() {
+  if (impl_) impl_->stop_requested = true;
+}
+
 DeformResult FrameDeformer::solve() {
   if (!impl_) throw InvalidInput("FrameDeformer::solve: deformer was moved from");
+  return impl_->run(impl_->Pstart);
+}
+
+DeformResult FrameDeformer::solve(const MatXd& start) {
+  if (!impl_) throw InvalidInput("FrameDeformer::solve: deformer was moved from");
   Impl& m = *impl_;
+  check_positions(m.mesh, start, "FrameDeformer::solve", "start");
+  MatXd P(m.nv, 3);
+  for (int v = 0; v < m.nv; ++v) P.row(v) = vertex_of(start, v).transpose();
+  if (m.planar) P.col(2).setZero();
+  // Components without pins: translate so that the anchor sits at its rest place.
+  std::vector<Vec3> shift(m.nv, Vec3::Zero());
+  for (int v = 0; v < m.nv; ++v) {
+    const int a = m.anchor_of[v];
+    if (a >= 0) shift[v] = (m.Pstart.row(a) - P.row(a)).transpose();
+  }
+  for (int v = 0; v < m.nv; ++v) {
+    if (m.anchor_of[v] >= 0)
+      P.row(v) += shift[v].transpose();
+    else if (m.free_id[v] < 0)
+      P.row(v) = m.Pstart.row(v);  // hard pins and unused vertices
+  }
+  if (m.opt.prevent_flips && m.planar) {
+    int f = -1;
+    if (has_flip_2d(P, m.mesh.F, &f))
+      throw InvalidInput("FrameDeformer::solve: start has an inverted triangle (face " + str(f) +
+                         ")");
+  }
+  return m.run(P);
+}
+
+DeformResult FrameDeformer::Impl::run(MatXd P) {
+  Impl& m = *this;
+  m.stop_requested = false;
   DeformResult res;
-  MatXd P = m.Pstart;
   if (m.opt.prevent_flips)
     m.solve_fold_free(P, res);
   else

@@ -121,9 +121,10 @@ enum class DeformStatus {
   converged,      ///< the relative energy decrease fell below the tolerance
   iteration_cap,  ///< options.max_iterations were done first
   stalled,        ///< no step lowers the energy any more (the line search found none)
+  stopped,        ///< FrameDeformer::request_stop() was called during the solve
 };
 
-/// "converged", "iteration_cap" or "stalled" (the names used in --stats).
+/// "converged", "iteration_cap", "stalled" or "stopped" (the names used in --stats).
 const char* to_string(DeformStatus status);
 
 /// Progress and outcome of a deformation.
@@ -159,6 +160,19 @@ class FrameDeformer {
   /// Runs the iteration from the rest shape.
   /// \throw SolverError if the iteration produces non-finite positions.
   DeformResult solve();
+
+  /// Runs the iteration from `start` (#V x 3, or #V x 2 on planar meshes), e.g. the
+  /// previous result when only the targets changed: hard pins are put at their
+  /// targets and each connected component without a pin is translated so that its
+  /// anchor vertex is at its rest position (the energy does not see translations).
+  /// \throw InvalidInput on a wrong size, non-finite values, or (prevent_flips on a
+  ///   planar mesh) an inverted triangle in the start; SolverError as solve().
+  DeformResult solve(const MatXd& start);
+
+  /// Asks a solve() running on another thread to return after its current iteration
+  /// (status DeformStatus::stopped, the positions reached so far). Thread-safe; a
+  /// request made while no solve() runs is dropped when the next one starts.
+  void request_stop();
 
   /// Replaces the frame field (the targets only enter the right-hand side, so
   /// nothing is refactored). \throw InvalidInput as the constructor.
