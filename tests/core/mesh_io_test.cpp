@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <initializer_list>
@@ -360,8 +361,9 @@ TEST(MeshIo, OffAndPlyRoundTripsAreExact) {
     EXPECT_EQ(m.num_faces(), 2);
     EXPECT_DOUBLE_EQ(m.total_area(), 1.0);
   }
-  // No temporary file is left behind.
-  EXPECT_FALSE(std::ifstream("rt.ply.part").good());
+  // No temporary file is left behind (they are hidden siblings: ".rt.tmp-<pid>-<n>.ply").
+  for (const auto& e : std::filesystem::directory_iterator("."))
+    EXPECT_EQ(e.path().filename().string().rfind(".rt.tmp-", 0), std::string::npos) << e.path();
 }
 
 TEST(MeshIo, WritersValidateTheirInput) {

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,19 +31,34 @@ decltype(auto) visit_pixel_type(PixelType type, F&& f) {
   }
 }
 
+/// Bytes of a width x height image with `channels` channels of type `type`, or nothing if
+/// a size is negative or the product overflows (core/storage.h, checked_product).
+std::optional<std::size_t> image_bytes(std::int64_t width, std::int64_t height, int channels,
+                                       PixelType type);
+
 /// An interleaved image: pixel (x, y) channel c is at ((y * width + x) * channels + c).
 /// x runs right, y runs down, pixel centres are at integer + 0.5 (docs/conventions.md).
 /// 1 channel = grey, 2 = grey + alpha, 3 = RGB, 4 = RGBA. Integer types are
 /// normalised to [0, 1] by their maximum value when interpreted as colour.
+///
+/// Colour encoding: integer pixels are display-encoded (the sRGB transfer curve, or
+/// whatever `icc_profile` says), float pixels are linear light; image/image_io.h converts
+/// between the two where a file's type differs from the image's (an 8-bit image written to
+/// OpenEXR is linearised).
 struct Image {
   std::int64_t width = 0;
   std::int64_t height = 0;
   int channels = 0;
   PixelType type = PixelType::u8;
   std::vector<std::uint8_t> data;  ///< width * height * channels * bytes_per_channel(type) bytes
+  /// The ICC colour profile of the file the pixels came from (empty: none, sRGB assumed).
+  /// Carried, not applied: writers that can hold one embed it when its colour space
+  /// (grey or RGB) matches the channels.
+  std::vector<std::uint8_t> icc_profile;
 
   Image() = default;
   /// A zero-filled image; large ones are backed by huge pages (core/storage.h).
+  /// \throw InvalidInput if a size is negative or the byte size overflows.
   Image(std::int64_t w, std::int64_t h, int c, PixelType t);
 
   bool empty() const { return width == 0 || height == 0; }

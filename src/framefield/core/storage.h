@@ -1,11 +1,21 @@
 #pragma once
 /// \file storage.h
-/// Allocating large buffers without a page-fault storm.
+/// Sizes of large buffers, checked; allocating them without a page-fault storm.
 
 #include <cstddef>
+#include <cstdint>
+#include <initializer_list>
+#include <optional>
 #include <vector>
 
 namespace framefield {
+
+/// The product of `factors` (element counts, bytes per element, ...) as a size, or
+/// nothing if a factor is negative or the product exceeds PTRDIFF_MAX (the most a
+/// std::vector or a pointer difference can hold). Every size computed from numbers
+/// read from a file goes through here: a plain product wraps around 2^64 and turns a
+/// hostile header into a small buffer that later code reads far beyond.
+std::optional<std::size_t> checked_product(std::initializer_list<std::int64_t> factors);
 
 /// Advises the kernel to back [data, data + bytes) with transparent huge pages
 /// (a hint; a no-op on small ranges and on systems without it). Where page faults

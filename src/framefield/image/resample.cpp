@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <string>
 #include <thread>
 #include <type_traits>
@@ -993,11 +994,15 @@ void check_source(const char* fn, const Image& source) {
     throw InvalidInput(f + ": source has " + std::to_string(source.channels) +
                        " channels; 1 to 4 are supported");
   }
-  const std::size_t bytes =
-      source.pixel_count() * std::size_t(source.channels) * bytes_per_channel(source.type);
-  if (source.data.size() != bytes) {
+  const std::optional<std::size_t> bytes =
+      image_bytes(source.width, source.height, source.channels, source.type);
+  if (!bytes) {
+    throw InvalidInput(f + ": source of " + std::to_string(source.width) + " x " +
+                       std::to_string(source.height) + " pixels is too large (its size overflows)");
+  }
+  if (source.data.size() != *bytes) {
     throw InvalidInput(f + ": source data holds " + std::to_string(source.data.size()) +
-                       " bytes, expected " + std::to_string(bytes));
+                       " bytes, expected " + std::to_string(*bytes));
   }
 }
 
@@ -1335,10 +1340,12 @@ void reshape(Image& out, std::int64_t w, std::int64_t h, int channels, PixelType
   out.height = h;
   out.channels = channels;
   out.type = type;
-  const std::size_t bytes = static_cast<std::size_t>(w) * static_cast<std::size_t>(h) *
-                            static_cast<std::size_t>(channels) * bytes_per_channel(type);
-  reserve_storage(out.data, bytes);
-  out.data.resize(bytes);
+  // The canvas is at most 2^21 pixels on a side (check_canvas) and a map matches its source:
+  // the size cannot overflow, but is checked like every size (core/storage.h).
+  const std::optional<std::size_t> bytes = image_bytes(w, h, channels, type);
+  if (!bytes) throw InvalidInput("resample: output size overflows");
+  reserve_storage(out.data, *bytes);
+  out.data.resize(*bytes);
 }
 
 }  // namespace
@@ -1384,8 +1391,7 @@ WarpMap rasterize_warp_map(const MatXd& source_pos, const MatXd& deformed_pos, c
   map.height = canvas.height;
   map.source_width = source_width;
   map.source_height = source_height;
-  const std::size_t floats =
-      static_cast<std::size_t>(canvas.width) * static_cast<std::size_t>(canvas.height) * 2;
+  const std::size_t floats = checked_product({canvas.width, canvas.height, 2}).value();
   reserve_storage(map.xy, floats);
   map.xy.assign(floats, std::numeric_limits<float>::quiet_NaN());
   float* xy = map.xy.data();
@@ -1411,8 +1417,7 @@ std::vector<std::uint8_t> coverage_count(const MatXd& deformed_pos, const MatXi&
   const int n = resolve_threads(threads, fn);
   const std::vector<RasterTri> tris = setup_faces(fn, mesh, canvas, false);
   std::vector<std::uint8_t> count;
-  const std::size_t pixels =
-      static_cast<std::size_t>(canvas.width) * static_cast<std::size_t>(canvas.height);
+  const std::size_t pixels = checked_product({canvas.width, canvas.height}).value();
   reserve_storage(count, pixels);
   count.resize(pixels);
   rasterize(
@@ -1441,9 +1446,8 @@ void apply_warp_map_into(const Image& source, const WarpMap& map, const Resample
                        std::to_string(map.source_height) + " source, the image is " +
                        std::to_string(source.width) + " x " + std::to_string(source.height));
   }
-  if (map.width <= 0 || map.height <= 0 ||
-      map.xy.size() !=
-          static_cast<std::size_t>(map.width) * static_cast<std::size_t>(map.height) * 2) {
+  const std::optional<std::size_t> floats = checked_product({map.width, map.height, 2});
+  if (map.width <= 0 || map.height <= 0 || !floats || map.xy.size() != *floats) {
     throw InvalidInput(std::string(fn) + ": map of " + std::to_string(map.width) + " x " +
                        std::to_string(map.height) + " pixels holds " +
                        std::to_string(map.xy.size()) + " floats");
