@@ -7,7 +7,8 @@ framefield_add_test(image_constraints_test
   SOURCES constraints_test.cpp triangulate_test.cpp
   LIBS framefield::image)
 
-# Image IO and resampling (image/image_io.h, image/resample.h).
+# Image IO and resampling (image/image_io.h, image/resample.h): round trips, hostile and
+# damaged files, orientation, colour profiles and encodings.
 framefield_add_test(image_resample_test
-  SOURCES image_io_test.cpp resample_test.cpp
+  SOURCES image_io_test.cpp image_limits_test.cpp image_colour_test.cpp resample_test.cpp
   LIBS framefield::image)

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -112,8 +113,11 @@ TEST(ImageIo, FloatIntoPngBecomes16BitAndAlphaIntoJpegIsCompositedOverBlack) {
   write_image((dir / "f.png").string(), f);
   const Image p = read_image((dir / "f.png").string());
   EXPECT_EQ(p.type, PixelType::u16);
+  EXPECT_EQ(p.pixels<std::uint16_t>()[0], 0);
   EXPECT_EQ(p.pixels<std::uint16_t>()[7], 65535);
-  EXPECT_NEAR(p.pixels<std::uint16_t>()[3] / 65535.0, 3.0 / 7.0, 1e-5);
+  // Float pixels are linear light, PNG holds sRGB-encoded values (IEC 61966-2-1).
+  const double srgb_3_7 = 1.055 * std::pow(3.0 / 7.0, 1.0 / 2.4) - 0.055;
+  EXPECT_NEAR(p.pixels<std::uint16_t>()[3] / 65535.0, srgb_3_7, 1e-5);
 
   Image rgba(16, 16, 4, PixelType::u8);
   for (int k = 0; k < 256; ++k) {

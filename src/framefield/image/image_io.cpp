@@ -5,6 +5,8 @@
 
 #include <dlfcn.h>
 
+#include <cctype>
+
 #include <filesystem>
 #include <mutex>
 #include <optional>
@@ -82,16 +84,31 @@ void raise(CodecStatus status, const std::string& message) {
   }
 }
 
+/// The extension of `path`'s file name, lower case, without the dot ("" if none).
+std::string lower_extension(const std::string& path) {
+  const std::string name = fs::path(path).filename().string();
+  const auto dot = name.find_last_of('.');
+  if (dot == std::string::npos || dot == 0) return "";
+  std::string ext = name.substr(dot + 1);
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+void check_exists(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw IoError("'" + path + "' does not exist");
+  if (fs::is_directory(path, ec)) throw IoError("'" + path + "' is a folder, not a file");
+}
+
 }  // namespace
 
-Image read_image(const std::string& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw IoError("read_image: '" + path + "' does not exist");
+Image read_image(const std::string& path, const ImageReadOptions& options) {
+  check_exists(path);
   if (is_pnm_path(path))
-    if (std::optional<Image> pnm = read_pnm(path)) return std::move(*pnm);
+    if (std::optional<Image> pnm = read_pnm(path, options)) return std::move(*pnm);
   Image image;
   std::string error;
-  raise(codec(path).read_image(path, image, error), error);
+  raise(codec(path).read_image(path, options, image, error), error);
   return image;
 }
 
@@ -101,25 +118,41 @@ void write_image(const std::string& path, const Image& image) {
                        std::to_string(image.height) + " image with " +
                        std::to_string(image.channels) + " channels to '" + path + "'");
   }
-  const std::size_t bytes =
-      image.pixel_count() * std::size_t(image.channels) * bytes_per_channel(image.type);
-  if (image.data.size() != bytes) {
+  const std::optional<std::size_t> bytes =
+      image_bytes(image.width, image.height, image.channels, image.type);
+  if (!bytes || image.data.size() != *bytes) {
     throw InvalidInput("write_image: image data holds " + std::to_string(image.data.size()) +
-                       " bytes, expected " + std::to_string(bytes) + " (writing '" + path + "')");
+                       " bytes, expected " + (bytes ? std::to_string(*bytes) : "more") +
+                       " (writing '" + path + "')");
   }
   if (is_pnm_path(path) && write_pnm(path, image)) return;
   std::string error;
   raise(codec(path).write_image(path, image, error), error);
 }
 
-WarpMap read_warp_map(const std::string& path) {
+void check_image_format(const std::string& path) {
+  if (lower_extension(path).empty())
+    throw IoError("'" + path + "' has no extension to choose an image format by (e.g. .png)");
+  if (is_pnm_path(path)) return;
+  std::string error;
+  raise(codec(path).check_image_format(path, error), error);
+}
+
+void check_warp_map_format(const std::string& path) {
+  if (lower_extension(path) != "exr")
+    throw IoError("'" + path + "': a warp map is written as OpenEXR, the name must end in .exr");
+}
+
+WarpMap read_warp_map(const std::string& path, const ImageReadOptions& options) {
+  check_exists(path);
   WarpMap map;
   std::string error;
-  raise(codec(path).read_warp_map(path, map, error), error);
+  raise(codec(path).read_warp_map(path, options, map, error), error);
   return map;
 }
 
 void write_warp_map(const std::string& path, const WarpMap& map) {
+  check_warp_map_format(path);
   std::string error;
   raise(codec(path).write_warp_map(path, map, error), error);
 }

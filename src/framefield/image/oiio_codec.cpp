@@ -29,14 +29,17 @@ CodecStatus guarded(std::string& error, F&& f) {
 
 const OiioCodec kCodec = {
     OiioCodec::kVersion,
-    [](const std::string& path, Image& out, std::string& error) {
-      return guarded(error, [&] { out = oiio_read_image(path); });
+    [](const std::string& path, const ImageReadOptions& options, Image& out, std::string& error) {
+      return guarded(error, [&] { out = oiio_read_image(path, options); });
     },
     [](const std::string& path, const Image& image, std::string& error) {
       return guarded(error, [&] { oiio_write_image(path, image); });
     },
-    [](const std::string& path, WarpMap& out, std::string& error) {
-      return guarded(error, [&] { out = oiio_read_warp_map(path); });
+    [](const std::string& path, std::string& error) {
+      return guarded(error, [&] { oiio_check_image_format(path); });
+    },
+    [](const std::string& path, const ImageReadOptions& options, WarpMap& out, std::string& error) {
+      return guarded(error, [&] { out = oiio_read_warp_map(path, options); });
     },
     [](const std::string& path, const WarpMap& map, std::string& error) {
       return guarded(error, [&] { oiio_write_warp_map(path, map); });

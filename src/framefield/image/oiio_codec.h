@@ -9,19 +9,17 @@
 #include <string>
 
 #include "framefield/core/image.h"
+#include "framefield/image/image_io.h"
 #include "framefield/image/resample.h"
 
 namespace framefield {
 
 // The implementations inside the plugin (they throw framefield errors).
-Image oiio_read_image(const std::string& path);
+Image oiio_read_image(const std::string& path, const ImageReadOptions& options);
 void oiio_write_image(const std::string& path, const Image& image);
-WarpMap oiio_read_warp_map(const std::string& path);
+void oiio_check_image_format(const std::string& path);
+WarpMap oiio_read_warp_map(const std::string& path, const ImageReadOptions& options);
 void oiio_write_warp_map(const std::string& path, const WarpMap& map);
-/// A hidden sibling of `path` with the same extension (the writers pick the format by
-/// extension), unique to this process and call: where a file is written before it is
-/// renamed into place.
-std::string oiio_temporary_sibling(const std::string& path);
 
 /// What a plugin call reports: no error, or the framefield error it would throw.
 enum class CodecStatus { ok = 0, io_error = 1, invalid_input = 2, other = 3 };
@@ -29,11 +27,14 @@ enum class CodecStatus { ok = 0, io_error = 1, invalid_input = 2, other = 3 };
 /// The plugin's entry points. Errors do not cross the library boundary as
 /// exceptions: each call returns its status and the message in `error`.
 struct OiioCodec {
-  static constexpr int kVersion = 1;
+  static constexpr int kVersion = 2;
   int version = kVersion;
-  CodecStatus (*read_image)(const std::string& path, Image& out, std::string& error);
+  CodecStatus (*read_image)(const std::string& path, const ImageReadOptions& options, Image& out,
+                            std::string& error);
   CodecStatus (*write_image)(const std::string& path, const Image& image, std::string& error);
-  CodecStatus (*read_warp_map)(const std::string& path, WarpMap& out, std::string& error);
+  CodecStatus (*check_image_format)(const std::string& path, std::string& error);
+  CodecStatus (*read_warp_map)(const std::string& path, const ImageReadOptions& options,
+                               WarpMap& out, std::string& error);
   CodecStatus (*write_warp_map)(const std::string& path, const WarpMap& map, std::string& error);
 };
 

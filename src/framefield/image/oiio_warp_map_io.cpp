@@ -8,11 +8,14 @@
 #include <cctype>
 #include <climits>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <system_error>
 #include <vector>
 
 #include "framefield/core/error.h"
+#include "framefield/core/file_io.h"
+#include "framefield/core/storage.h"
 #include "framefield/image/resample.h"
 
 namespace framefield {
@@ -32,9 +35,8 @@ bool has_exr_extension(const fs::path& p) {
 }  // namespace
 
 void oiio_write_warp_map(const std::string& path, const WarpMap& map) {
-  if (map.width <= 0 || map.height <= 0 ||
-      map.xy.size() !=
-          static_cast<std::size_t>(map.width) * static_cast<std::size_t>(map.height) * 2) {
+  const std::optional<std::size_t> floats = checked_product({map.width, map.height, 2});
+  if (map.width <= 0 || map.height <= 0 || !floats || map.xy.size() != *floats) {
     throw InvalidInput("write_warp_map: map of " + std::to_string(map.width) + " x " +
                        std::to_string(map.height) + " pixels holds " +
                        std::to_string(map.xy.size()) + " floats (writing '" + path + "')");
@@ -45,10 +47,10 @@ void oiio_write_warp_map(const std::string& path, const WarpMap& map) {
   }
   const fs::path target(path);
   if (!has_exr_extension(target)) {
-    throw IoError("write_warp_map: '" + path + "' must have the extension .exr");
+    throw IoError("'" + path + "': a warp map is written as OpenEXR, the name must end in .exr");
   }
   auto out = OIIO::ImageOutput::create(path);
-  if (!out) throw IoError("write_warp_map: no EXR writer for '" + path + "': " + OIIO::geterror());
+  if (!out) throw IoError("cannot write '" + path + "': no EXR writer: " + OIIO::geterror());
   OIIO::ImageSpec spec(static_cast<int>(map.width), static_cast<int>(map.height), 2,
                        OIIO::TypeDesc::FLOAT);
   spec.channelnames = {"x", "y"};
@@ -57,12 +59,12 @@ void oiio_write_warp_map(const std::string& path, const WarpMap& map) {
   spec.attribute(kSourceWidth, static_cast<int>(map.source_width));
   spec.attribute(kSourceHeight, static_cast<int>(map.source_height));
 
-  const fs::path tmp = oiio_temporary_sibling(target.string());
+  const fs::path tmp = temporary_sibling(path);
   auto fail = [&](const std::string& why) {
     out.reset();
     std::error_code ec;
     fs::remove(tmp, ec);
-    throw IoError("write_warp_map: cannot write '" + path + "': " + why);
+    throw IoError("cannot write '" + path + "': " + why);
   };
   if (!out->open(tmp.string(), spec)) fail(out->geterror());
   if (!out->write_image(OIIO::TypeDesc::FLOAT, map.xy.data())) fail(out->geterror());
@@ -73,11 +75,9 @@ void oiio_write_warp_map(const std::string& path, const WarpMap& map) {
   if (ec) fail(ec.message());
 }
 
-WarpMap oiio_read_warp_map(const std::string& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw IoError("read_warp_map: '" + path + "' does not exist");
+WarpMap oiio_read_warp_map(const std::string& path, const ImageReadOptions& options) {
   auto in = OIIO::ImageInput::open(path);
-  if (!in) throw IoError("read_warp_map: cannot read '" + path + "': " + OIIO::geterror());
+  if (!in) throw IoError("cannot read the warp map '" + path + "': " + OIIO::geterror());
   const OIIO::ImageSpec& spec = in->spec();
   int cx = -1, cy = -1;
   for (int c = 0; c < spec.nchannels; ++c) {
@@ -86,21 +86,29 @@ WarpMap oiio_read_warp_map(const std::string& path) {
     if (name == "y") cy = c;
   }
   if (cx < 0 || cy < 0) {
-    throw IoError("read_warp_map: '" + path + "' has no \"x\" and \"y\" channels (not a warp map)");
+    throw IoError("'" + path + "' has no \"x\" and \"y\" channels (not a warp map)");
   }
   const int sw = spec.get_int_attribute(kSourceWidth, -1);
   const int sh = spec.get_int_attribute(kSourceHeight, -1);
   if (sw <= 0 || sh <= 0) {
-    throw IoError("read_warp_map: '" + path + "' lacks the attributes " + kSourceWidth + " and " +
-                  kSourceHeight + " (not a warp map)");
+    throw IoError("'" + path + "' lacks the attributes " + kSourceWidth + " and " + kSourceHeight +
+                  " (not a warp map)");
   }
   if (spec.width <= 0 || spec.height <= 0 || spec.depth > 1) {
-    throw IoError("read_warp_map: '" + path + "' is not a 2D map");
+    throw IoError("'" + path + "' is not a 2D map");
   }
+  // The map's size is the output's; the source size it records is checked against the image
+  // it is applied to (apply_warp_map), which was read under the same limit.
+  check_pixel_limit(path, spec.width, spec.height, options);
   const int nc = spec.nchannels;
-  std::vector<float> all(static_cast<std::size_t>(spec.width) * spec.height * nc);
-  if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, all.data())) {
-    throw IoError("read_warp_map: cannot decode '" + path + "': " + in->geterror());
+  const std::optional<std::size_t> all_floats = checked_product({spec.width, spec.height, nc});
+  if (!all_floats) throw IoError("'" + path + "': the map's size overflows");
+  std::vector<float> all(*all_floats);
+  const bool decoded = in->read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, all.data());
+  const std::string damage = in->geterror();
+  if (!decoded || !damage.empty()) {
+    throw IoError("'" + path + "' is damaged or truncated: " +
+                  (damage.empty() ? std::string("the decoder failed") : damage));
   }
   WarpMap map;
   map.width = spec.width;
@@ -110,7 +118,7 @@ WarpMap oiio_read_warp_map(const std::string& path) {
   if (nc == 2 && cx == 0 && cy == 1) {
     map.xy = std::move(all);
   } else {
-    map.xy.resize(static_cast<std::size_t>(map.width) * map.height * 2);
+    map.xy.resize(checked_product({map.width, map.height, 2}).value());
     for (std::size_t p = 0; p < map.xy.size() / 2; ++p) {
       map.xy[2 * p] = all[p * nc + cx];
       map.xy[2 * p + 1] = all[p * nc + cy];

@@ -11,6 +11,7 @@
 
 #include "framefield/core/image.h"
 #include "framefield/core/types.h"
+#include "framefield/image/image_io.h"
 
 namespace framefield {
 
@@ -106,7 +107,8 @@ void apply_warp_map_into(const Image& source, const WarpMap& map, const Resample
 void write_warp_map(const std::string& path, const WarpMap& map);
 
 /// Reads a map written by write_warp_map. \throw IoError naming the file if it cannot be read,
-/// has no "x" and "y" channels or lacks the source size attributes.
-WarpMap read_warp_map(const std::string& path);
+/// has no "x" and "y" channels, lacks the source size attributes, or the map or the source
+/// it records is above options.max_pixels (image_io.h).
+WarpMap read_warp_map(const std::string& path, const ImageReadOptions& options = {});
 
 }  // namespace framefield
