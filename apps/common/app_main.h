@@ -105,4 +105,40 @@ inline std::string with_suffix(const std::string& path, const std::string& suffi
   return path.substr(0, dot) + suffix + path.substr(dot);
 }
 
+/// "dir/name.obj" + ".mtl" -> "dir/name.mtl" (appended when there is no extension).
+inline std::string with_extension(const std::string& path, const std::string& extension) {
+  const auto dot = path.find_last_of('.');
+  const auto slash = path.find_last_of('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) {
+    return path + extension;
+  }
+  return path.substr(0, dot) + extension;
+}
+
+/// The extension of the file name with its dot, lower case ("" if none): "A/b.OBJ" -> ".obj".
+inline std::string lower_extension(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  const std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
+  const auto dot = name.find_last_of('.');
+  if (dot == std::string::npos || dot == 0) return "";
+  std::string ext = name.substr(dot);
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+/// Runs `f`, prefixing the message of any framefield error with the flag the user gave
+/// ("--map-in: 'w.exr' has no ..."); the kind of error (and so the exit code) is kept.
+template <class F>
+decltype(auto) naming_flag(const std::string& flag, F&& f) {
+  try {
+    return f();
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(flag + ": " + e.what());
+  } catch (const SolverError& e) {
+    throw SolverError(flag + ": " + e.what());
+  } catch (const IoError& e) {
+    throw IoError(flag + ": " + e.what());
+  }
+}
+
 }  // namespace framefield::app

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <map>
 #include <string>
@@ -14,6 +15,7 @@
 #include "framefield/image/frame_warp.h"
 #include "framefield/image/image_io.h"
 #include "framefield/render/hatch.h"
+#include "output_files.h"
 
 namespace ff = framefield;
 
@@ -22,8 +24,15 @@ namespace {
 struct Args {
   std::string input, constraints, output, mesh_out, stats, hatch, map_out, map_in;
   ff::WarpOptions options;
+  std::int64_t max_pixels = ff::kDefaultMaxPixels;
   bool quiet = false, verbose = false;
 };
+
+/// The flags that only the solve reads: given with --map-in they would be ignored.
+const char* const kSolveOnlyFlags[] = {"--constraints", "--mesh-out",  "--stats",        "--hatch",
+                                       "--map-out",     "--triangles", "--min-angle",    "--canvas",
+                                       "--fidelity",    "--soft-pins", "--allow-flips",  "--lambda",
+                                       "--iterations",  "--tolerance", "--perturbation", "--seed"};
 
 double now_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -75,6 +84,9 @@ void add_flags(CLI::App& app, Args& a) {
                "Do not limit the deformation steps that would invert triangles");
   app.add_option("--threads", o.resample.threads, "Resampling threads (0: all cores)")
       ->check(CLI::Range(0, 1024));
+  app.add_option("--max-pixels", a.max_pixels,
+                 "Refuse images above this many pixels (input, --map-in map, output canvas)")
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 40));
   app.add_flag("-q,--quiet", a.quiet, "Print nothing but errors");
   app.add_flag("-v,--verbose", a.verbose, "Print every stage and every constraint's error");
 }
@@ -104,16 +116,60 @@ void print_report(const Args& a, const ff::WarpSolution& s, const ff::Canvas& ca
     std::fprintf(stderr, "  pin %zu: %.3g px from its source position\n", i, s.pin_error[i]);
 }
 
+/// Declares every output with the checks of its name and format, before any work: a run
+/// that cannot write one of them fails before solving and writes none.
+void plan_outputs(const Args& a, ff::app::OutputFiles& files) {
+  files.add_input("the input image", a.input);
+  if (!a.constraints.empty()) files.add_input("-c", a.constraints);
+  if (!a.map_in.empty()) files.add_input("--map-in", a.map_in);
+  const auto image_format = [](const std::string& p) { ff::check_image_format(p); };
+  files.add("-o", a.output, image_format);
+  if (!a.mesh_out.empty()) {
+    files.add("--mesh-out", a.mesh_out, [](const std::string& p) {
+      if (ff::app::lower_extension(p) != ".obj")
+        throw ff::IoError("'" + p + "': the mesh is written as OBJ, the name must end in .obj");
+    });
+    files.add("the .mtl of --mesh-out", ff::app::with_extension(a.mesh_out, ".mtl"));
+  }
+  if (!a.map_out.empty())
+    files.add("--map-out", a.map_out, [](const std::string& p) { ff::check_warp_map_format(p); });
+  if (!a.hatch.empty()) {
+    files.add("--hatch", a.hatch, image_format);
+    files.add("the deformed hatching of --hatch", ff::app::with_suffix(a.hatch, "_warped"),
+              image_format);
+  }
+  if (!a.stats.empty()) files.add("--stats", a.stats);
+}
+
+/// Refuses an output canvas above the pixel limit before it is allocated.
+void check_canvas_size(const ff::Canvas& canvas, std::int64_t max_pixels) {
+  if (static_cast<double>(canvas.width) * static_cast<double>(canvas.height) >
+      static_cast<double>(max_pixels)) {
+    throw ff::InvalidInput("the warped image would be " + std::to_string(canvas.width) + " x " +
+                           std::to_string(canvas.height) + " pixels, above the limit of " +
+                           std::to_string(max_pixels) + " (--max-pixels raises it)");
+  }
+}
+
 int run(const Args& a) {
+  ff::app::OutputFiles files("framewarp");
+  plan_outputs(a, files);
+  ff::ImageReadOptions limits;
+  limits.max_pixels = a.max_pixels;
+  limits.max_pixels_hint = "--max-pixels";
+
   double io = 0.0;
   double t = now_seconds();
-  const ff::Image source = ff::read_image(a.input);
+  ff::Image source = ff::read_image(a.input, limits);
   io += now_seconds() - t;
 
   if (!a.map_in.empty()) {
-    const ff::WarpMap map = ff::read_warp_map(a.map_in);
-    const ff::Image out = ff::apply_warp_map(source, map, a.options.resample);
-    ff::write_image(a.output, out);
+    const ff::WarpMap map =
+        ff::app::naming_flag("--map-in", [&] { return ff::read_warp_map(a.map_in, limits); });
+    ff::Image out = ff::apply_warp_map(source, map, a.options.resample);
+    out.icc_profile = source.icc_profile;
+    files.write(a.output, [&](const std::string& p) { ff::write_image(p, out); });
+    files.commit();
     if (!a.quiet)
       std::fprintf(stderr, "%s: %lld x %lld, applied %s\n", a.output.c_str(),
                    static_cast<long long>(out.width), static_cast<long long>(out.height),
@@ -125,14 +181,25 @@ int run(const Args& a) {
   const ff::ConstraintSet constraints = ff::read_constraints(a.constraints, w, h);
   ff::WarpSolution solution = ff::solve_warp(w, h, constraints, a.options);
   const ff::Canvas canvas = ff::warp_canvas(solution, a.options.canvas);
-  const ff::Image warped = ff::render_warp(source, solution, canvas, a.options.resample);
+  check_canvas_size(canvas, a.max_pixels);
+  ff::Image warped = ff::render_warp(source, solution, canvas, a.options.resample);
+  warped.icc_profile = source.icc_profile;
 
   t = now_seconds();
-  ff::write_image(a.output, warped);
-  if (!a.mesh_out.empty()) ff::write_warp_obj(a.mesh_out, solution, a.input);
-  if (!a.map_out.empty()) ff::write_warp_map(a.map_out, ff::warp_map(solution, canvas));
+  files.write(a.output, [&](const std::string& p) { ff::write_image(p, warped); });
+  if (!a.mesh_out.empty()) {
+    files.write(a.mesh_out,
+                [&](const std::string& p) { ff::write_warp_obj(p, solution, a.input); });
+  }
+  if (!a.map_out.empty()) {
+    files.write(a.map_out, [&](const std::string& p) {
+      ff::write_warp_map(p, ff::warp_map(solution, canvas));
+    });
+  }
   if (!a.hatch.empty()) {
-    ff::write_image(a.hatch, ff::hatch_image(source, solution.mesh, solution.field));
+    ff::Image hatch = ff::hatch_image(source, solution.mesh, solution.field);
+    hatch.icc_profile = source.icc_profile;
+    files.write(a.hatch, [&](const std::string& p) { ff::write_image(p, hatch); });
     ff::TriMesh deformed = solution.mesh;
     deformed.V = solution.deformation.V;
     deformed.V.col(0).array() -= canvas.origin_x;
@@ -140,11 +207,17 @@ int run(const Args& a) {
     ff::update_geometry(deformed, "deformed mesh");
     const ff::DeformedField moved =
         ff::deformed_frame_field(solution.mesh, deformed, solution.field);
-    ff::write_image(ff::app::with_suffix(a.hatch, "_warped"),
-                    ff::hatch_image(warped, deformed, moved.frames));
+    ff::Image hatch_warped = ff::hatch_image(warped, deformed, moved.frames);
+    hatch_warped.icc_profile = source.icc_profile;
+    files.write(ff::app::with_suffix(a.hatch, "_warped"),
+                [&](const std::string& p) { ff::write_image(p, hatch_warped); });
   }
   io += now_seconds() - t;
-  if (!a.stats.empty()) ff::write_warp_stats(a.stats, solution, canvas, io);
+  if (!a.stats.empty()) {
+    files.write(a.stats,
+                [&](const std::string& p) { ff::write_warp_stats(p, solution, canvas, io); });
+  }
+  files.commit();
   print_report(a, solution, canvas, io);
   return 0;
 }
@@ -174,6 +247,12 @@ int main(int argc, char** argv) {
         if (args.constraints.empty() && args.map_in.empty())
           throw CLI::ValidationError("--constraints",
                                      "one of --constraints or --map-in is required");
+        if (!args.map_in.empty())
+          for (const char* flag : kSolveOnlyFlags)
+            if (app.count(flag) > 0)
+              throw CLI::ValidationError(
+                  flag, std::string("has no effect with --map-in, which applies a saved warp "
+                                    "without solving"));
       },
       [&] { return run(args); });
 }
