@@ -1,4 +1,5 @@
-if(NOT TARGET framefield_field OR NOT TARGET framefield_deform OR NOT TARGET framefield_render)
+if(NOT TARGET framefield_field OR NOT TARGET framefield_deform OR NOT TARGET framefield_render
+   OR NOT TARGET framefield_image)
   message(STATUS "framequad: skipped (needs the field, deform and render modules)")
   return()
 endif()
@@ -6,7 +7,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 add_executable(framequad main.cpp)
 target_link_libraries(framequad PRIVATE framefield::field framefield::deform framefield::render
-  CLI11::CLI11 nlohmann_json::nlohmann_json)
+  framefield::image CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(framequad PRIVATE FRAMEFIELD_VERSION="${PROJECT_VERSION}")
 target_include_directories(framequad PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
 framefield_warnings(framequad)

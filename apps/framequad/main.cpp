@@ -11,15 +11,15 @@
 #include <string>
 
 #include "app_main.h"
-#include "framefield/core/file_io.h"
 #include "framefield/core/error.h"
+#include "framefield/core/file_io.h"
 #include "framefield/core/mesh_io.h"
 #include "framefield/deform/frame_deformer.h"
 #include "framefield/field/constraint_sources.h"
 #include "framefield/field/frame_field_interpolation.h"
 #include "framefield/field/singularities.h"
+#include "framefield/image/image_io.h"
 #include "framefield/render/hatch_render.h"
-#include "framefield/render/png_io.h"
 
 namespace ff = framefield;
 
@@ -109,6 +109,9 @@ void write_field(const std::string& path, const ff::TriMesh& mesh, const ff::Fra
 }
 
 int run(const Args& a) {
+  if (!a.hatch.empty()) {  // a picture format the name asks for, checked before any work
+    ff::app::naming_flag("--hatch", [&] { ff::check_image_format(a.hatch); });
+  }
   ff::MeshReadOptions read_options;
   if (a.keep_largest) read_options.components = ff::ComponentMode::kKeepLargest;
   ff::MeshReport report;
@@ -137,13 +140,13 @@ int run(const Args& a) {
   }
   if (!a.field_out.empty()) write_field(a.field_out, mesh, field);
   if (!a.hatch.empty()) {
-    ff::write_png(a.hatch, ff::render_hatched_mesh(mesh, field, a.render));
+    ff::write_image(a.hatch, ff::render_hatched_mesh(mesh, field, a.render));
     ff::TriMesh moved = mesh;
     moved.V = deformed.V;
     ff::update_geometry(moved, "deformed mesh");
     const ff::DeformedField df = ff::deformed_frame_field(mesh, moved, field);
-    ff::write_png(ff::app::with_suffix(a.hatch, "_deformed"),
-                  ff::render_hatched_mesh(moved, df.frames, a.render));
+    ff::write_image(ff::app::with_suffix(a.hatch, "_deformed"),
+                    ff::render_hatched_mesh(moved, df.frames, a.render));
   }
   if (!a.stats.empty()) {
     nlohmann::json j;

@@ -5,6 +5,11 @@ if(TARGET framewarp)
     SOURCES framewarp_test.cpp
     LIBS framefield::image nlohmann_json::nlohmann_json)
   add_dependencies(framewarp_test framewarp)
+  # Its outputs and inputs: checked before solving, all or none written, hostile images.
+  framefield_add_test(framewarp_outputs_test
+    SOURCES framewarp_outputs_test.cpp
+    LIBS framefield::image)
+  add_dependencies(framewarp_outputs_test framewarp)
 endif()
 
 if(TARGET framequad)
@@ -12,4 +17,7 @@ if(TARGET framequad)
     SOURCES framequad_test.cpp
     LIBS framefield::core nlohmann_json::nlohmann_json)
   add_dependencies(framequad_test framequad)
+  # Its pictures go through the image codecs (the format follows the name).
+  framefield_add_test(framequad_outputs_test SOURCES framequad_outputs_test.cpp)
+  add_dependencies(framequad_outputs_test framequad)
 endif()
