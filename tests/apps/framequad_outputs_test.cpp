@@ -12,9 +12,7 @@
 
 namespace fs = std::filesystem;
 
-using framefield::test::Outcome;
-using framefield::test::run_app;
-using framefield::test::unique_name;
+using namespace framefield::test;  // run_app, unique_name, Outcome
 
 namespace {
 

@@ -21,9 +21,7 @@
 namespace fs = std::filesystem;
 namespace ff = framefield;
 
-using framefield::test::Outcome;
-using framefield::test::run_app;
-using framefield::test::unique_name;
+using namespace framefield::test;  // run_app, unique_name, Outcome
 
 namespace {
 
@@ -62,16 +60,11 @@ std::string file_bytes(const std::string& path) {
   return s.str();
 }
 
-/// A 64 x 48 RGB gradient (PNG) in `dir`.
+/// A small RGB picture (64 x 48, PNG) in `dir`: every byte different from its neighbours.
 std::string small_image(const std::string& dir) {
   ff::Image img(64, 48, 3, ff::PixelType::u8);
-  for (int y = 0; y < 48; ++y)
-    for (int x = 0; x < 64; ++x) {
-      std::uint8_t* p = img.pixels<std::uint8_t>() + (y * 64 + x) * 3;
-      p[0] = static_cast<std::uint8_t>(4 * x);
-      p[1] = static_cast<std::uint8_t>(5 * y);
-      p[2] = static_cast<std::uint8_t>((x * y) % 256);
-    }
+  for (std::size_t k = 0; k < img.data.size(); ++k)
+    img.data[k] = static_cast<std::uint8_t>((k * 37) % 251);
   const std::string path = dir + "/small.png";
   ff::write_image(path, img);
   return path;

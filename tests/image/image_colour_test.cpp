@@ -13,31 +13,16 @@
 
 #include "framefield/core/image.h"
 #include "framefield/image/image_io.h"
+#include "test_files.h"
 
 using namespace framefield;
+using namespace framefield::test;  // scratch_folder, file_bytes, write_bytes
 namespace fs = std::filesystem;
 
 namespace {
 
-fs::path scratch() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir =
-      fs::temp_directory_path() / ("framefield_colour_" + std::string(info->name()) + "_" +
-                                   std::to_string(std::hash<std::string>{}(FRAMEFIELD_BIN_DIR)));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
 std::string data_file(const std::string& name) {
   return std::string(FRAMEFIELD_SOURCE_DIR) + "/tests/data/image/" + name;
-}
-
-std::string file_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 void put_be32(std::vector<std::uint8_t>& b, std::size_t at, std::uint32_t v) {
@@ -120,7 +105,7 @@ TEST(ImageColour, PortraitJpegFromAPhoneIsTurnedUpright) {
 }
 
 TEST(ImageColour, IccProfileIsCarriedThroughPngJpegAndTiff) {
-  const fs::path dir = scratch();
+  const fs::path dir = scratch_folder();
   Image rgb = gradient(9, 5, 3);
   rgb.icc_profile = icc_profile("RGB ", "rgb");
   for (const char* name : {"p.png", "p.jpg", "p.tif"}) {
@@ -148,7 +133,7 @@ TEST(ImageColour, IccProfileIsCarriedThroughPngJpegAndTiff) {
 }
 
 TEST(ImageColour, AProfileThatDoesNotFitIsDroppedNotWritten) {
-  const fs::path dir = scratch();
+  const fs::path dir = scratch_folder();
   // A grey photo's profile on an RGB picture (e.g. a hatching drawn over it) would make the
   // file invalid: it is left out. OpenEXR holds linear values, so no display profile either.
   Image rgb = gradient(9, 5, 3);
@@ -175,7 +160,7 @@ TEST(ImageColour, ARealPhotoKeepsItsAdobeRgbProfile) {
 }
 
 TEST(ImageColour, EightBitIntoExrIsLinearisedAndComesBackExactly) {
-  const fs::path dir = scratch();
+  const fs::path dir = scratch_folder();
   Image im(256, 1, 2, PixelType::u8);  // grey + alpha: every value, alpha 255 - value
   for (int v = 0; v < 256; ++v) {
     im.data[2 * v] = static_cast<std::uint8_t>(v);

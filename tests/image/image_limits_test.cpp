@@ -20,27 +20,13 @@
 #include "framefield/core/storage.h"
 #include "framefield/image/image_io.h"
 #include "framefield/image/resample.h"
+#include "test_files.h"
 
 using namespace framefield;
+using namespace framefield::test;  // scratch_folder, file_bytes, write_bytes
 namespace fs = std::filesystem;
 
 namespace {
-
-/// A scratch folder private to the running test.
-fs::path scratch() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir =
-      fs::temp_directory_path() / ("framefield_limits_" + std::string(info->name()) + "_" +
-                                   std::to_string(std::hash<std::string>{}(FRAMEFIELD_BIN_DIR)));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string write_bytes(const fs::path& path, const std::string& bytes) {
-  std::ofstream(path, std::ios::binary) << bytes;
-  return path.string();
-}
 
 /// The message of the IoError that reading `path` throws ("" if it does not throw one).
 std::string read_error(const std::string& path, const ImageReadOptions& options = {}) {
@@ -121,7 +107,7 @@ TEST(ImageLimits, AnImageWhoseSizeOverflowsCannotBeMade) {
 }
 
 TEST(ImageLimits, PpmSizesThatWrapAroundAreRefused) {
-  const fs::path dir = scratch();
+  const fs::path dir = scratch_folder();
   // width x height x 6 wraps around 2^64 to 11936 bytes, which the file holds.
   const std::string wrap = write_bytes(
       dir / "wrap.ppm", "P6\n2147380029 1431724848\n65535\n" + std::string(11936, '\x7f'));
@@ -137,7 +123,7 @@ TEST(ImageLimits, PpmSizesThatWrapAroundAreRefused) {
 }
 
 TEST(ImageLimits, HugePpmHeaderIsTooLargeWithTheFileName) {
-  const fs::path dir = scratch();
+  const fs::path dir = scratch_folder();
   const std::string big = write_bytes(dir / "big.ppm", "P6\n99999999 99999999\n255\n");
   expect_contains(read_error(big), {"big.ppm", "99999999 x 99999999", "too large", "268435456"});
   ImageReadOptions hinted;
@@ -147,7 +133,7 @@ TEST(ImageLimits, HugePpmHeaderIsTooLargeWithTheFileName) {
 }
 
 TEST(ImageLimits, PpmHeaderClaimingMoreThanTheFileIsTruncatedBeforeAllocating) {
-  const fs::path dir = scratch();
+  const fs::path dir = scratch_folder();
   const std::string claim = write_bytes(dir / "claim.ppm", "P6\n40000 40000\n255\nabc");
   // Under the default limit it is too large; with the limit raised, the file size is checked
   // before the 4.8 GB the header asks for are allocated.
@@ -162,7 +148,7 @@ TEST(ImageLimits, PpmHeaderClaimingMoreThanTheFileIsTruncatedBeforeAllocating) {
 }
 
 TEST(ImageLimits, PngHeaderAboveTheLimitIsRefusedBeforeAllocating) {
-  const fs::path dir = scratch();
+  const fs::path dir = scratch_folder();
   const std::string bomb = write_bytes(dir / "bomb.png", png_claiming(100000, 100000));
   expect_contains(read_error(bomb), {"bomb.png", "100000 x 100000", "too large"});
   expect_within_one_gib([&] { return read_error(bomb).find("too large") != std::string::npos; });
@@ -170,7 +156,7 @@ TEST(ImageLimits, PngHeaderAboveTheLimitIsRefusedBeforeAllocating) {
 }
 
 TEST(ImageLimits, TheLimitIsExactAndAppliesToEveryFormatAndToWarpMaps) {
-  const fs::path dir = scratch();
+  const fs::path dir = scratch_folder();
   const Image im(100, 50, 3, PixelType::u8);
   for (const char* name : {"a.png", "a.ppm", "a.tif", "a.jpg"}) {
     const std::string path = (dir / name).string();
@@ -203,7 +189,7 @@ TEST(ImageLimits, TheLimitIsExactAndAppliesToEveryFormatAndToWarpMaps) {
 }
 
 TEST(ImageLimits, PnmMaxvalIsCheckedAndOtherMaxvalsAreScaled) {
-  const fs::path dir = scratch();
+  const fs::path dir = scratch_folder();
   const std::string big = write_bytes(dir / "maxval.ppm", "P6\n1 1\n65536\n" + std::string(6, 'x'));
   expect_contains(read_error(big), {"maxval.ppm", "maxval 65536", "1 to 65535"});
   const std::string zero = write_bytes(dir / "zero.pgm", "P5\n1 1\n0\n" + std::string(1, '\0'));
@@ -230,7 +216,7 @@ TEST(ImageLimits, PnmMaxvalIsCheckedAndOtherMaxvalsAreScaled) {
 }
 
 TEST(ImageLimits, MalformedPnmHeadersSayWhatIsWrong) {
-  const fs::path dir = scratch();
+  const fs::path dir = scratch_folder();
   expect_contains(read_error(write_bytes(dir / "w.ppm", "P6\nx 4\n255\n")),
                   {"w.ppm", "width is not a number"});
   expect_contains(read_error(write_bytes(dir / "h.ppm", "P6\n4 ")), {"h.ppm", "before the height"});
@@ -242,13 +228,10 @@ TEST(ImageLimits, MalformedPnmHeadersSayWhatIsWrong) {
 }
 
 TEST(ImageLimits, TruncatedJpegAndPngAreErrorsNamingTheFile) {
-  const fs::path dir = scratch();
+  const fs::path dir = scratch_folder();
   for (const char* name : {"rocket.jpg", "coffee.png"}) {
     const std::string photo = std::string(FRAMEFIELD_SOURCE_DIR) + "/images/" + name;
-    std::ifstream in(photo, std::ios::binary);
-    std::stringstream bytes;
-    bytes << in.rdbuf();
-    const std::string whole = bytes.str();
+    const std::string whole = file_bytes(photo);
     ASSERT_GT(whole.size(), 10000u);
     const std::string cut =
         write_bytes(dir / (std::string("cut_") + name), whole.substr(0, whole.size() / 2));
