@@ -75,21 +75,24 @@ TEST(HatchUV, QuarterTurnsMatchAcrossEdgesOnACurvedSurface) {
   // On a sphere with the face-basis field, the frames jump between faces by
   // arbitrary angles; the matching must pick the turn whose transported frame is
   // closest, so the combed frames of tree neighbours differ by less than 45 degrees.
+  // Both layers share the combing; each has its own tree.
   const TriMesh mesh = make_icosphere(2);
   const FrameField field = identity_frame_field(mesh.num_faces());
   const HatchUV uv = hatch_uv(mesh, field, 0.1);
-  const HatchLayerUV& layer = uv.layer[0];
-  int checked = 0;
-  for (int e = 0; e < mesh.num_edges(); ++e) {
-    if (!layer.tree(e)) continue;
-    EXPECT_EQ(layer.seam(e), 0);
-    const int f0 = mesh.EF(e, 0), f1 = mesh.EF(e, 1);
-    const double a0 = layer.turns(f0) * 0.5 * kPi + field.theta(f0);
-    const double a1 = layer.turns(f1) * 0.5 * kPi + field.theta(f1) + mesh.transport(e);
-    EXPECT_LE(std::abs(wrap_centered(a0 - a1, 2.0 * kPi)), 0.25 * kPi + 1e-9) << "edge " << e;
-    ++checked;
+  EXPECT_EQ(uv.layer[0].turns, uv.layer[1].turns);
+  for (const HatchLayerUV& layer : uv.layer) {
+    int checked = 0;
+    for (int e = 0; e < mesh.num_edges(); ++e) {
+      if (!layer.tree(e)) continue;
+      EXPECT_EQ(layer.seam(e), 0);
+      const int f0 = mesh.EF(e, 0), f1 = mesh.EF(e, 1);
+      const double a0 = layer.turns(f0) * 0.5 * kPi + field.theta(f0);
+      const double a1 = layer.turns(f1) * 0.5 * kPi + field.theta(f1) + mesh.transport(e);
+      EXPECT_LE(std::abs(wrap_centered(a0 - a1, 2.0 * kPi)), 0.25 * kPi + 1e-9) << "edge " << e;
+      ++checked;
+    }
+    EXPECT_EQ(checked, mesh.num_faces() - 1);  // a spanning tree of the closed sphere
   }
-  EXPECT_GT(checked, mesh.num_faces() / 2);
 }
 
 TEST(HatchUV, BadInputThrowsNamingTheArgument) {

@@ -4,6 +4,7 @@
 #include <queue>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include "framefield/core/error.h"
@@ -58,14 +59,82 @@ Vec2 edge_direction(const TriMesh& mesh, const MatXd& UV, int f, int e) {
   return n > 0.0 ? Vec2(d / n) : Vec2(Vec2::Zero());
 }
 
-HatchLayerUV build_layer(const TriMesh& mesh, const std::vector<Mat2>& frames, int layer) {
+// The frame of the face across edge e from face `from`, expressed in the basis of `from`.
+Mat2 transported(const TriMesh& mesh, const Mat2& frame, int e, int from) {
+  const double a = mesh.EF(e, 0) == from ? mesh.transport(e) : -mesh.transport(e);
+  return rotation(a) * frame;
+}
+
+// The quarter turn k of `frame` (already in the reference face's basis) closest to
+// `reference`, and its squared Frobenius distance relative to the two sizes.
+std::pair<int, double> best_turn(const Mat2& reference, const Mat2& frame) {
+  int best = 0;
+  double best_err = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    const double err = (reference - quarter_turn(frame, k)).squaredNorm();
+    if (k == 0 || err < best_err) {
+      best = k;
+      best_err = err;
+    }
+  }
+  return {best, best_err / (reference.squaredNorm() + frame.squaredNorm())};
+}
+
+// One combing of the 4-RoSy frame field for both layers: the quarter turn of every
+// face, chosen over a spanning tree grown smoothest edge first (Prim's order), so
+// that the edges where the combed frames jump by a quarter turn gather where the
+// field turns most (around its singularities). `tree` receives 1 on the tree's
+// edges (#E).
+VecXi comb_frames(const TriMesh& mesh, const std::vector<Mat2>& frames, std::vector<char>& tree) {
+  const int nf = mesh.num_faces();
+  VecXi turns = VecXi::Zero(nf);
+  std::vector<Mat2> combed(nf);
+  std::vector<char> done(nf, 0);
+  tree.assign(mesh.num_edges(), 0);
+  using Item = std::tuple<double, int, int, int>;  // -mismatch, -edge, parent, turn of the child
+  std::priority_queue<Item> heap;
+  auto push_edges = [&](int f) {
+    for (int i = 0; i < 3; ++i) {
+      const int g = mesh.TT(f, i);
+      if (g < 0 || done[g]) continue;
+      const int e = mesh.FE(f, i);
+      const auto [k, mismatch] = best_turn(combed[f], transported(mesh, frames[g], e, f));
+      heap.emplace(-mismatch, -e, f, k);
+    }
+  };
+  for (int root = 0; root < nf; ++root) {
+    if (done[root]) continue;
+    combed[root] = frames[root];
+    done[root] = 1;
+    push_edges(root);
+    while (!heap.empty()) {
+      const auto [neg_mismatch, neg_e, p, k] = heap.top();
+      heap.pop();
+      (void)neg_mismatch;
+      const int e = -neg_e;
+      const int c = mesh.EF(e, 0) == p ? mesh.EF(e, 1) : mesh.EF(e, 0);
+      if (done[c]) continue;
+      turns(c) = k;
+      combed[c] = quarter_turn(frames[c], k);
+      done[c] = 1;
+      tree[e] = 1;
+      push_edges(c);
+    }
+  }
+  return turns;
+}
+
+// One layer on the combed frames: the translations are joined over a spanning tree
+// of the edges across which the combed frames match (they include the combing's
+// tree, so every face is reached), grown across the layer's lines first.
+HatchLayerUV build_layer(const TriMesh& mesh, const std::vector<Mat2>& combed,
+                         const std::vector<char>& matched, const VecXi& turns, int layer) {
   const int nf = mesh.num_faces();
   HatchLayerUV out;
   out.UV.setZero(nf, 6);
-  out.turns.setZero(nf);
+  out.turns = turns;
   out.seam.setZero(mesh.num_edges());
   out.tree.setZero(mesh.num_edges());
-  std::vector<Mat2> combed(nf);
   std::vector<char> done(nf, 0);
   // Layer 0 draws iso-lines of u(1): an edge crosses them best when its texture
   // direction has a large u(1) component. Layer 1 likewise with u(0).
@@ -76,15 +145,14 @@ HatchLayerUV build_layer(const TriMesh& mesh, const std::vector<Mat2>& frames, i
   auto push_edges = [&](int f) {
     for (int i = 0; i < 3; ++i) {
       const int g = mesh.TT(f, i);
-      if (g < 0 || done[g]) continue;
       const int e = mesh.FE(f, i);
+      if (g < 0 || done[g] || !matched[e]) continue;
       const double priority = std::abs(edge_direction(mesh, out.UV, f, e)(across));
       heap.emplace(priority, -e, f);
     }
   };
-  auto place = [&](int f, const Mat2& G, const Vec2& t) {
-    combed[f] = G;
-    const Eigen::Matrix<double, 2, 3> U = G.inverse() * local_corners(mesh, f);
+  auto place = [&](int f, const Vec2& t) {
+    const Eigen::Matrix<double, 2, 3> U = combed[f].inverse() * local_corners(mesh, f);
     for (int i = 0; i < 3; ++i) {
       out.UV(f, 2 * i) = U(0, i) + t(0);
       out.UV(f, 2 * i + 1) = U(1, i) + t(1);
@@ -94,7 +162,7 @@ HatchLayerUV build_layer(const TriMesh& mesh, const std::vector<Mat2>& frames, i
 
   for (int root = 0; root < nf; ++root) {
     if (done[root]) continue;
-    place(root, frames[root], Vec2::Zero());
+    place(root, Vec2::Zero());
     push_edges(root);
     while (!heap.empty()) {
       const auto [priority, neg_e, p] = heap.top();
@@ -103,28 +171,14 @@ HatchLayerUV build_layer(const TriMesh& mesh, const std::vector<Mat2>& frames, i
       const int e = -neg_e;
       const int c = mesh.EF(e, 0) == p ? mesh.EF(e, 1) : mesh.EF(e, 0);
       if (done[c]) continue;
-      // Child frame vectors expressed in the parent's basis.
-      const double a = mesh.EF(e, 0) == p ? mesh.transport(e) : -mesh.transport(e);
-      const Mat2 M = rotation(a) * frames[c];
-      int best = 0;
-      double best_err = 0.0;
-      for (int k = 0; k < 4; ++k) {
-        const double err = (combed[p] - quarter_turn(M, k)).squaredNorm();
-        if (k == 0 || err < best_err) {
-          best = k;
-          best_err = err;
-        }
-      }
-      const Mat2 G = quarter_turn(frames[c], best);
-      out.turns(c) = best;
       // Translation that makes the two shared vertices agree on average.
-      const Eigen::Matrix<double, 2, 3> U = G.inverse() * local_corners(mesh, c);
+      const Eigen::Matrix<double, 2, 3> U = combed[c].inverse() * local_corners(mesh, c);
       Vec2 t = Vec2::Zero();
       for (int s = 0; s < 2; ++s) {
         const int v = mesh.EV(e, s);
         t += corner_uv(out.UV, p, corner_of(mesh, p, v)) - U.col(corner_of(mesh, c, v));
       }
-      place(c, G, 0.5 * t);
+      place(c, 0.5 * t);
       out.tree(e) = 1;
       push_edges(c);
     }
@@ -175,8 +229,17 @@ HatchUV hatch_uv(const TriMesh& mesh, const FrameField& field, double scale) {
   const int nf = mesh.num_faces();
   std::vector<Mat2> frames(nf);
   for (int f = 0; f < nf; ++f) frames[f] = scale * field.frame(f);
+  std::vector<char> matched;  // the combing's tree, then every edge without a quarter turn
+  const VecXi turns = comb_frames(mesh, frames, matched);
+  std::vector<Mat2> combed(nf);
+  for (int f = 0; f < nf; ++f) combed[f] = quarter_turn(frames[f], turns(f));
+  for (int e = 0; e < mesh.num_edges(); ++e) {
+    const int f0 = mesh.EF(e, 0), f1 = mesh.EF(e, 1);
+    if (f1 >= 0 && !matched[e])
+      matched[e] = best_turn(combed[f0], transported(mesh, combed[f1], e, f0)).first == 0;
+  }
   HatchUV uv;
-  for (int l = 0; l < 2; ++l) uv.layer[l] = build_layer(mesh, frames, l);
+  for (int l = 0; l < 2; ++l) uv.layer[l] = build_layer(mesh, combed, matched, turns, l);
   return uv;
 }
 

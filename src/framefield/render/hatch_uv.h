@@ -5,13 +5,16 @@
 /// iso-lines of u(1) run along v, spaced by s times the part of w normal to v, and
 /// the iso-lines of u(0) run along w, spaced by s times the part of v normal to w.
 ///
-/// The faces are joined greedily over a spanning tree (Prim's order): across each
-/// tree edge the child takes the quarter turn of its frame that best matches the
-/// parent's (after transport) and the translation that makes the shared edge agree.
-/// Non-tree edges where the two sides disagree are seams. Two layers are built, one
-/// per line family; each prefers growing across edges that cross its lines (edges
-/// near-perpendicular to the lines in texture space), so that its seams run along
-/// its lines, where a mismatch only changes one spacing and breaks no line.
+/// The field is combed once for both layers: over a spanning tree grown smoothest
+/// edge first (Prim's order), every face takes the quarter turn of its frame that
+/// best matches its parent's (after transport). Both layers use these combed frames
+/// [v w], so in every face layer 0 runs along v and layer 1 along w: each face shows
+/// both families. Each layer then joins the translations over its own spanning tree
+/// of the edges across which the combed frames match, preferring edges that cross
+/// its lines (edges near-perpendicular to the lines in texture space), so that its
+/// seams run along its lines, where a mismatch only changes one spacing and breaks
+/// no line. Non-tree edges where the two sides disagree are seams (they include the
+/// edges where the combing jumps by a quarter turn).
 
 #include "framefield/core/frame_field.h"
 #include "framefield/core/tri_mesh.h"
@@ -21,14 +24,16 @@ namespace framefield {
 /// Coordinates of one hatching layer.
 struct HatchLayerUV {
   MatXd UV;     ///< #F x 6: (u0, u1) of corners 0, 1, 2 of every face, in hatch units
-  VecXi turns;  ///< #F quarter turns k applied to the canonical frame: F_t R(k pi / 2)
+  VecXi turns;  ///< #F quarter turns k applied to the canonical frame: F_t R(k pi / 2) (the
+                ///< same in both layers)
   VecXi tree;   ///< #E: 1 on the edges of the spanning tree (the sides share the edge's mid-point)
   VecXi seam;   ///< #E: 1 on interior non-tree edges where the two sides disagree, else 0
   int num_seams = 0;
 };
 
-/// Both layers. Layer 0 draws the iso-lines of u(1) (along the first frame vector),
-/// layer 1 the iso-lines of u(0) (along the second); each layer has its own tree.
+/// Both layers. Layer 0 draws the iso-lines of u(1) (along the first combed frame
+/// vector), layer 1 the iso-lines of u(0) (along the second); they share the quarter
+/// turns and each has its own tree.
 struct HatchUV {
   HatchLayerUV layer[2];
 };
