@@ -136,14 +136,18 @@ int run(const Args& a) {
       ff::write_obj(a.deformed_out, deformed.V, mesh.F);
   }
   if (!a.field_out.empty()) write_field(a.field_out, mesh, field);
+  double t_hatch = 0.0;
   if (!a.hatch.empty()) {
-    ff::write_png(a.hatch, ff::render_hatched_mesh(mesh, field, a.render));
+    t0 = Clock::now();
+    const ff::Image field_picture = ff::render_hatched_mesh(mesh, field, a.render);
     ff::TriMesh moved = mesh;
     moved.V = deformed.V;
     ff::update_geometry(moved, "deformed mesh");
     const ff::DeformedField df = ff::deformed_frame_field(mesh, moved, field);
-    ff::write_png(ff::app::with_suffix(a.hatch, "_deformed"),
-                  ff::render_hatched_mesh(moved, df.frames, a.render));
+    const ff::Image deformed_picture = ff::render_hatched_mesh(moved, df.frames, a.render);
+    t_hatch = since(t0);
+    ff::write_png(a.hatch, field_picture);
+    ff::write_png(ff::app::with_suffix(a.hatch, "_deformed"), deformed_picture);
   }
   if (!a.stats.empty()) {
     nlohmann::json j;
@@ -161,7 +165,7 @@ int run(const Args& a) {
     j["repairs"] = {{"unused_vertices_removed", report.num_unused_vertices_removed},
                     {"polygons_split", report.num_polygons_split},
                     {"components_dropped", report.num_components_dropped}};
-    j["timings"] = {{"interpolate", t_interpolate}, {"deform", t_deform}};
+    j["timings"] = {{"interpolate", t_interpolate}, {"deform", t_deform}, {"hatch", t_hatch}};
     ff::write_file_atomically(a.stats, j.dump(2) + "\n");
   }
   if (!a.quiet)
@@ -172,8 +176,9 @@ int run(const Args& a) {
                  deformed.flipped_triangles, sing.positive, sing.negative, sing.index_sum,
                  ff::euler_characteristic(mesh));
   if (a.verbose)
-    std::fprintf(stderr, "  interpolate %.3f s, deform %.3f s (%d iterations%s)\n", t_interpolate,
-                 t_deform, deformed.iterations, deformed.converged ? ", converged" : "");
+    std::fprintf(stderr, "  interpolate %.3f s, deform %.3f s (%d iterations%s), hatch %.3f s\n",
+                 t_interpolate, t_deform, deformed.iterations,
+                 deformed.converged ? ", converged" : "", t_hatch);
   return 0;
 }
 

@@ -93,10 +93,10 @@ void print_report(const Args& a, const ff::WarpSolution& s, const ff::Canvas& ca
   if (!a.verbose) return;
   std::fprintf(stderr,
                "  triangulate %.3f s, interpolate %.3f s, deform %.3f s (%d iterations%s), "
-               "resample %.3f s, io %.3f s\n",
+               "resample %.3f s, hatch %.3f s, io %.3f s\n",
                s.timings.triangulate, s.timings.interpolate, s.timings.deform,
                s.deformation.iterations, s.deformation.converged ? ", converged" : "",
-               s.timings.resample, io_seconds);
+               s.timings.resample, s.timings.hatch, io_seconds);
   for (const auto& r : s.reports)
     std::fprintf(stderr, "  constraint %d: %d faces, stretch error %.2f%%\n", r.item, r.faces,
                  100.0 * r.error);
@@ -131,8 +131,13 @@ int run(const Args& a) {
   ff::write_image(a.output, warped);
   if (!a.mesh_out.empty()) ff::write_warp_obj(a.mesh_out, solution, a.input);
   if (!a.map_out.empty()) ff::write_warp_map(a.map_out, ff::warp_map(solution, canvas));
+  io += now_seconds() - t;
   if (!a.hatch.empty()) {
-    ff::write_image(a.hatch, ff::hatch_image(source, solution.mesh, solution.field));
+    t = now_seconds();
+    // Both pictures at the source's scale, so the warped cells compare with the source's.
+    ff::HatchOptions ho = ff::picture_hatch_options(source.width, source.height);
+    ho.threads = a.options.resample.threads;
+    const ff::Image field_picture = ff::hatch_image(source, solution.mesh, solution.field, ho);
     ff::TriMesh deformed = solution.mesh;
     deformed.V = solution.deformation.V;
     deformed.V.col(0).array() -= canvas.origin_x;
@@ -140,10 +145,13 @@ int run(const Args& a) {
     ff::update_geometry(deformed, "deformed mesh");
     const ff::DeformedField moved =
         ff::deformed_frame_field(solution.mesh, deformed, solution.field);
-    ff::write_image(ff::app::with_suffix(a.hatch, "_warped"),
-                    ff::hatch_image(warped, deformed, moved.frames));
+    const ff::Image warped_picture = ff::hatch_image(warped, deformed, moved.frames, ho);
+    solution.timings.hatch = now_seconds() - t;
+    t = now_seconds();
+    ff::write_image(a.hatch, field_picture);
+    ff::write_image(ff::app::with_suffix(a.hatch, "_warped"), warped_picture);
+    io += now_seconds() - t;
   }
-  io += now_seconds() - t;
   if (!a.stats.empty()) ff::write_warp_stats(a.stats, solution, canvas, io);
   print_report(a, solution, canvas, io);
   return 0;

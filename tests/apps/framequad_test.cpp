@@ -86,10 +86,11 @@ TEST(Framequad, HatchPictures) {
   fs::remove("knight_deformed.png");
   const Outcome r = framequad(kMeshes +
                               "/decimated_knight.off --curvature --field-only --hatch "
-                              "knight.png --size 200");
+                              "knight.png --size 200 --stats knight.json");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_GT(fs::file_size("knight.png"), 1000u);
   EXPECT_GT(fs::file_size("knight_deformed.png"), 1000u);
+  EXPECT_GT(read_json("knight.json")["timings"]["hatch"].get<double>(), 0.0);
 }
 
 TEST(Framequad, UsageErrors) {

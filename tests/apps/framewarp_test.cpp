@@ -244,6 +244,7 @@ TEST_P(Samples, MeetTheAccuracyPromise) {
   for (const auto& e : stats["pin_error"]) EXPECT_LT(e.get<double>(), 0.2);
   for (const char* key : {"triangulate", "interpolate", "deform", "resample", "io"})
     EXPECT_GE(stats["timings"][key].get<double>(), 0.0) << key;
+  EXPECT_GT(stats["timings"]["hatch"].get<double>(), 0.0);  // --hatch has its own time
   EXPECT_TRUE(fs::exists(stem + ".obj"));
   EXPECT_TRUE(fs::exists(stem + ".mtl"));
   EXPECT_TRUE(fs::exists(stem + "_hatch.png"));

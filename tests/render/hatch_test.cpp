@@ -12,6 +12,8 @@
 
 #include "framefield/core/error.h"
 #include "framefield/core/primitives.h"
+#include "framefield/render/hatch_shading.h"
+#include "framefield/render/hatch_uv.h"
 #include "framefield/render/png_io.h"
 
 using namespace framefield;
@@ -393,4 +395,144 @@ TEST(HatchImage, BadInputThrowsNamingTheArgument) {
   o = HatchOptions();
   o.fine_ratio = 0;
   expect_message([&] { hatch_image(bg, mesh, field, o); }, "fine_ratio");
+}
+
+TEST(HatchImage, ThreadsGiveTheSamePicture) {
+  const TriMesh mesh = make_grid(9, 7, 300.0, 200.0);
+  MatXd U(mesh.num_faces(), 3), V(mesh.num_faces(), 3);
+  for (int f = 0; f < mesh.num_faces(); ++f) {  // a field that turns and changes size
+    const double a = 0.05 * f;
+    U.row(f) << std::cos(a), std::sin(a), 0.0;
+    V.row(f) << -0.5 * std::sin(a), 1.5 * std::cos(a), 0.0;
+  }
+  const FrameField field = frame_field_from_vectors(mesh, U, V);
+  const Image bg = grey_background(300, 200, 0.7, PixelType::u8, 3);
+  HatchOptions o;
+  o.threads = 1;
+  const Image one = hatch_image(bg, mesh, field, o);
+  for (int threads : {2, 3, 0}) {
+    o.threads = threads;
+    EXPECT_EQ(hatch_image(bg, mesh, field, o).data, one.data) << threads << " threads";
+  }
+  o.threads = -1;
+  try {
+    hatch_image(bg, mesh, field, o);
+    FAIL() << "negative threads accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("threads"), std::string::npos) << e.what();
+  }
+}
+
+TEST(HatchImage, PictureOptionsScaleWithTheDiagonal) {
+  // 600 x 400 keeps the defaults; a larger picture scales spacing and widths by its
+  // diagonal, so that shown at the same screen size both look alike.
+  const HatchOptions small = picture_hatch_options(600, 400);
+  EXPECT_NEAR(small.spacing, 16.0, 0.05);
+  EXPECT_NEAR(small.thick_width, 1.6, 0.01);
+  EXPECT_NEAR(small.thin_width, 0.8, 0.01);
+  const HatchOptions large = picture_hatch_options(2048, 1152);
+  const double k = std::hypot(2048.0, 1152.0) / std::hypot(600.0, 400.0);
+  EXPECT_NEAR(large.spacing, k * small.spacing, 0.01 * k * small.spacing);
+  EXPECT_NEAR(large.thick_width / large.spacing, small.thick_width / small.spacing, 1e-12);
+  EXPECT_NEAR(large.thin_width / large.spacing, small.thin_width / small.spacing, 1e-12);
+  EXPECT_EQ(large.fine_ratio, small.fine_ratio);
+  // Tiny pictures keep at least half the default sizes.
+  const HatchOptions tiny = picture_hatch_options(40, 30);
+  EXPECT_DOUBLE_EQ(tiny.spacing, 8.0);
+  EXPECT_DOUBLE_EQ(tiny.thick_width, 0.8);
+  for (auto size : {std::pair<long, long>{0, 10}, {10, -1}})
+    EXPECT_THROW(picture_hatch_options(size.first, size.second), InvalidInput);
+}
+
+TEST(HatchImage, LinesOfPictureOptionsAreTheSameFractionOfTheDiagonal) {
+  // The measured spacing of the drawn lines over the picture's diagonal is the same
+  // at 300 x 200 and at 1200 x 800.
+  std::vector<double> fraction;
+  for (int scale : {1, 4}) {
+    const int w = 300 * scale, h = 200 * scale;
+    const TriMesh mesh = make_grid(6, 4, w, h);
+    HatchOptions o = picture_hatch_options(w, h);
+    o.draw_fine = false;
+    o.style = HatchStyle::lines;
+    const Image img = hatch_image(grey_background(w, h, 0.8), mesh,
+                                  constant_field(mesh, Vec2(1, 0), Vec2(0, 1)), o);
+    const double p = period(profile(ink_of(img, 0.8), w, h, 0.0));
+    fraction.push_back(p / std::hypot(w, h));
+  }
+  EXPECT_NEAR(fraction[1], fraction[0], 0.03 * fraction[0]);
+  EXPECT_NEAR(fraction[0], 1.0 / 45.0, 0.1 / 45.0);
+}
+
+TEST(HatchImage, EqualsShadingEveryPixelInItsFace) {
+  // Reference: for every pixel centre, the last face containing it (as hatch_image
+  // lets later faces win), its hatch coordinates and HatchShader::shade, composited
+  // over the background. Opaque 8-bit RGB and grey (the fast path) and RGBA.
+  const int w = 160, h = 120;
+  MatXd V = make_grid(5, 4, w, h).V;
+  for (int i = 0; i < V.rows(); ++i) {  // irregular triangles, some pixels outside
+    V(i, 0) += 7.0 * std::sin(1.3 * i);
+    V(i, 1) += 5.0 * std::cos(0.7 * i);
+  }
+  const TriMesh mesh = make_tri_mesh(V, make_grid(5, 4, w, h).F);
+  MatXd U(mesh.num_faces(), 3), W(mesh.num_faces(), 3);
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    const double a = 0.2 * f;
+    U.row(f) << 0.8 * std::cos(a), 0.8 * std::sin(a), 0.0;
+    W.row(f) << -std::sin(a + 0.3), std::cos(a + 0.3), 0.0;
+  }
+  const FrameField field = frame_field_from_vectors(mesh, U, W);
+  HatchOptions o;
+  o.spacing = 12.0;
+  const HatchUV uv = hatch_uv(mesh, field, o.spacing);
+  const HatchShader shader(o);
+  for (int channels : {3, 1, 4}) {
+    Image bg = grey_background(w, h, 0.6, PixelType::u8, channels);
+    for (size_t i = 0; i < bg.data.size(); ++i)
+      bg.data[i] = static_cast<std::uint8_t>(40 + i % 200);
+    const Image img = hatch_image(bg, mesh, field, o);
+    int worst = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const Vec2 q(x + 0.5, y + 0.5);
+        HatchInk ink;
+        for (int f = mesh.num_faces() - 1; f >= 0; --f) {
+          Vec2 p[3];
+          for (int i = 0; i < 3; ++i) p[i] = mesh.V.row(mesh.F(f, i)).head<2>().transpose();
+          Mat2 E;
+          E << p[1] - p[0], p[2] - p[0];
+          const Vec2 b = E.inverse() * (q - p[0]);
+          if (b(0) < -1e-9 || b(1) < -1e-9 || b(0) + b(1) > 1.0 + 1e-9) continue;
+          Vec2 u[2];
+          Mat2 A[2];
+          for (int l = 0; l < 2; ++l) {
+            const MatXd& T = uv.layer[l].UV;
+            Mat2 D;
+            D << T(f, 2) - T(f, 0), T(f, 4) - T(f, 0), T(f, 3) - T(f, 1), T(f, 5) - T(f, 1);
+            A[l] = D * E.inverse();
+            u[l] = Vec2(T(f, 0), T(f, 1)) + A[l] * (q - p[0]);
+          }
+          ink = shader.shade(u, A);
+          break;
+        }
+        const std::uint8_t* in = bg.pixels<std::uint8_t>() + (y * w + x) * channels;
+        double rgb[3];
+        for (int c = 0; c < 3; ++c) rgb[c] = in[channels == 1 ? 0 : c] / 255.0;
+        const int n = channels == 4 ? 4 : 3;
+        const std::uint8_t* out = img.pixels<std::uint8_t>() + (y * w + x) * n;
+        if (channels == 4) {
+          // Straight alpha: opaque ink over the pixel's own coverage.
+          const double a = in[3] / 255.0, ink_a = 1.0 - (1.0 - ink.thin) * (1.0 - ink.thick);
+          const double out_a = ink_a + a * (1.0 - ink_a);
+          double ink_rgb[3] = {0.0, 0.0, 0.0};
+          shader.composite(ink, ink_rgb);
+          for (int c = 0; c < 3; ++c) rgb[c] = (ink_rgb[c] + rgb[c] * a * (1.0 - ink_a)) / out_a;
+          worst = std::max(worst, std::abs(out[3] - static_cast<int>(std::lround(255.0 * out_a))));
+        } else {
+          shader.composite(ink, rgb);
+        }
+        for (int c = 0; c < 3; ++c)
+          worst = std::max(worst, std::abs(out[c] - static_cast<int>(std::lround(255.0 * rgb[c]))));
+      }
+    EXPECT_LE(worst, 1) << channels << " channels";  // float ink against double
+  }
 }

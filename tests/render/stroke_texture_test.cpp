@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "framefield/core/error.h"
+#include "framefield/core/frame.h"
 
 using namespace framefield;
 
@@ -63,4 +65,53 @@ TEST(StrokeTexture, BadOptionsThrow) {
   o = StrokeTextureOptions();
   o.length_jitter = 1.5;
   EXPECT_THROW(StrokeTexture{o}, InvalidInput);
+}
+
+namespace {
+// Every pixel of a w x h block at (x0, y0) but a triangle-ish ragged region: row j
+// holds [x0 + j % 5, x0 + w - j % 3).
+PixelSpans ragged_region(std::int64_t x0, std::int64_t y0, std::int64_t w, std::int64_t h) {
+  PixelSpans r;
+  r.x0 = x0;
+  r.x1 = x0 + w - 1;
+  r.y0 = y0;
+  for (std::int64_t j = 0; j < h; ++j) {
+    r.begin.push_back(x0 + j % 5);
+    r.end.push_back(x0 + w - j % 3);
+  }
+  return r;
+}
+}  // namespace
+
+TEST(StrokeTexture, SplatEqualsPerPixelCoverage) {
+  const StrokeTexture tex;
+  const PixelSpans region = ragged_region(37, -12, 90, 70);
+  // Isotropic, rotated and sheared, strongly anisotropic, sparse and dense maps
+  // (the last one takes the per-pixel path inside splat).
+  std::vector<Mat2> maps;
+  maps.push_back(Mat2::Identity() / 16.0);
+  maps.push_back(rotation(0.7) * Eigen::Vector2d(1 / 9.0, 1 / 21.0).asDiagonal() *
+                 (Mat2() << 1.0, 0.4, 0.0, 1.0).finished());
+  maps.push_back(rotation(-1.2) * Eigen::Vector2d(1.0, 1 / 5.0).asDiagonal());
+  maps.push_back(rotation(2.0) / 3.5);
+  maps.push_back(rotation(0.3) * 5.0);
+  for (size_t m = 0; m < maps.size(); ++m)
+    for (double width : {0.8, 1.6, 4.0}) {
+      const Mat2 T = maps[m], P = T.inverse();
+      const Vec2 origin(3.3, -7.9);
+      std::vector<float> values(static_cast<size_t>(90 * 70), 0.25f);
+      tex.splat(origin, P, T, width, region, {values.data(), 90, region.x0});
+      for (std::int64_t j = 0; j < region.rows(); ++j)
+        for (std::int64_t x = region.x0; x <= region.x1; ++x) {
+          const float got = values[static_cast<size_t>(j * 90 + x - region.x0)];
+          if (x < region.begin[j] || x >= region.end[j]) {
+            ASSERT_EQ(got, 0.25f) << "pixel outside the region changed";
+            continue;
+          }
+          const Vec2 q(x + 0.5, region.y0 + j + 0.5);
+          const double expected = std::max(0.25, tex.coverage(origin + T * q, P, T, width));
+          ASSERT_NEAR(got, expected, 1e-6) << "map " << m << ", width " << width << ", pixel (" << x
+                                           << ", " << region.y0 + j << ")";
+        }
+    }
 }

@@ -230,6 +230,7 @@ void write_warp_stats(const std::string& path, const WarpSolution& s, const Canv
                   {"interpolate", s.timings.interpolate},
                   {"deform", s.timings.deform},
                   {"resample", s.timings.resample},
+                  {"hatch", s.timings.hatch},
                   {"io", io_seconds}};
   write_file_atomically(path, j.dump(2) + "\n");
 }

@@ -49,6 +49,7 @@ struct WarpTimings {
   double interpolate = 0.0;
   double deform = 0.0;
   double resample = 0.0;
+  double hatch = 0.0;  ///< the --hatch pictures, when drawn (set by the caller)
 };
 
 /// The geometric solution of a warp: everything but the pixels.

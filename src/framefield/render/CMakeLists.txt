@@ -11,4 +11,4 @@ framefield_add_module(render
     hatch_render.cpp
     png_io.cpp
   PUBLIC_DEPS framefield::core
-  PRIVATE_DEPS PNG::PNG)
+  PRIVATE_DEPS PNG::PNG Threads::Threads)

@@ -34,6 +34,7 @@ struct HatchOptions {
   std::array<std::uint8_t, 3> thin_color{90, 160, 230};  ///< RGB of the fine layer
   double stroke_length = 1.5;  ///< strokes style: mean stroke length in units of the spacing
   unsigned seed = 1;           ///< strokes style: seed of the dart throwing
+  int threads = 0;             ///< hatch_image: threads shading bands of rows (0: all cores)
 };
 
 /// Draws the hatching of `field` over `background`.
@@ -54,8 +55,17 @@ struct HatchOptions {
 Image hatch_image(const Image& background, const TriMesh& mesh, const FrameField& field,
                   const HatchOptions& options = {});
 
+/// The hatching options for a picture of `width` x `height` pixels, so that the
+/// hatching reads the same whatever the resolution once the picture is shown at
+/// screen size: the spacing is the picture's diagonal / 45 (16 px on a 600 x 400
+/// picture, 52 px on 2048 x 1152) and the line widths grow in proportion (1.6 and
+/// 0.8 px at 600 x 400), but never below half of that (spacing 8 px), where the
+/// lines would blur into a tone. The other options are the defaults.
+/// \throw InvalidInput if a size is not positive.
+HatchOptions picture_hatch_options(std::int64_t width, std::int64_t height);
+
 /// Checks the options (positive finite spacing and widths, fine_ratio in (0, 1],
-/// stroke_length in (0, 8]). `who` names the calling function in the message.
+/// stroke_length in (0, 8], threads >= 0). `who` names the calling function in the message.
 /// \throw InvalidInput naming the option.
 void check_hatch_options(const HatchOptions& options, const char* who);
 

@@ -14,11 +14,14 @@ namespace {
 constexpr double kBlendStart = 3.0;
 constexpr double kBlendEnd = 1.5;
 
-double prefiltered(double exact, double spacing_px, double width) {
-  if (spacing_px >= kBlendStart) return exact;
-  const double mean = std::min(1.0, width / spacing_px);
-  const double t = std::clamp((kBlendStart - spacing_px) / (kBlendStart - kBlendEnd), 0.0, 1.0);
-  return (1.0 - t) * exact + t * mean;
+// Weight of the mean ink in the prefiltered ink (1 - t) exact + t mean.
+double mean_weight(double spacing_px) {
+  if (spacing_px >= kBlendStart) return 0.0;
+  return std::clamp((kBlendStart - spacing_px) / (kBlendStart - kBlendEnd), 0.0, 1.0);
+}
+
+double mean_ink(double spacing_px, double width) {
+  return std::min(1.0, width / spacing_px);
 }
 
 }  // namespace
@@ -36,6 +39,7 @@ void check_hatch_options(const HatchOptions& o, const char* who) {
     bad("thin_width", o.thin_width, "> 0 and finite");
   if (!(o.stroke_length > 0.0 && o.stroke_length <= 8.0))
     bad("stroke_length", o.stroke_length, "in (0, 8]");
+  if (o.threads < 0) bad("threads", o.threads, ">= 0 (0: all cores)");
 }
 
 HatchShader::HatchShader(const HatchOptions& options) : options_(options) {
@@ -49,33 +53,44 @@ HatchShader::HatchShader(const HatchOptions& options) : options_(options) {
     }
 }
 
-double HatchShader::family(int layer, const Vec2& uv, const Mat2& A, double scale,
-                           double width) const {
+HatchShader::FamilyMap HatchShader::map_family(int layer, const Vec2& uv, const Mat2& A,
+                                               double scale) const {
   // Texture coordinates with the lines along texture x: layer 0 draws iso-lines of
   // uv(1), layer 1 those of uv(0).
-  Vec2 p;
-  Mat2 to_texture;
+  FamilyMap m;
   if (layer == 0) {
-    p = scale * uv;
-    to_texture = scale * A;
+    m.p = scale * uv;
+    m.to_texture = scale * A;
   } else {
-    p = scale * Vec2(uv(1), uv(0));
-    to_texture.row(0) = scale * A.row(1);
-    to_texture.row(1) = scale * A.row(0);
+    m.p = scale * Vec2(uv(1), uv(0));
+    m.to_texture.row(0) = scale * A.row(1);
+    m.to_texture.row(1) = scale * A.row(0);
   }
-  const double g = to_texture.row(1).norm();  // lines per pixel across the family
-  if (!(g > 0.0) || !std::isfinite(g)) return 0.0;
-  const double spacing_px = 1.0 / g;
-  double exact;
-  if (options_.style == HatchStyle::lines) {
-    exact = band_coverage(std::abs(p(1) - std::round(p(1))) * spacing_px, width);
-  } else {
-    const double det = to_texture.determinant();
-    if (!(std::abs(det) > 0.0) || !std::isfinite(det)) return 0.0;
-    const Vec2 offset = scale == 1.0 ? Vec2(0.0, 0.0) : Vec2(5.37, 2.71);
-    exact = texture_[layer]->coverage(p + offset, to_texture.inverse(), to_texture, width);
+  if (scale != 1.0) m.p += Vec2(5.37, 2.71);    // the fine layer's strokes apart from the coarse
+  const double g = m.to_texture.row(1).norm();  // lines per pixel across the family
+  if (!(g > 0.0) || !std::isfinite(g)) return m;
+  m.spacing_px = 1.0 / g;
+  if (options_.style == HatchStyle::strokes) {
+    const double det = m.to_texture.determinant();
+    if (!(std::abs(det) > 0.0) || !std::isfinite(det)) return m;
   }
-  return prefiltered(exact, spacing_px, width);
+  m.drawn = true;
+  return m;
+}
+
+double HatchShader::exact_ink(int layer, const FamilyMap& m, double width) const {
+  if (options_.style == HatchStyle::lines)
+    return band_coverage(std::abs(m.p(1) - std::round(m.p(1))) * m.spacing_px, width);
+  return texture_[layer]->coverage(m.p, m.to_texture.inverse(), m.to_texture, width);
+}
+
+double HatchShader::family(int layer, const Vec2& uv, const Mat2& A, double scale,
+                           double width) const {
+  const FamilyMap m = map_family(layer, uv, A, scale);
+  if (!m.drawn) return 0.0;
+  const double t = mean_weight(m.spacing_px);
+  const double exact = t < 1.0 ? exact_ink(layer, m, width) : 0.0;
+  return (1.0 - t) * exact + t * mean_ink(m.spacing_px, width);
 }
 
 HatchInk HatchShader::shade(const Vec2 uv[2], const Mat2 A[2]) const {
@@ -87,6 +102,63 @@ HatchInk HatchShader::shade(const Vec2 uv[2], const Mat2 A[2]) const {
                           family(l, uv[l], A[l], 1.0 / options_.fine_ratio, options_.thin_width));
   }
   return ink;
+}
+
+void HatchShader::shade_family(int layer, const Vec2& q0, const Vec2& uv0, const Mat2& A,
+                               double scale, double width, const PixelSpans& region,
+                               const PixelBuffer& ink, std::vector<float>& scratch) const {
+  const FamilyMap m = map_family(layer, uv0, A, scale);
+  if (!m.drawn) return;  // no ink: the max with 0 changes nothing
+  const double t = mean_weight(m.spacing_px);
+  const Vec2 origin = m.p - m.to_texture * q0;  // texture coordinates of pixel position (0, 0)
+  // The exact ink goes straight into `ink` when it is not blended with the mean.
+  PixelBuffer exact = ink;
+  if (t > 0.0 && t < 1.0) {
+    exact.stride = region.x1 - region.x0 + 1;
+    exact.x_origin = region.x0;
+    scratch.assign(static_cast<size_t>(exact.stride * region.rows()), 0.0f);
+    exact.data = scratch.data();
+  }
+  if (t < 1.0) {
+    if (options_.style == HatchStyle::strokes) {
+      texture_[layer]->splat(origin, m.to_texture.inverse(), m.to_texture, width, region, exact);
+    } else {
+      FamilyMap at = m;
+      for (std::int64_t j = 0; j < region.rows(); ++j) {
+        float* row = exact.row(j);
+        for (std::int64_t x = region.begin[j]; x < region.end[j]; ++x) {
+          at.p = origin + m.to_texture * Vec2(x + 0.5, region.y0 + j + 0.5);
+          row[x] = std::max(row[x], static_cast<float>(exact_ink(layer, at, width)));
+        }
+      }
+    }
+  }
+  if (t == 0.0) return;
+  const float mean = static_cast<float>(t * mean_ink(m.spacing_px, width));
+  const float keep = static_cast<float>(1.0 - t);
+  for (std::int64_t j = 0; j < region.rows(); ++j) {
+    float* out = ink.row(j);
+    const float* in = t < 1.0 ? exact.row(j) : nullptr;
+    for (std::int64_t x = region.begin[j]; x < region.end[j]; ++x)
+      out[x] = std::max(out[x], in ? keep * in[x] + mean : mean);
+  }
+}
+
+void HatchShader::shade_region(const Vec2& q0, const Vec2 uv0[2], const Mat2 A[2],
+                               const PixelSpans& region, const PixelBuffer& thick,
+                               const PixelBuffer& thin, std::vector<float>& scratch) const {
+  for (std::int64_t j = 0; j < region.rows(); ++j) {
+    std::fill(thick.row(j) + region.begin[j],
+              thick.row(j) + std::max(region.begin[j], region.end[j]), 0.0f);
+    std::fill(thin.row(j) + region.begin[j], thin.row(j) + std::max(region.begin[j], region.end[j]),
+              0.0f);
+  }
+  for (int l = 0; l < 2; ++l) {
+    shade_family(l, q0, uv0[l], A[l], 1.0, options_.thick_width, region, thick, scratch);
+    if (options_.draw_fine)
+      shade_family(l, q0, uv0[l], A[l], 1.0 / options_.fine_ratio, options_.thin_width, region,
+                   thin, scratch);
+  }
 }
 
 void HatchShader::composite(const HatchInk& ink, double rgb[3]) const {

@@ -4,11 +4,29 @@
 /// (blue noise), used to draw one hatching family (paper §4). Strokes are
 /// evaluated analytically, so a picture is anti-aliased at any scale.
 
+#include <cstdint>
 #include <vector>
 
 #include "framefield/core/types.h"
 
 namespace framefield {
+
+/// Pixels of a picture region, row by row: row j (picture row y0 + j) holds the pixels
+/// x in [begin[j], end[j]) (picture columns; empty when end <= begin), all in
+/// [x0, x1].
+struct PixelSpans {
+  std::int64_t x0 = 0, x1 = -1, y0 = 0;
+  std::vector<std::int64_t> begin, end;
+  std::int64_t rows() const { return static_cast<std::int64_t>(begin.size()); }
+};
+
+/// Values over the pixels of a region: pixel (x, y0 + j) is data[j * stride + x - x_origin].
+struct PixelBuffer {
+  float* data = nullptr;
+  std::int64_t stride = 0;    ///< elements between rows
+  std::int64_t x_origin = 0;  ///< picture column of data[j * stride]
+  float* row(std::int64_t j) const { return data + j * stride - x_origin; }
+};
 
 struct StrokeTextureOptions {
   int tile = 16;                  ///< period of the texture in hatch units (both axes)
@@ -41,6 +59,14 @@ class StrokeTexture {
   /// \param to_texture its inverse (pixel -> texture).
   /// \param width stroke width in pixels.
   double coverage(const Vec2& p, const Mat2& to_pixel, const Mat2& to_texture, double width) const;
+
+  /// The same coverage for every pixel of `region` at once, for an affine map: the
+  /// pixel centre q (picture pixels) has texture coordinates origin + to_texture q.
+  /// Each stroke is drawn over the pixels it reaches, so the cost follows the ink,
+  /// not the pixels times the strokes near them. Sets each pixel's value to the
+  /// larger of it and the coverage.
+  void splat(const Vec2& origin, const Mat2& to_pixel, const Mat2& to_texture, double width,
+             const PixelSpans& region, const PixelBuffer& coverage) const;
 
  private:
   int tile_ = 8;
