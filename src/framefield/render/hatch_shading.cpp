@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
+#include <mutex>
 #include <string>
 
 #include "framefield/core/error.h"
@@ -13,6 +15,29 @@ namespace {
 // dense hatching reads as a tone instead of aliasing.
 constexpr double kBlendStart = 3.0;
 constexpr double kBlendEnd = 1.5;
+
+// The stroke texture of `options`, made once per process for the last few option
+// sets (making one takes milliseconds, as much as hatching a small picture).
+std::shared_ptr<const StrokeTexture> shared_texture(const StrokeTextureOptions& o) {
+  struct Entry {
+    double length;
+    unsigned seed;
+    std::shared_ptr<const StrokeTexture> texture;
+  };
+  static std::mutex mutex;
+  static std::deque<Entry> cache;
+  const StrokeTextureOptions defaults;
+  const bool cacheable = o.tile == defaults.tile && o.length_jitter == defaults.length_jitter &&
+                         o.angle_jitter_deg == defaults.angle_jitter_deg &&
+                         o.max_failures == defaults.max_failures;
+  if (!cacheable) return std::make_shared<const StrokeTexture>(o);
+  const std::lock_guard<std::mutex> lock(mutex);
+  for (const Entry& e : cache)
+    if (e.length == o.length && e.seed == o.seed) return e.texture;
+  cache.push_back({o.length, o.seed, std::make_shared<const StrokeTexture>(o)});
+  if (cache.size() > 8) cache.pop_front();
+  return cache.back().texture;
+}
 
 // Weight of the mean ink in the prefiltered ink (1 - t) exact + t mean.
 double mean_weight(double spacing_px) {
@@ -49,7 +74,7 @@ HatchShader::HatchShader(const HatchOptions& options) : options_(options) {
       StrokeTextureOptions t;
       t.length = options.stroke_length;
       t.seed = options.seed * 2u + static_cast<unsigned>(l);
-      texture_[l] = std::make_unique<StrokeTexture>(t);
+      texture_[l] = shared_texture(t);
     }
 }
 

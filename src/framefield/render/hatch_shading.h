@@ -56,7 +56,7 @@ class HatchShader {
                     std::vector<float>& scratch) const;
 
   HatchOptions options_;
-  std::unique_ptr<StrokeTexture> texture_[2];
+  std::shared_ptr<const StrokeTexture> texture_[2];  // shared between shaders of equal options
 };
 
 }  // namespace framefield

@@ -220,7 +220,7 @@ void StrokeTexture::splat(const Vec2& origin, const Mat2& to_pixel, const Mat2& 
         const std::int64_t j0 = std::max<std::int64_t>(0, ceil_index(ymin - 0.5) - region.y0);
         const std::int64_t j1 =
             std::min<std::int64_t>(rows - 1, floor_index(ymax - 0.5) - region.y0);
-        if (j0 > j1) continue;
+        if (j0 > j1 || xmax < region.x0 + 0.5 || xmin > region.x1 + 0.5) continue;
         // In a row the stroke's pixels also lie in the band |n . (q - a)| < radius
         // around its line (n its unit normal), narrower than the box when slanted.
         const Vec2 d = b - a;
