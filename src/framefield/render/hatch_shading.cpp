@@ -150,10 +150,10 @@ void HatchShader::shade_family(int layer, const Vec2& q0, const Vec2& uv0, const
     } else {
       FamilyMap at = m;
       for (std::int64_t j = 0; j < region.rows(); ++j) {
-        float* row = exact.row(j);
         for (std::int64_t x = region.begin[j]; x < region.end[j]; ++x) {
           at.p = origin + m.to_texture * Vec2(x + 0.5, region.y0 + j + 0.5);
-          row[x] = std::max(row[x], static_cast<float>(exact_ink(layer, at, width)));
+          float& value = exact.at(j, x);
+          value = std::max(value, static_cast<float>(exact_ink(layer, at, width)));
         }
       }
     }
@@ -162,10 +162,8 @@ void HatchShader::shade_family(int layer, const Vec2& q0, const Vec2& uv0, const
   const float mean = static_cast<float>(t * mean_ink(m.spacing_px, width));
   const float keep = static_cast<float>(1.0 - t);
   for (std::int64_t j = 0; j < region.rows(); ++j) {
-    float* out = ink.row(j);
-    const float* in = t < 1.0 ? exact.row(j) : nullptr;
     for (std::int64_t x = region.begin[j]; x < region.end[j]; ++x)
-      out[x] = std::max(out[x], in ? keep * in[x] + mean : mean);
+      ink.at(j, x) = std::max(ink.at(j, x), t < 1.0 ? keep * exact.at(j, x) + mean : mean);
   }
 }
 
@@ -173,10 +171,8 @@ void HatchShader::shade_region(const Vec2& q0, const Vec2 uv0[2], const Mat2 A[2
                                const PixelSpans& region, const PixelBuffer& thick,
                                const PixelBuffer& thin, std::vector<float>& scratch) const {
   for (std::int64_t j = 0; j < region.rows(); ++j) {
-    std::fill(thick.row(j) + region.begin[j],
-              thick.row(j) + std::max(region.begin[j], region.end[j]), 0.0f);
-    std::fill(thin.row(j) + region.begin[j], thin.row(j) + std::max(region.begin[j], region.end[j]),
-              0.0f);
+    for (std::int64_t x = region.begin[j]; x < region.end[j]; ++x)
+      thick.at(j, x) = thin.at(j, x) = 0.0f;
   }
   for (int l = 0; l < 2; ++l) {
     shade_family(l, q0, uv0[l], A[l], 1.0, options_.thick_width, region, thick, scratch);

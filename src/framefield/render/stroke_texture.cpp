@@ -193,12 +193,12 @@ void StrokeTexture::splat(const Vec2& origin, const Mat2& to_pixel, const Mat2& 
     // Strokes much denser than the pixels (or coordinates past int): per pixel,
     // which bounds the work by the pixels' count.
     for (std::int64_t j = 0; j < rows; ++j) {
-      float* row = coverage.row(j);
       for (std::int64_t x = region.begin[j]; x < region.end[j]; ++x) {
         const Vec2 q(x + 0.5, region.y0 + j + 0.5);
         const float ink = static_cast<float>(
             this->coverage(origin + to_texture * q, to_pixel, to_texture, width));
-        if (ink > row[x]) row[x] = ink;
+        float& value = coverage.at(j, x);
+        if (ink > value) value = ink;
       }
     }
     return;
@@ -248,7 +248,6 @@ void StrokeTexture::splat(const Vec2& origin, const Mat2& to_pixel, const Mat2& 
           }
           const std::int64_t begin = std::max(ceil_index(lo_x - 0.5), region.begin[j]);
           const std::int64_t end = std::min(floor_index(hi_x - 0.5) + 1, region.end[j]);
-          float* row = coverage.row(j);
           const double ay = a(1) - qy;
           for (std::int64_t x = begin; x < end; ++x) {
             // Squared distance from the pixel centre to the segment (segment_distance).
@@ -264,7 +263,8 @@ void StrokeTexture::splat(const Vec2& origin, const Mat2& to_pixel, const Mat2& 
             } else {
               continue;  // no ink
             }
-            if (ink > row[x]) row[x] = ink;
+            float& value = coverage.at(j, x);
+            if (ink > value) value = ink;
           }
         }
       }

@@ -25,7 +25,8 @@ struct PixelBuffer {
   float* data = nullptr;
   std::int64_t stride = 0;    ///< elements between rows
   std::int64_t x_origin = 0;  ///< picture column of data[j * stride]
-  float* row(std::int64_t j) const { return data + j * stride - x_origin; }
+  /// The value of pixel x in row j (x >= x_origin).
+  float& at(std::int64_t j, std::int64_t x) const { return data[j * stride + (x - x_origin)]; }
 };
 
 struct StrokeTextureOptions {
