@@ -105,10 +105,10 @@ void print_report(const Args& a, const ff::WarpSolution& s, const ff::Canvas& ca
   if (!a.verbose) return;
   std::fprintf(stderr,
                "  triangulate %.3f s, interpolate %.3f s, deform %.3f s (%d iterations%s), "
-               "resample %.3f s, io %.3f s\n",
+               "resample %.3f s, hatch %.3f s, io %.3f s\n",
                s.timings.triangulate, s.timings.interpolate, s.timings.deform,
                s.deformation.iterations, s.deformation.converged ? ", converged" : "",
-               s.timings.resample, io_seconds);
+               s.timings.resample, s.timings.hatch, io_seconds);
   for (const auto& r : s.reports)
     std::fprintf(stderr, "  constraint %d: %d faces, stretch error %.2f%%\n", r.item, r.faces,
                  100.0 * r.error);
@@ -196,10 +196,14 @@ int run(const Args& a) {
       ff::write_warp_map(p, ff::warp_map(solution, canvas));
     });
   }
+  io += now_seconds() - t;
   if (!a.hatch.empty()) {
-    ff::Image hatch = ff::hatch_image(source, solution.mesh, solution.field);
+    t = now_seconds();
+    // Both pictures at the source's scale, so the warped cells compare with the source's.
+    ff::HatchOptions ho = ff::picture_hatch_options(source.width, source.height);
+    ho.threads = a.options.resample.threads;
+    ff::Image hatch = ff::hatch_image(source, solution.mesh, solution.field, ho);
     hatch.icc_profile = source.icc_profile;
-    files.write(a.hatch, [&](const std::string& p) { ff::write_image(p, hatch); });
     ff::TriMesh deformed = solution.mesh;
     deformed.V = solution.deformation.V;
     deformed.V.col(0).array() -= canvas.origin_x;
@@ -207,17 +211,22 @@ int run(const Args& a) {
     ff::update_geometry(deformed, "deformed mesh");
     const ff::DeformedField moved =
         ff::deformed_frame_field(solution.mesh, deformed, solution.field);
-    ff::Image hatch_warped = ff::hatch_image(warped, deformed, moved.frames);
+    ff::Image hatch_warped = ff::hatch_image(warped, deformed, moved.frames, ho);
     hatch_warped.icc_profile = source.icc_profile;
+    solution.timings.hatch = now_seconds() - t;
+    t = now_seconds();
+    files.write(a.hatch, [&](const std::string& p) { ff::write_image(p, hatch); });
     files.write(ff::app::with_suffix(a.hatch, "_warped"),
                 [&](const std::string& p) { ff::write_image(p, hatch_warped); });
+    io += now_seconds() - t;
   }
-  io += now_seconds() - t;
+  t = now_seconds();
   if (!a.stats.empty()) {
     files.write(a.stats,
                 [&](const std::string& p) { ff::write_warp_stats(p, solution, canvas, io); });
   }
   files.commit();
+  io += now_seconds() - t;
   print_report(a, solution, canvas, io);
   return 0;
 }
