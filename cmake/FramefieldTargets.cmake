@@ -17,10 +17,11 @@ function(framefield_add_module name)
   framefield_warnings(framefield_${name})
 endfunction()
 
-# framefield_add_test(<name> SOURCES ... LIBS ...)
-# One GoogleTest executable; each TEST() becomes its own ctest entry.
+# framefield_add_test(<name> SOURCES ... LIBS ... [TIMEOUT seconds])
+# One GoogleTest executable; each TEST() becomes its own ctest entry. TIMEOUT
+# (ctest's default otherwise) turns a hang into a failure, e.g. for hostile inputs.
 function(framefield_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
@@ -28,6 +29,10 @@ function(framefield_add_test name)
     FRAMEFIELD_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   framefield_warnings(${name})
+  set(properties)
+  if(ARG_TIMEOUT)
+    set(properties PROPERTIES TIMEOUT ${ARG_TIMEOUT})
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+    WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/tests ${properties})
 endfunction()

@@ -11,3 +11,11 @@ framefield_add_test(image_constraints_test
 framefield_add_test(image_resample_test
   SOURCES image_io_test.cpp resample_test.cpp
   LIBS framefield::image)
+
+# Hostile constraint files and the near-linear region geometry. The timeout is a
+# hang detector (these inputs ran for minutes before), not a performance test.
+framefield_add_test(image_constraint_limits_test
+  SOURCES constraints_limits_test.cpp
+  LIBS framefield::image
+  TIMEOUT 60)
+

@@ -205,7 +205,7 @@ TEST(ConstraintsBadInput, ExactlyOneWhereAndOneWhat) {
 
 TEST(ConstraintsBadInput, Border) {
   expect_invalid(doc("", R"("border": "zero", )"),
-                 "c.json: border: must be \"identity\" or \"free\" (got \"zero\")");
+                 "c.json: border: must be \"fixed\", \"identity\" or \"free\" (got \"zero\")");
 }
 
 TEST(ConstraintsBadInput, PinsOutsideTheImage) {
@@ -271,7 +271,7 @@ TEST(ConstraintsParse, ScaleAngleShear) {
   EXPECT_EQ(s.items[0].form, ConstraintItem::Form::scale);
   EXPECT_EQ(s.items[0].angle_deg, 90.0);
   EXPECT_EQ(s.items[1].shear, 0.5);
-  EXPECT_EQ(s.border, ConstraintSet::Border::identity);
+  EXPECT_EQ(s.border, ConstraintSet::Border::fixed);  // the default
   EXPECT_EQ(s.source, "c.json");
 }
 
@@ -446,9 +446,12 @@ TEST(ConstraintsOutlines, BentStrokeOutlineIsTheBoundaryOfTheUnion) {
     const double r = 0.5 * s.items[k].where.width;
     for (const Vec2& p : out[0]) {
       if (p.x() == 0.0 || p.y() == 0.0 || p.x() == kW || p.y() == kH) continue;
+      // The outline follows the polyline simplified to kStrokeSimplification.
       const double d = distance_to_polyline(s.items[k].where.points, p);
-      EXPECT_GT(d, r - 0.5 - 1e-9) << "item " << k << " point " << p.transpose();
-      EXPECT_LT(d, r + 1e-6) << "item " << k << " point " << p.transpose();
+      EXPECT_GT(d, r - 0.5 - kStrokeSimplification - 1e-9) << "item " << k << " point "
+                                                            << p.transpose();
+      EXPECT_LT(d, r + kStrokeSimplification + 1e-6) << "item " << k << " point "
+                                                     << p.transpose();
     }
     // Area agrees with a pixel count of the exact region (up to the polygonisation).
     double count = 0;

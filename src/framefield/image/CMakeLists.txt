@@ -5,7 +5,7 @@ find_package(OpenImageIO REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
 framefield_add_module(image
-  SOURCES constraints.cpp triangulate.cpp image_io.cpp pnm_io.cpp resample.cpp
+  SOURCES constraints.cpp region_geometry.cpp triangulate.cpp image_io.cpp pnm_io.cpp resample.cpp
   PUBLIC_DEPS framefield::core
   PRIVATE_DEPS CGAL::CGAL nlohmann_json::nlohmann_json Threads::Threads ${CMAKE_DL_LIBS})
 

@@ -14,16 +14,12 @@
 #include "framefield/core/error.h"
 #include "framefield/core/file_io.h"
 #include "framefield/core/frame.h"
+#include "framefield/image/region_geometry.h"
 
 namespace framefield {
 namespace {
 
 using Json = nlohmann::json;
-using Loop = std::vector<Vec2>;
-
-constexpr double kOutlineDeviation = 0.5;  // px, max distance of a polygonised arc to its circle
-constexpr int kMinArcSegments = 8;         // per full circle
-constexpr int kMaxArcSegments = 512;
 
 // ---------------------------------------------------------------------------
 // Formatting
@@ -39,346 +35,59 @@ std::string fmt(const Vec2& p) {
   return "(" + fmt(p.x()) + ", " + fmt(p.y()) + ")";
 }
 
+// A bound of the file format: a power of ten as "1e6", "1e-6", else as fmt().
+std::string fmt_bound(double v) {
+  const double e = std::round(std::log10(std::abs(v)));
+  if (v != 0.0 && std::abs(e) >= 3 && std::abs(v) == std::pow(10.0, e))
+    return std::string(v < 0 ? "-" : "") + "1e" + std::to_string(static_cast<int>(e));
+  return fmt(v);
+}
+
 std::string index_path(const std::string& path, size_t i) {
   return path + "[" + std::to_string(i) + "]";
 }
 
-// ---------------------------------------------------------------------------
-// Planar geometry
-
-double cross2(const Vec2& a, const Vec2& b) {
-  return a.x() * b.y() - a.y() * b.x();
-}
-
-double orient(const Vec2& a, const Vec2& b, const Vec2& c) {
-  return cross2(b - a, c - a);
-}
-
-bool on_segment_collinear(const Vec2& a, const Vec2& b, const Vec2& p) {
-  return std::min(a.x(), b.x()) <= p.x() && p.x() <= std::max(a.x(), b.x()) &&
-         std::min(a.y(), b.y()) <= p.y() && p.y() <= std::max(a.y(), b.y());
-}
-
-int sign(double v) {
-  return (v > 0) - (v < 0);
-}
-
-// Closed segments [a, b] and [c, d] share at least one point.
-bool segments_intersect(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
-  const int o1 = sign(orient(a, b, c)), o2 = sign(orient(a, b, d));
-  const int o3 = sign(orient(c, d, a)), o4 = sign(orient(c, d, b));
-  if (o1 != o2 && o3 != o4 && o1 * o2 <= 0 && o3 * o4 <= 0) {
-    if (o1 != 0 || o2 != 0) return true;
-  }
-  if (o1 == 0 && on_segment_collinear(a, b, c)) return true;
-  if (o2 == 0 && on_segment_collinear(a, b, d)) return true;
-  if (o3 == 0 && on_segment_collinear(c, d, a)) return true;
-  if (o4 == 0 && on_segment_collinear(c, d, b)) return true;
-  return false;
-}
-
-// Distance from p to segment [a, b] and the clamped parameter of the projection.
-double segment_distance(const Vec2& a, const Vec2& b, const Vec2& p, double* param = nullptr) {
-  const Vec2 d = b - a;
-  const double len2 = d.squaredNorm();
-  double t = len2 > 0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
-  if (param) *param = t;
-  return (a + t * d - p).norm();
-}
-
-// Winding number of a closed polyline around p (0 outside).
-int winding_number(const Loop& loop, const Vec2& p) {
-  int w = 0;
-  const size_t n = loop.size();
-  for (size_t i = 0; i < n; ++i) {
-    const Vec2& a = loop[i];
-    const Vec2& b = loop[(i + 1) % n];
-    if (a.y() <= p.y()) {
-      if (b.y() > p.y() && orient(a, b, p) > 0) ++w;
-    } else if (b.y() <= p.y() && orient(a, b, p) < 0) {
-      --w;
-    }
-  }
-  return w;
-}
-
-bool inside_polygon_or_on(const Loop& poly, const Vec2& p) {
-  for (size_t i = 0; i < poly.size(); ++i) {
-    const Vec2& a = poly[i];
-    const Vec2& b = poly[(i + 1) % poly.size()];
-    if (orient(a, b, p) == 0.0 && on_segment_collinear(a, b, p)) return true;
-  }
-  return winding_number(poly, p) != 0;
-}
-
-// Number of segments of a full circle of radius r for the outline deviation.
-int circle_segments(double r) {
-  if (!(r > kOutlineDeviation)) return kMinArcSegments;
-  const double half_angle = std::acos(1.0 - kOutlineDeviation / r);
-  const int n = static_cast<int>(std::ceil(kPi / half_angle));
-  return std::clamp(n, kMinArcSegments, kMaxArcSegments);
-}
-
-// Appends the points of the arc around c from angle a0 by delta > 0 (counter-
-// clockwise in math orientation), excluding the start and including the end.
-void append_arc(Loop& out, const Vec2& c, double r, double a0, double delta) {
-  const int full = circle_segments(r);
-  const int k = std::max(1, static_cast<int>(std::ceil(delta / (2.0 * kPi) * full - 1e-9)));
-  for (int i = 1; i <= k; ++i) {
-    const double a = a0 + delta * i / k;
-    out.push_back(c + r * Vec2(std::cos(a), std::sin(a)));
-  }
-}
-
-Loop disk_polygon(const Vec2& c, double r) {
-  Loop out;
-  const int n = circle_segments(r);
-  out.reserve(n);
-  for (int i = 0; i < n; ++i) {
-    const double a = 2.0 * kPi * i / n;
-    out.push_back(c + r * Vec2(std::cos(a), std::sin(a)));
-  }
-  return out;
-}
-
-double angle_of(const Vec2& v) {
-  return std::atan2(v.y(), v.x());
-}
-
-// The closed curve around a stroke: the right offset forwards, the end cap, the
-// left offset backwards, the start cap. Outer sides of joins get round arcs; inner
-// sides pass through the polyline vertex. The curve is the sum of counter-
-// clockwise pieces (one rectangle per segment, one wedge per join, two half
-// disks), so its winding number is > 0 exactly on the union of the capsules.
-Loop stroke_curve(const std::vector<Vec2>& p, double r) {
-  const size_t m = p.size() - 1;  // segments
-  std::vector<Vec2> d(m), n(m);
-  for (size_t i = 0; i < m; ++i) {
-    d[i] = (p[i + 1] - p[i]).normalized();
-    n[i] = Vec2(-d[i].y(), d[i].x());
-  }
-  // Signed turning angle at interior vertex i (between segments i - 1 and i).
-  auto turn = [&](size_t i) { return std::atan2(cross2(d[i - 1], d[i]), d[i - 1].dot(d[i])); };
-  Loop out;
-  out.push_back(p[0] - r * n[0]);
-  for (size_t i = 0; i < m; ++i) {
-    out.push_back(p[i + 1] - r * n[i]);
-    if (i + 1 < m) {
-      const double t = turn(i + 1);
-      if (t > 0.0 || (t == 0.0 && d[i].dot(d[i + 1]) < 0)) {
-        append_arc(out, p[i + 1], r, angle_of(-n[i]), t > 0.0 ? t : kPi);
-        out.pop_back();  // the next segment's start, pushed below
-        out.push_back(p[i + 1] - r * n[i + 1]);
-      } else if (t < 0.0) {
-        out.push_back(p[i + 1]);
-        out.push_back(p[i + 1] - r * n[i + 1]);
-      }
-    }
-  }
-  append_arc(out, p[m], r, angle_of(-n[m - 1]), kPi);
-  out.pop_back();
-  out.push_back(p[m] + r * n[m - 1]);
-  for (size_t i = m; i-- > 0;) {
-    out.push_back(p[i] + r * n[i]);
-    if (i > 0) {
-      const double t = turn(i);
-      if (t < 0.0) {
-        append_arc(out, p[i], r, angle_of(n[i]), -t);
-        out.pop_back();
-        out.push_back(p[i] + r * n[i - 1]);
-      } else if (t > 0.0 || d[i - 1].dot(d[i]) < 0) {
-        out.push_back(p[i]);
-        out.push_back(p[i] + r * n[i - 1]);
-      }
-    }
-  }
-  append_arc(out, p[0], r, angle_of(n[0]), kPi);
-  out.pop_back();  // equals out.front()
-  // Drop consecutive duplicates (collinear joins give them).
-  Loop clean;
-  for (const Vec2& q : out)
-    if (clean.empty() || (q - clean.back()).norm() > 1e-12 * (1.0 + r)) clean.push_back(q);
-  while (clean.size() > 1 && (clean.front() - clean.back()).norm() <= 1e-12 * (1.0 + r))
-    clean.pop_back();
-  return clean;
-}
-
-// The boundary of the region {winding(curve) != 0}: the curve is split at its self-
-// intersections and the pieces with the region on one side only are chained into
-// loops. Returns the curve itself if chaining fails (degenerate overlaps); it is
-// then still a valid set of constrained edges, just with extra inner ones.
-std::vector<Loop> region_boundary(const Loop& curve) {
-  const size_t n = curve.size();
-  struct Cut {
-    double t;
-    Vec2 p;
-  };
-  std::vector<std::vector<Cut>> cuts(n);
-  auto seg_a = [&](size_t i) -> const Vec2& { return curve[i]; };
-  auto seg_b = [&](size_t i) -> const Vec2& { return curve[(i + 1) % n]; };
-  std::vector<Eigen::AlignedBox2d> boxes(n);
-  for (size_t i = 0; i < n; ++i) {
-    boxes[i].extend(seg_a(i));
-    boxes[i].extend(seg_b(i));
-  }
-  auto param_on = [&](size_t i, const Vec2& q) {
-    const Vec2 d = seg_b(i) - seg_a(i);
-    return (q - seg_a(i)).dot(d) / d.squaredNorm();
-  };
-  for (size_t i = 0; i < n; ++i)
-    for (size_t j = i + 1; j < n; ++j) {
-      if (j == i + 1 || (i == 0 && j == n - 1)) continue;  // neighbours share a vertex
-      if (!boxes[i].intersects(boxes[j])) continue;
-      const Vec2 &a = seg_a(i), &b = seg_b(i), &c = seg_a(j), &d = seg_b(j);
-      if (!segments_intersect(a, b, c, d)) continue;
-      const double o1 = orient(a, b, c), o2 = orient(a, b, d);
-      const double o3 = orient(c, d, a), o4 = orient(c, d, b);
-      if (o1 == 0 && o2 == 0) {
-        // Collinear overlap: cut both at the other's endpoints.
-        for (const Vec2* q : {&c, &d}) {
-          const double t = param_on(i, *q);
-          if (t > 0 && t < 1) cuts[i].push_back({t, *q});
-        }
-        for (const Vec2* q : {&a, &b}) {
-          const double t = param_on(j, *q);
-          if (t > 0 && t < 1) cuts[j].push_back({t, *q});
-        }
-        continue;
-      }
-      Vec2 x;
-      if (o1 == 0)
-        x = c;
-      else if (o2 == 0)
-        x = d;
-      else if (o3 == 0)
-        x = a;
-      else if (o4 == 0)
-        x = b;
-      else
-        x = a + (b - a) * (o3 / (o3 - o4));
-      const double ti = param_on(i, x), tj = param_on(j, x);
-      if (ti > 0 && ti < 1) cuts[i].push_back({ti, x});
-      if (tj > 0 && tj < 1) cuts[j].push_back({tj, x});
-    }
-  // Pieces.
-  struct Piece {
-    Vec2 a, b;
-  };
-  std::vector<Piece> pieces;
-  double scale = 0.0;
-  for (const Vec2& q : curve) scale = std::max(scale, q.cwiseAbs().maxCoeff());
-  for (size_t i = 0; i < n; ++i) {
-    auto& c = cuts[i];
-    std::sort(c.begin(), c.end(), [](const Cut& x, const Cut& y) { return x.t < y.t; });
-    std::vector<Vec2> pts{seg_a(i)};
-    for (const Cut& k : c)
-      if (k.p != pts.back()) pts.push_back(k.p);
-    if (seg_b(i) != pts.back()) pts.push_back(seg_b(i));
-    for (size_t k = 0; k + 1 < pts.size(); ++k) {
-      const Vec2 a = pts[k], b = pts[k + 1];
-      const Vec2 mid = 0.5 * (a + b);
-      const Vec2 dir = b - a;
-      const double len = dir.norm();
-      if (len == 0.0) continue;
-      const Vec2 nrm = Vec2(-dir.y(), dir.x()) / len;
-      const double eps = std::min(1e-7 * (1.0 + scale), 1e-3 * len);
-      const bool left = winding_number(curve, mid + eps * nrm) != 0;
-      const bool right = winding_number(curve, mid - eps * nrm) != 0;
-      if (left && !right) pieces.push_back({a, b});
-      if (right && !left) pieces.push_back({b, a});
-    }
-  }
-  // Overlapping curve edges give identical pieces: keep one of each.
-  auto key = [](const Vec2& p) { return std::make_pair(p.x(), p.y()); };
-  {
-    std::set<std::pair<std::pair<double, double>, std::pair<double, double>>> seen;
-    std::vector<Piece> unique;
-    for (const Piece& pc : pieces)
-      if (seen.insert({key(pc.a), key(pc.b)}).second) unique.push_back(pc);
-    pieces = std::move(unique);
-  }
-  // Chain the pieces by their exact end points.
-  std::multimap<std::pair<double, double>, size_t> by_start;
-  for (size_t k = 0; k < pieces.size(); ++k) by_start.emplace(key(pieces[k].a), k);
-  std::vector<char> used(pieces.size(), 0);
-  std::vector<Loop> loops;
-  for (size_t s = 0; s < pieces.size(); ++s) {
-    if (used[s]) continue;
-    Loop loop;
-    size_t k = s;
-    bool closed = false;
-    while (true) {
-      used[k] = 1;
-      loop.push_back(pieces[k].a);
-      if (pieces[k].b == pieces[s].a) {
-        closed = true;
-        break;
-      }
-      auto range = by_start.equal_range(key(pieces[k].b));
-      size_t next = pieces.size();
-      for (auto it = range.first; it != range.second; ++it)
-        if (!used[it->second]) {
-          next = it->second;
-          break;
-        }
-      if (next == pieces.size()) break;
-      k = next;
-    }
-    if (!closed) return {curve};
-    if (loop.size() >= 3) loops.push_back(std::move(loop));
-  }
-  if (loops.empty()) return {curve};
-  return loops;
-}
-
-// Sutherland-Hodgman clipping of a closed polygon to [0, w] x [0, h]. The result
-// describes the intersection region; it may contain edges along the rectangle.
-Loop clip_to_rect(const Loop& poly, double w, double h) {
-  Loop cur = poly;
-  for (int side = 0; side < 4 && !cur.empty(); ++side) {
-    const int axis = side % 2;  // 0: x, 1: y
-    const bool upper = side >= 2;
-    const double bound = upper ? (axis == 0 ? w : h) : 0.0;
-    auto inside = [&](const Vec2& p) { return upper ? p[axis] <= bound : p[axis] >= bound; };
-    Loop next;
-    for (size_t i = 0; i < cur.size(); ++i) {
-      const Vec2& a = cur[i];
-      const Vec2& b = cur[(i + 1) % cur.size()];
-      const bool ia = inside(a), ib = inside(b);
-      if (ia) next.push_back(a);
-      if (ia != ib) {
-        const double t = (bound - a[axis]) / (b[axis] - a[axis]);
-        Vec2 x = a + t * (b - a);
-        x[axis] = bound;
-        next.push_back(x);
-      }
-    }
-    cur = std::move(next);
-  }
-  Loop clean;
-  for (const Vec2& p : cur) {
-    const Vec2 q(std::clamp(p.x(), 0.0, w), std::clamp(p.y(), 0.0, h));
-    if (clean.empty() || q != clean.back()) clean.push_back(q);
-  }
-  while (clean.size() > 1 && clean.front() == clean.back()) clean.pop_back();
-  if (clean.size() < 3) return {};
-  double area = 0.0;
-  for (size_t i = 0; i < clean.size(); ++i) area += cross2(clean[i], clean[(i + 1) % clean.size()]);
-  if (area == 0.0) return {};
-  return clean;
+// A disk or a stroke's half width beyond this covers the whole image from any
+// point of it, so larger values are polygonised at this size (the outline is
+// clipped to the image anyway), and no coordinate grows towards infinity.
+double region_reach(double w, double h) {
+  return 2.0 * std::hypot(w, h) + 1.0;
 }
 
 // The polygons whose winding number defines membership, before clipping.
-std::vector<Loop> region_curves(const ConstraintRegion& where) {
+std::vector<Loop> region_curves(const ConstraintRegion& where, double w, double h) {
+  const double reach = region_reach(w, h);
   switch (where.kind) {
     case ConstraintRegion::Kind::disk:
-      return {disk_polygon(where.points.at(0), where.radius)};
+      return {disk_polygon(where.points.at(0), std::min(where.radius, reach))};
     case ConstraintRegion::Kind::polygon:
       return {where.points};
     case ConstraintRegion::Kind::stroke:
-      return {stroke_curve(where.points, 0.5 * where.width)};
+      return {stroke_curve(simplify_polyline(where.points, kStrokeSimplification),
+                           std::min(0.5 * where.width, reach))};
   }
   return {};
+}
+
+// Singular values of a 2 x 2 matrix, computed on the matrix scaled to entries
+// <= 1 so that nothing overflows for entries up to the double range.
+struct Singular {
+  double max = 0.0, min = 0.0;
+  double det_sign = 0.0;  // sign of the determinant
+};
+
+Singular singular_values(const Mat2& M) {
+  Singular out;
+  const double m = M.cwiseAbs().maxCoeff();
+  if (!(m > 0.0) || !std::isfinite(m)) return out;
+  const Mat2 N = M / m;
+  const double a = N(0, 0), b = N(0, 1), c = N(1, 0), d = N(1, 1);
+  const double big = 0.5 * (std::hypot(a + d, c - b) + std::hypot(a - d, b + c));
+  const double det = a * d - b * c;
+  out.det_sign = (det > 0) - (det < 0);
+  out.max = big * m;
+  out.min = big > 0.0 ? std::abs(det) / big * m : 0.0;
+  return out;
 }
 
 // Arc-length data of a stroke for the local stretch.
@@ -397,7 +106,7 @@ StrokeFrame stroke_frame_at(const std::vector<Vec2>& pts, const std::vector<doub
     if (dist < best) {
       best = dist;
       const Vec2 d = pts[i + 1] - pts[i];
-      out.angle = angle_of(d);
+      out.angle = std::atan2(d.y(), d.x());
       out.t = (arc[i] + u * d.norm()) / arc.back();
     }
   }
@@ -435,6 +144,39 @@ bool region_contains(const ConstraintRegion& where, const Vec2& p) {
       return false;
   }
   return false;
+}
+
+// The clipped outlines of an item. For a stroke whose outline cannot be made
+// (too many points or crossings, or pieces that do not chain), nothing, and
+// `problem` says why.
+std::vector<Loop> outlines_of(const ConstraintItem& item, double w, double h,
+                              std::string* problem) {
+  problem->clear();
+  std::vector<Loop> loops = region_curves(item.where, w, h);
+  if (item.where.kind == ConstraintRegion::Kind::stroke) {
+    if (loops.at(0).size() > kMaxOutlinePoints) {
+      *problem = "its outline needs " + std::to_string(loops[0].size()) + " points (at most " +
+                 std::to_string(kMaxOutlinePoints) + "): use fewer sharp turns or a narrower width";
+      return {};
+    }
+    BoundaryStatus status = BoundaryStatus::ok;
+    loops = region_boundary(loops[0], kMaxOutlinePairs, kMaxOutlineCrossings, &status);
+    if (status == BoundaryStatus::too_complex)
+      *problem = "its outline crosses itself more than " + std::to_string(kMaxOutlineCrossings) +
+                 " times (the stroke doubles back within its own width too often): use fewer "
+                 "points, wider turns or a narrower width";
+    else if (status == BoundaryStatus::unresolved)
+      *problem =
+          "its outline cannot be traced (its sides overlap in a degenerate way where the "
+          "stroke turns sharply within its own width): use fewer points or a narrower width";
+    if (!problem->empty()) return {};
+  }
+  std::vector<Loop> out;
+  for (const Loop& l : loops) {
+    Loop c = clip_to_rect(l, w, h);
+    if (!c.empty()) out.push_back(std::move(c));
+  }
+  return out;
 }
 
 // ---------------------------------------------------------------------------
@@ -484,6 +226,34 @@ class Reader {
     const double v = number(j, path);
     if (!(v > 0.0)) fail(path, "must be > 0 (got " + fmt(v) + ")");
     return v;
+  }
+
+  // A scale factor: > 0 and within the stretch bounds.
+  double factor(const Json& j, const std::string& path) const {
+    const double v = positive(j, path);
+    if (v < kMinStretch || v > kMaxStretch)
+      fail(path, "must be in [" + fmt_bound(kMinStretch) + ", " + fmt_bound(kMaxStretch) +
+                     "] (got " + fmt(v) + "): the solve cannot represent a larger scale");
+    return v;
+  }
+
+  // A number with |v| <= limit.
+  double bounded(const Json& j, const std::string& path, double limit) const {
+    const double v = number(j, path);
+    if (std::abs(v) > limit)
+      fail(path,
+           "must be in [" + fmt_bound(-limit) + ", " + fmt_bound(limit) + "] (got " + fmt(v) + ")");
+    return v;
+  }
+
+  // An array of at most `limit` entries.
+  const Json& array_of_at_most(const Json& j, const std::string& path, size_t limit,
+                               const char* what) const {
+    array(j, path);
+    if (j.size() > limit)
+      fail(path, "has " + std::to_string(j.size()) + " " + what + " (at most " +
+                     std::to_string(limit) + ")");
+    return j;
   }
 
   const Json& array(const Json& j, const std::string& path) const {
@@ -549,14 +319,39 @@ void check_polygon(const Reader& rd, std::vector<Vec2>& poly, const std::string&
       rd.fail(path, "is self-intersecting: edges " + std::to_string(i) + " and " +
                         std::to_string((i + 1) % n) + " overlap at vertex " +
                         std::to_string((i + 1) % n) + " " + fmt(b));
-    for (size_t j = i + 2; j < n; ++j) {
-      if (i == 0 && j == n - 1) continue;  // neighbours
-      if (segments_intersect(a, b, poly[j], poly[(j + 1) % n]))
-        rd.fail(path, "is self-intersecting: edge " + std::to_string(i) + " " + fmt(a) + "-" +
-                          fmt(b) + " meets edge " + std::to_string(j) + " " + fmt(poly[j]) + "-" +
-                          fmt(poly[(j + 1) % n]));
-    }
   }
+  size_t i = 0, j = 0;
+  if (first_self_intersection(poly, &i, &j))
+    rd.fail(path, "is self-intersecting: edge " + std::to_string(i) + " " + fmt(poly[i]) + "-" +
+                      fmt(poly[(i + 1) % n]) + " meets edge " + std::to_string(j) + " " +
+                      fmt(poly[j]) + "-" + fmt(poly[(j + 1) % n]));
+}
+
+// The singular values of a stretch (or frame) within the bounds the solve can
+// represent, and its condition number too.
+void check_stretch_range(const Reader& rd, const Mat2& M, const std::string& path,
+                         const char* what) {
+  const Singular sv = singular_values(M);
+  if (sv.min < kMinStretch || sv.max > kMaxStretch)
+    rd.fail(path, std::string("the ") + what + "'s singular values must be in [" +
+                      fmt_bound(kMinStretch) + ", " + fmt_bound(kMaxStretch) + "] (got " +
+                      fmt(sv.max) + " and " + fmt(sv.min) + "): the solve cannot represent it");
+  if (sv.max > kMaxStretchCondition * sv.min)
+    rd.fail(path, std::string("the ") + what + " is too anisotropic: it stretches one direction " +
+                      fmt(sv.max / sv.min) + " times more than another (at most " +
+                      fmt_bound(kMaxStretchCondition) + ")");
+}
+
+// A 2 x 2 matrix of the file with a positive determinant (computed without
+// overflow) and singular values in range.
+void check_matrix(const Reader& rd, const Mat2& M, const std::string& path, const char* what) {
+  const Singular sv = singular_values(M);
+  if (!(sv.det_sign > 0.0)) {
+    const double det = M.determinant();
+    rd.fail(path,
+            "determinant must be > 0 (got " + fmt(std::isfinite(det) ? det : sv.det_sign) + ")");
+  }
+  check_stretch_range(rd, M, path, what);
 }
 
 ConstraintItem parse_item(const Reader& rd, const Json& j, const std::string& path) {
@@ -581,10 +376,12 @@ ConstraintItem parse_item(const Reader& rd, const Json& j, const std::string& pa
     item.where.radius = rd.positive(j["radius"], field("radius"));
   } else if (has("polygon")) {
     item.where.kind = ConstraintRegion::Kind::polygon;
+    rd.array_of_at_most(j["polygon"], field("polygon"), kMaxItemPoints, "vertices");
     item.where.points = rd.points(j["polygon"], field("polygon"));
     check_polygon(rd, item.where.points, field("polygon"));
   } else {
     item.where.kind = ConstraintRegion::Kind::stroke;
+    rd.array_of_at_most(j["stroke"], field("stroke"), kMaxItemPoints, "points");
     item.where.points = rd.points(j["stroke"], field("stroke"));
     const auto& s = item.where.points;
     if (s.size() < 2)
@@ -613,42 +410,96 @@ ConstraintItem parse_item(const Reader& rd, const Json& j, const std::string& pa
   if (has("stretch")) {
     item.form = ConstraintItem::Form::stretch;
     item.stretch = rd.mat2_rows(j["stretch"], field("stretch"));
-    const double det = item.stretch.determinant();
-    if (!(det > 0.0)) rd.fail(field("stretch"), "determinant must be > 0 (got " + fmt(det) + ")");
+    check_matrix(rd, item.stretch, field("stretch"), "stretch");
   } else if (has("frame")) {
     item.form = ConstraintItem::Form::frame;
     // [[vx, vy], [wx, wy]] lists the vectors: they are the columns.
     item.frame = rd.mat2_rows(j["frame"], field("frame")).transpose();
-    const double det = item.frame.determinant();
-    if (!(det > 0.0)) rd.fail(field("frame"), "determinant must be > 0 (got " + fmt(det) + ")");
+    check_matrix(rd, item.frame, field("frame"), "frame");
     item.stretch = item.frame.inverse();
   } else {
     item.form = ConstraintItem::Form::scale;
     const std::string sp = field("scale");
-    const Vec2 s = rd.vec2(j["scale"], sp);
-    for (int i = 0; i < 2; ++i)
-      if (!(s[i] > 0.0)) rd.fail(index_path(sp, i), "must be > 0 (got " + fmt(s[i]) + ")");
-    item.scale = s;
-    if (has("angle_deg")) item.angle_deg = rd.number(j["angle_deg"], field("angle_deg"));
-    if (has("shear")) item.shear = rd.number(j["shear"], field("shear"));
+    rd.vec2(j["scale"], sp);
+    item.scale = Vec2(rd.factor(j["scale"][0], index_path(sp, 0)),
+                      rd.factor(j["scale"][1], index_path(sp, 1)));
+    if (has("angle_deg"))
+      item.angle_deg = rd.bounded(j["angle_deg"], field("angle_deg"), kMaxAngleDeg);
+    if (has("shear")) item.shear = rd.bounded(j["shear"], field("shear"), kMaxStretch);
     if (has("scale_end")) {
       if (item.where.kind != ConstraintRegion::Kind::stroke)
         rd.fail(field("scale_end"), "only allowed with \"stroke\"");
       const std::string ep = field("scale_end");
-      const Vec2 e = rd.vec2(j["scale_end"], ep);
-      for (int i = 0; i < 2; ++i)
-        if (!(e[i] > 0.0)) rd.fail(index_path(ep, i), "must be > 0 (got " + fmt(e[i]) + ")");
+      rd.vec2(j["scale_end"], ep);
       item.has_scale_end = true;
-      item.scale_end = e;
+      item.scale_end = Vec2(rd.factor(j["scale_end"][0], index_path(ep, 0)),
+                            rd.factor(j["scale_end"][1], index_path(ep, 1)));
     }
+    // The composed stretch (sampled along a stroke with scale_end): the shear can
+    // make it more extreme than the scale factors.
+    // At the start the shear (if any) or the scale is to blame, further along
+    // the stroke the scale_end.
+    for (int k = 0; k <= (item.has_scale_end ? 8 : 0); ++k)
+      check_stretch_range(rd, item_stretch(item, k / 8.0),
+                          k > 0 ? field("scale_end") : item.shear != 0.0 ? field("shear") : sp,
+                          "stretch");
     item.stretch = item_stretch(item, 0.0);
   }
   if (item.form != ConstraintItem::Form::scale)
     for (const char* k : {"angle_deg", "shear", "scale_end"})
       if (has(k)) rd.fail(field(k), "only allowed with \"scale\"");
 
-  if (has("pins")) item.pins = rd.points(j["pins"], field("pins"));
+  if (has("pins")) {
+    rd.array_of_at_most(j["pins"], field("pins"), kMaxPins, "pins");
+    item.pins = rd.points(j["pins"], field("pins"));
+  }
   return item;
+}
+
+// The name of an item's "where" field, e.g. "constraints[3].stroke".
+std::string where_path(const ConstraintSet& set, size_t k) {
+  const char* names[] = {".point", ".polygon", ".stroke"};
+  return index_path("constraints", k) + names[static_cast<int>(set.items[k].where.kind)];
+}
+
+// The outlines go into the triangulation as constrained edges, their crossings
+// as vertices: their size and their crossings are bounded (see constraints.h).
+void check_outlines(const Reader& rd, const ConstraintSet& set) {
+  std::vector<Vec2> ea, eb;
+  std::vector<int> owner;
+  size_t total = 0;
+  for (size_t k = 0; k < set.items.size(); ++k) {
+    std::string problem;
+    const std::vector<Loop> loops = outlines_of(set.items[k], rd.width(), rd.height(), &problem);
+    if (!problem.empty()) rd.fail(where_path(set, k), problem);
+    for (const Loop& l : loops) {
+      total += l.size();
+      if (total > kMaxOutlinePoints)
+        rd.fail(where_path(set, k), "brings the number of outline points to " +
+                                        std::to_string(total) + " (at most " +
+                                        std::to_string(kMaxOutlinePoints) + " in all)");
+      for (size_t i = 0; i < l.size(); ++i) {
+        ea.push_back(l[i]);
+        eb.push_back(l[(i + 1) % l.size()]);
+        owner.push_back(static_cast<int>(k));
+      }
+    }
+  }
+  bool overflow = false;
+  const auto pairs = segment_candidate_pairs(ea, eb, kMaxOutlinePairs, &overflow);
+  if (overflow)
+    rd.fail("constraints", "the item outlines lie too densely on top of each other (more than " +
+                               std::to_string(kMaxOutlinePairs) + " pairs of nearby edges)");
+  size_t crossings = 0;
+  for (const auto& [i, j] : pairs) {
+    if (owner[i] == owner[j]) continue;
+    if (ea[i] == ea[j] || ea[i] == eb[j] || eb[i] == ea[j] || eb[i] == eb[j]) continue;
+    if (!segments_intersect(ea[i], eb[i], ea[j], eb[j])) continue;
+    if (++crossings > kMaxOutlineCrossings)
+      rd.fail(where_path(set, static_cast<size_t>(std::max(owner[i], owner[j]))),
+              "its outline brings the crossings between item outlines to more than " +
+                  std::to_string(kMaxOutlineCrossings));
+  }
 }
 
 void check_pins(const Reader& rd, const ConstraintSet& set,
@@ -659,14 +510,23 @@ void check_pins(const Reader& rd, const ConstraintSet& set,
     for (size_t i = 0; i < set.pins.size(); ++i)
       if (region_contains(item.where, set.pins[i])) inside.push_back(i);
     if (inside.size() < 2) continue;
+    // A stretch within 1% of a rotation in every direction changes no distance by
+    // more than 1%.
+    if (item.where.kind != ConstraintRegion::Kind::stroke) {
+      const Singular sv = singular_values(item.stretch);
+      if (sv.min >= 0.99 && sv.max <= 1.01) continue;
+    }
     const std::vector<double> arc = item.where.kind == ConstraintRegion::Kind::stroke
                                         ? arc_lengths(item.where.points)
                                         : std::vector<double>{};
+    std::vector<Mat2> at(inside.size());
+    for (size_t a = 0; a < inside.size(); ++a)
+      at[a] = stretch_at_point(item, arc, set.pins[inside[a]]);
     for (size_t a = 0; a < inside.size(); ++a)
       for (size_t b = a + 1; b < inside.size(); ++b) {
         const Vec2& p = set.pins[inside[a]];
         const Vec2& q = set.pins[inside[b]];
-        const Mat2 S = 0.5 * (stretch_at_point(item, arc, p) + stretch_at_point(item, arc, q));
+        const Mat2 S = 0.5 * (at[a] + at[b]);
         const Vec2 d = q - p;
         const double ratio = (S * d).norm() / d.norm();
         if (std::abs(ratio - 1.0) > 0.01)
@@ -856,23 +716,30 @@ ConstraintSet parse_constraints(const std::string& json_text, const std::string&
       set.border = ConstraintSet::Border::identity;
     else if (b.is_string() && b.get<std::string>() == "free")
       set.border = ConstraintSet::Border::free;
+    else if (b.is_string() && b.get<std::string>() == "fixed")
+      set.border = ConstraintSet::Border::fixed;
     else
-      rd.fail("border", "must be \"identity\" or \"free\" (got " + b.dump() + ")");
+      rd.fail("border", "must be \"fixed\", \"identity\" or \"free\" (got " + b.dump() + ")");
   }
   if (!root.contains("constraints")) rd.fail("constraints", "missing (an array of items)");
-  const Json& items = rd.array(root["constraints"], "constraints");
+  const Json& items = rd.array_of_at_most(root["constraints"], "constraints", kMaxItems, "items");
   for (size_t i = 0; i < items.size(); ++i)
     set.items.push_back(parse_item(rd, items[i], index_path("constraints", i)));
+  check_outlines(rd, set);
 
   // All pins, top level first, exact duplicates dropped.
   std::vector<std::string> labels;
   auto add_pin = [&](const Vec2& p, const std::string& label) {
     for (const Vec2& q : set.pins)
       if (q == p) return;
+    if (set.pins.size() == kMaxPins)
+      rd.fail(label, "is one pin too many (at most " + std::to_string(kMaxPins) +
+                         " distinct pins in all)");
     set.pins.push_back(p);
     labels.push_back(label);
   };
   if (root.contains("pins")) {
+    rd.array_of_at_most(root["pins"], "pins", kMaxPins, "pins");
     const std::vector<Vec2> top = rd.points(root["pins"], "pins");
     for (size_t i = 0; i < top.size(); ++i) add_pin(top[i], index_path("pins", i));
   }
@@ -892,7 +759,9 @@ ConstraintSet read_constraints(const std::string& path, double image_width, doub
 std::string constraints_to_json(const ConstraintSet& set) {
   nlohmann::ordered_json root;
   root["version"] = 1;
-  root["border"] = set.border == ConstraintSet::Border::identity ? "identity" : "free";
+  root["border"] = set.border == ConstraintSet::Border::fixed      ? "fixed"
+                   : set.border == ConstraintSet::Border::identity ? "identity"
+                                                                   : "free";
   // Top-level pins: the shortest prefix of set.pins after which the items' pins
   // (in item order, without those already listed) give back the rest in order,
   // so that parsing the output reproduces set.pins exactly.
@@ -951,13 +820,9 @@ std::string constraints_to_json(const ConstraintSet& set) {
 
 std::vector<std::vector<Vec2>> item_outlines(const ConstraintItem& item, double image_width,
                                              double image_height) {
-  std::vector<Loop> loops = region_curves(item.where);
-  if (item.where.kind == ConstraintRegion::Kind::stroke) loops = region_boundary(loops.at(0));
-  std::vector<Loop> out;
-  for (const Loop& l : loops) {
-    Loop c = clip_to_rect(l, image_width, image_height);
-    if (!c.empty()) out.push_back(std::move(c));
-  }
+  std::string problem;
+  std::vector<Loop> out = outlines_of(item, image_width, image_height, &problem);
+  if (!problem.empty()) throw InvalidInput("item_outlines: the stroke: " + problem);
   return out;
 }
 
@@ -986,36 +851,38 @@ FaceStretch assign_constraints(const TriMesh& mesh, const ConstraintSet& set, do
   }
   std::vector<int> owner(nf, -2);  // -2: unconstrained, -1: border, k: item
   std::vector<Mat2> S(nf, Mat2::Identity());
-  if (set.border == ConstraintSet::Border::identity) {
+  FaceStretch out;
+  if (set.border != ConstraintSet::Border::free) {
     const double tol = 1e-9 * std::max(image_width, image_height);
+    std::vector<char> on_border(static_cast<size_t>(mesh.num_vertices()), 0);
+    for (int v = 0; v < mesh.num_vertices(); ++v) {
+      const double x = mesh.V(v, 0), y = mesh.V(v, 1);
+      on_border[static_cast<size_t>(v)] = std::abs(x) <= tol || std::abs(y) <= tol ||
+                                          std::abs(x - image_width) <= tol ||
+                                          std::abs(y - image_height) <= tol;
+      if (on_border[static_cast<size_t>(v)] && set.border == ConstraintSet::Border::fixed)
+        out.border_vertices.push_back(v);
+    }
     for (int f = 0; f < nf; ++f)
-      for (int i = 0; i < 3; ++i) {
-        const double x = mesh.V(mesh.F(f, i), 0), y = mesh.V(mesh.F(f, i), 1);
-        if (std::abs(x) <= tol || std::abs(y) <= tol || std::abs(x - image_width) <= tol ||
-            std::abs(y - image_height) <= tol)
-          owner[f] = -1;
-      }
+      for (int i = 0; i < 3; ++i)
+        if (on_border[static_cast<size_t>(mesh.F(f, i))]) owner[f] = -1;
   }
   for (size_t k = 0; k < set.items.size(); ++k) {
     const ConstraintItem& item = set.items[k];
-    const std::vector<Loop> curves = region_curves(item.where);
-    Eigen::AlignedBox2d box;
-    for (const Loop& l : curves)
-      for (const Vec2& p : l) box.extend(p);
+    // The outlines the mesh was built on: no face straddles them.
+    const WindingIndex curves(item_outlines(item, image_width, image_height));
+    const Eigen::AlignedBox2d& box = curves.box();
     const bool stroke = item.where.kind == ConstraintRegion::Kind::stroke;
     const std::vector<double> arc = stroke ? arc_lengths(item.where.points) : std::vector<double>{};
     const Mat2 constant = item_stretch(item, 0.0);
     for (int f = 0; f < nf; ++f) {
       const Vec2& c = centroid[f];
       if (!box.contains(c)) continue;
-      int w = 0;
-      for (const Loop& l : curves) w += winding_number(l, c);
-      if (w == 0) continue;
+      if (curves.winding(c) == 0) continue;
       owner[f] = static_cast<int>(k);
       S[f] = stroke ? stretch_at_point(item, arc, c) : constant;
     }
   }
-  FaceStretch out;
   for (int f = 0; f < nf; ++f) {
     if (owner[f] == -2) continue;
     out.faces.push_back(f);

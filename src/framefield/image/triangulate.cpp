@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "framefield/core/error.h"
+#include "framefield/image/region_geometry.h"
 
 namespace framefield {
 namespace {
@@ -135,6 +136,33 @@ InputGraph build_input_graph(double width, double height,
   }
   for (size_t i = 0; i < pins.size(); ++i)
     add_point(checked_point(pins[i], width, height, "points[" + std::to_string(i) + "]"));
+
+  // Crossings of input segments become points too (merged like the others), so
+  // that the triangulation gets a planar graph and never constructs an
+  // intersection itself: inexact intersection points of many crossing outlines
+  // otherwise end as slivers. Near-linear (a uniform grid finds the candidates).
+  {
+    std::vector<Vec2> sa, sb;
+    for (const auto& [i, j] : raw) {
+      sa.push_back(g.points[i]);
+      sb.push_back(g.points[j]);
+    }
+    for (const auto& [s, t] : segment_candidate_pairs(sa, sb)) {
+      const auto [s0, s1] = raw[s];
+      const auto [t0, t1] = raw[t];
+      if (s0 == t0 || s0 == t1 || s1 == t0 || s1 == t1) continue;
+      const Vec2 &a = sa[s], &b = sb[s], &c = sa[t], &d = sb[t];
+      const double o3 = orient(c, d, a), o4 = orient(c, d, b);
+      const double o1 = orient(a, b, c), o2 = orient(a, b, d);
+      // Proper crossings only: touching and collinear cases put an existing
+      // point on a segment, which the splitting below handles.
+      if (!((o1 > 0) != (o2 > 0) && o1 != 0 && o2 != 0 && (o3 > 0) != (o4 > 0) && o3 != 0 &&
+            o4 != 0))
+        continue;
+      const Vec2 x = a + (b - a) * (o3 / (o3 - o4));
+      add_point(Vec2(std::clamp(x.x(), 0.0, width), std::clamp(x.y(), 0.0, height)));
+    }
+  }
 
   // Split every segment at the points within eps of its interior.
   for (const auto& [a, b] : raw) {
