@@ -2,7 +2,9 @@
 // Parses flags into the library's options, runs the pipeline, writes the outputs.
 // Exit codes: 0 ok, 1 usage, 2 bad input or I/O error, 3 solver failure.
 
+#include <unistd.h>
 #include <CLI/CLI.hpp>
+
 #include <chrono>
 #include <cstdio>
 #include <map>
@@ -28,6 +30,45 @@ struct Args {
 double now_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
+
+/// Stage reports of the library (WarpOptions::progress) and of the app: with -v a
+/// line as each stage starts; on a terminal a progress bar for a stage that runs
+/// longer than a second, erased when it ends.
+struct StageLog {
+  bool verbose = false, bar = false;
+  std::string stage;
+  double start = 0.0;
+  int drawn = -1;  // percentage on screen, -1: none
+
+  static void callback(const char* stage, double fraction, void* user) {
+    static_cast<StageLog*>(user)->update(stage, fraction);
+  }
+
+  void update(const char* name, double fraction) {
+    if (stage != name) {
+      clear();
+      stage = name;
+      start = now_seconds();
+      if (verbose) std::fprintf(stderr, "framewarp: %s\n", name);
+    }
+    if (fraction >= 1.0) {
+      clear();
+      return;
+    }
+    const int percent = static_cast<int>(100.0 * std::max(0.0, fraction));
+    if (!bar || percent == drawn || now_seconds() - start < 1.0) return;
+    const int filled = percent * 30 / 100;
+    std::fprintf(stderr, "\r  %-11s [%s%s] %3d%%", name, std::string(filled, '#').c_str(),
+                 std::string(30 - filled, ' ').c_str(), percent);
+    std::fflush(stderr);
+    drawn = percent;
+  }
+
+  void clear() {
+    if (drawn >= 0) std::fprintf(stderr, "\r\033[K");
+    drawn = -1;
+  }
+};
 
 void add_flags(CLI::App& app, Args& a) {
   ff::WarpOptions& o = a.options;
@@ -82,29 +123,48 @@ void add_flags(CLI::App& app, Args& a) {
 void print_report(const Args& a, const ff::WarpSolution& s, const ff::Canvas& canvas,
                   double io_seconds) {
   if (a.quiet) return;
-  double worst = 0.0;
-  for (const auto& r : s.reports) worst = std::max(worst, r.error);
+  double worst = 0.0, worst_direction = 0.0;
+  for (const auto& r : s.reports) {
+    worst = std::max(worst, r.error);
+    worst_direction = std::max(worst_direction, r.direction_error);
+  }
   std::fprintf(stderr,
                "%s: %lld x %lld, %d triangles, E_d %.4f, %d flipped, worst constraint error "
-               "%.1f%%\n",
+               "%.1f%% (%.1f%% in the worst direction)\n",
                a.output.c_str(), static_cast<long long>(canvas.width),
                static_cast<long long>(canvas.height), s.mesh.num_faces(), s.deformation.E_d,
-               s.deformation.flipped_triangles, 100.0 * worst);
+               s.deformation.flipped_triangles, 100.0 * worst, 100.0 * worst_direction);
+  // The first few warnings; --stats lists them all.
+  const size_t shown = std::min<size_t>(s.warnings.size(), 10);
+  for (size_t i = 0; i < shown; ++i)
+    std::fprintf(stderr, "framewarp: warning: %s\n", s.warnings[i].c_str());
+  if (s.warnings.size() > shown)
+    std::fprintf(stderr, "framewarp: warning: %zu more warnings (--stats lists them all)\n",
+                 s.warnings.size() - shown);
   if (!a.verbose) return;
   std::fprintf(stderr,
-               "  triangulate %.3f s, interpolate %.3f s, deform %.3f s (%d iterations%s), "
-               "resample %.3f s, io %.3f s\n",
+               "  triangulate %.3f s, interpolate %.3f s, deform %.3f s (%d iterations, %s), "
+               "resample %.3f s, hatch %.3f s, io %.3f s\n",
                s.timings.triangulate, s.timings.interpolate, s.timings.deform,
-               s.deformation.iterations, s.deformation.converged ? ", converged" : "",
-               s.timings.resample, io_seconds);
+               s.deformation.iterations, ff::to_string(s.deformation.status), s.timings.resample,
+               s.timings.hatch, io_seconds);
   for (const auto& r : s.reports)
-    std::fprintf(stderr, "  constraint %d: %d faces, stretch error %.2f%%\n", r.item, r.faces,
-                 100.0 * r.error);
+    if (r.faces == 0)
+      std::fprintf(stderr, "  constraint %d: no face of its own\n", r.item);
+    else
+      std::fprintf(stderr,
+                   "  constraint %d: %d faces, stretch error %.2f%%, worst direction %.2f%%\n",
+                   r.item, r.faces, 100.0 * r.error, 100.0 * r.direction_error);
   for (size_t i = 0; i < s.pin_error.size(); ++i)
     std::fprintf(stderr, "  pin %zu: %.3g px from its source position\n", i, s.pin_error[i]);
 }
 
-int run(const Args& a) {
+int run(Args& a) {
+  StageLog log;
+  log.verbose = a.verbose;
+  log.bar = !a.quiet && isatty(STDERR_FILENO);
+  a.options.progress = &StageLog::callback;
+  a.options.progress_user = &log;
   double io = 0.0;
   double t = now_seconds();
   const ff::Image source = ff::read_image(a.input);
@@ -125,13 +185,17 @@ int run(const Args& a) {
   const ff::ConstraintSet constraints = ff::read_constraints(a.constraints, w, h);
   ff::WarpSolution solution = ff::solve_warp(w, h, constraints, a.options);
   const ff::Canvas canvas = ff::warp_canvas(solution, a.options.canvas);
-  const ff::Image warped = ff::render_warp(source, solution, canvas, a.options.resample);
+  const ff::Image warped = ff::render_warp(source, solution, canvas, a.options.resample,
+                                           a.options.progress, a.options.progress_user);
 
+  log.update("write", 0.0);
   t = now_seconds();
   ff::write_image(a.output, warped);
   if (!a.mesh_out.empty()) ff::write_warp_obj(a.mesh_out, solution, a.input);
   if (!a.map_out.empty()) ff::write_warp_map(a.map_out, ff::warp_map(solution, canvas));
   if (!a.hatch.empty()) {
+    log.update("hatch", 0.0);
+    const double hatch_start = now_seconds();
     ff::write_image(a.hatch, ff::hatch_image(source, solution.mesh, solution.field));
     ff::TriMesh deformed = solution.mesh;
     deformed.V = solution.deformation.V;
@@ -142,8 +206,10 @@ int run(const Args& a) {
         ff::deformed_frame_field(solution.mesh, deformed, solution.field);
     ff::write_image(ff::app::with_suffix(a.hatch, "_warped"),
                     ff::hatch_image(warped, deformed, moved.frames));
+    solution.timings.hatch = now_seconds() - hatch_start;
   }
-  io += now_seconds() - t;
+  io += now_seconds() - t - solution.timings.hatch;
+  log.clear();
   if (!a.stats.empty()) ff::write_warp_stats(a.stats, solution, canvas, io);
   print_report(a, solution, canvas, io);
   return 0;

@@ -221,7 +221,8 @@ TEST(Framewarp, IdentityWarpIsPixelExact) {
   }
 }
 
-/// Every bundled sample: each constrained region within 6% of its request, pins
+/// Every bundled sample: each constrained region within 6% of its request in its
+/// worst direction (ConstraintReport::direction_error), pins
 /// within 0.2 px, no flipped triangle, and every output written.
 class Samples : public ::testing::TestWithParam<std::pair<const char*, const char*>> {};
 
@@ -239,8 +240,10 @@ TEST_P(Samples, MeetTheAccuracyPromise) {
   ASSERT_FALSE(stats["constraints"].empty());
   for (const auto& item : stats["constraints"]) {
     EXPECT_GT(item["faces"].get<int>(), 0);
-    EXPECT_LT(item["error"].get<double>(), 0.06) << "item " << item["item"];
+    // The promise holds in every direction, not only on average (Frobenius).
+    EXPECT_LT(item["direction_error"].get<double>(), 0.06) << "item " << item["item"];
   }
+  EXPECT_TRUE(stats["warnings"].empty()) << stats["warnings"];
   for (const auto& e : stats["pin_error"]) EXPECT_LT(e.get<double>(), 0.2);
   for (const char* key : {"triangulate", "interpolate", "deform", "resample", "io"})
     EXPECT_GE(stats["timings"][key].get<double>(), 0.0) << key;

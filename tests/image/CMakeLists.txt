@@ -19,3 +19,10 @@ framefield_add_test(image_constraint_limits_test
   LIBS framefield::image
   TIMEOUT 60)
 
+# The 2D pipeline: border modes, per-constraint figures, warnings, stage reports.
+if(TARGET framefield_warp)
+  framefield_add_test(image_frame_warp_test
+    SOURCES frame_warp_test.cpp
+    LIBS framefield::warp
+    TIMEOUT 120)
+endif()

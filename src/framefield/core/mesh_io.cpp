@@ -1173,7 +1173,8 @@ void write_obj(const std::string& path, const MatXd& V, const MatXi& F, const Ma
                const std::string& mtllib, const std::string& material) {
   check_for_writing(path, V, F, std::numeric_limits<int>::max());
   write_atomically(path, [&](std::ostream& out) {
-    out.precision(10);
+    // Round-trip precision: a nearly collapsed triangle must keep its orientation.
+    out.precision(std::numeric_limits<double>::max_digits10);
     if (!mtllib.empty()) out << "mtllib " << mtllib << "\n";
     for (int i = 0; i < V.rows(); ++i)
       out << "v " << V(i, 0) << ' ' << V(i, 1) << ' ' << z_of(V, i) << '\n';
