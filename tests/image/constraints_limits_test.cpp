@@ -181,6 +181,16 @@ TEST(ConstraintLimits, HugeRadiusAndWidthGiveTheImageRectangle) {
   }
 }
 
+TEST(ConstraintLimits, TinyRadiusAndWidthHaveNoOutline) {
+  // Thinner than the triangulation resolves: accepted, no outline (so no face).
+  const ConstraintSet s = parse(doc(R"(
+    {"point": [300, 200], "radius": 5e-324, "scale": [1.2, 1.2]},
+    {"stroke": [[300, 200], [300, 200.0000000001]], "width": 5e-300, "scale": [1.2, 1.2]},
+    {"stroke": [[100, 100], [200, 100]], "width": 1e-4, "scale": [1.2, 1.2]})"));
+  for (size_t k = 0; k < s.items.size(); ++k)
+    EXPECT_TRUE(item_outlines(s.items[k], kW, kH).empty()) << k;
+}
+
 TEST(ConstraintLimits, CircleSegmentsStayInRangeForAnyRadius) {
   for (double r :
        {0.0, 0.4, 1.0, 1e3, 1e6, 1e12, 1e100, 1e300, std::numeric_limits<double>::infinity(),

@@ -152,6 +152,12 @@ bool region_contains(const ConstraintRegion& where, const Vec2& p) {
 std::vector<Loop> outlines_of(const ConstraintItem& item, double w, double h,
                               std::string* problem) {
   problem->clear();
+  // Thinner than the triangulation resolves (it merges points closer than this):
+  // no outline, and no face.
+  const double thin = 1e-6 * std::max(w, h);
+  if ((item.where.kind == ConstraintRegion::Kind::disk && item.where.radius < thin) ||
+      (item.where.kind == ConstraintRegion::Kind::stroke && item.where.width < thin))
+    return {};
   std::vector<Loop> loops = region_curves(item.where, w, h);
   if (item.where.kind == ConstraintRegion::Kind::stroke) {
     if (loops.at(0).size() > kMaxOutlinePoints) {
@@ -233,7 +239,7 @@ class Reader {
     const double v = positive(j, path);
     if (v < kMinStretch || v > kMaxStretch)
       fail(path, "must be in [" + fmt_bound(kMinStretch) + ", " + fmt_bound(kMaxStretch) +
-                     "] (got " + fmt(v) + "): the solve cannot represent a larger scale");
+                     "] (got " + fmt(v) + "): the solve cannot represent it");
     return v;
   }
 
@@ -421,8 +427,8 @@ ConstraintItem parse_item(const Reader& rd, const Json& j, const std::string& pa
     item.form = ConstraintItem::Form::scale;
     const std::string sp = field("scale");
     rd.vec2(j["scale"], sp);
-    item.scale = Vec2(rd.factor(j["scale"][0], index_path(sp, 0)),
-                      rd.factor(j["scale"][1], index_path(sp, 1)));
+    item.scale.x() = rd.factor(j["scale"][0], index_path(sp, 0));
+    item.scale.y() = rd.factor(j["scale"][1], index_path(sp, 1));
     if (has("angle_deg"))
       item.angle_deg = rd.bounded(j["angle_deg"], field("angle_deg"), kMaxAngleDeg);
     if (has("shear")) item.shear = rd.bounded(j["shear"], field("shear"), kMaxStretch);
@@ -432,8 +438,8 @@ ConstraintItem parse_item(const Reader& rd, const Json& j, const std::string& pa
       const std::string ep = field("scale_end");
       rd.vec2(j["scale_end"], ep);
       item.has_scale_end = true;
-      item.scale_end = Vec2(rd.factor(j["scale_end"][0], index_path(ep, 0)),
-                            rd.factor(j["scale_end"][1], index_path(ep, 1)));
+      item.scale_end.x() = rd.factor(j["scale_end"][0], index_path(ep, 0));
+      item.scale_end.y() = rd.factor(j["scale_end"][1], index_path(ep, 1));
     }
     // The composed stretch (sampled along a stroke with scale_end): the shear can
     // make it more extreme than the scale factors.
@@ -441,7 +447,9 @@ ConstraintItem parse_item(const Reader& rd, const Json& j, const std::string& pa
     // the stroke the scale_end.
     for (int k = 0; k <= (item.has_scale_end ? 8 : 0); ++k)
       check_stretch_range(rd, item_stretch(item, k / 8.0),
-                          k > 0 ? field("scale_end") : item.shear != 0.0 ? field("shear") : sp,
+                          k > 0               ? field("scale_end")
+                          : item.shear != 0.0 ? field("shear")
+                                              : sp,
                           "stretch");
     item.stretch = item_stretch(item, 0.0);
   }

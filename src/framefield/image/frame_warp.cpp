@@ -222,8 +222,8 @@ WarpSolution solve_warp(double width, double height, const ConstraintSet& constr
     const std::string name = file + ": constraints[" + std::to_string(r.item) + "]";
     if (r.faces == 0) {
       s.warnings.push_back(name +
-                           " owns no face: later items cover all of its region "
-                           "(where items overlap, the later one wins)");
+                           " owns no face: later items cover all of its region (where items "
+                           "overlap, the later one wins), or it is thinner than a triangle");
       continue;
     }
     r.requested /= r.area;

@@ -47,7 +47,7 @@ constexpr double kConstraintErrorWarning = 0.06;
 
 /// Requested against achieved stretch over one constraint item, over the faces it
 /// owns (where items overlap, the later one owns the faces). An item that owns no
-/// face (`faces` == 0, covered by later items) has no figures: `requested`,
+/// face (`faces` == 0: covered by later items, or too thin) has no figures: `requested`,
 /// `achieved` and both errors are 0 then, and WarpSolution::warnings says so.
 struct ConstraintReport {
   int item = -1;
