@@ -26,6 +26,20 @@ struct Outcome {
   std::string err;  ///< everything it wrote to stderr
 };
 
+/// Writes `text` to the file `name` and returns the name.
+inline std::string write_text(const std::string& name, const std::string& text) {
+  std::ofstream(name) << text;
+  return name;
+}
+
+/// The whole content of a text file ("" if it cannot be read).
+inline std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
 /// Runs `FRAMEFIELD_BIN_DIR/app args`, stdout discarded.
 inline Outcome run_app(const std::string& app, const std::string& args) {
   const std::string err_file = unique_name("stderr.txt");

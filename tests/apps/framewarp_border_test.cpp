@@ -18,27 +18,20 @@
 
 #include "framefield/image/image_io.h"
 
-namespace fs = std::filesystem;
 namespace ff = framefield;
-
-using framefield::test::Outcome;
-using framefield::test::run_app;
-using framefield::test::unique_name;
+namespace ft = framefield::test;
 
 namespace {
 
 const std::string kImages = std::string(FRAMEFIELD_SOURCE_DIR) + "/images";
 
-std::string write_file(const std::string& name, const std::string& text) {
-  std::ofstream(name) << text;
-  return name;
-}
+using ft::Outcome;
+using ft::read_text;
+using ft::run_app;
+using ft::unique_name;
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+std::string write_file(const std::string& name, const std::string& text) {
+  return ft::write_text(name, text);
 }
 
 nlohmann::json read_json(const std::string& path) {
@@ -219,13 +212,13 @@ namespace {
 void expect_refused(const std::string& json, std::initializer_list<std::string> fragments) {
   const std::string c = write_file(unique_name("hostile.json"), json);
   const std::string out = unique_name("out.ppm");
-  fs::remove(out);
+  std::filesystem::remove(out);
   const Outcome r = run_app("framewarp", ppm(600, 400) + " -c " + c + " -o " + out);
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("framewarp: error: " + c + ": "), std::string::npos) << r.err;
   for (const std::string& f : fragments) EXPECT_NE(r.err.find(f), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 void expect_solved(const std::string& json) {
