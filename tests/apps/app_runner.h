@@ -27,13 +27,13 @@ struct Outcome {
 };
 
 /// Writes `text` to the file `name` and returns the name.
-inline std::string write_text(const std::string& name, const std::string& text) {
+inline std::string write_text_file(const std::string& name, const std::string& text) {
   std::ofstream(name) << text;
   return name;
 }
 
 /// The whole content of a text file ("" if it cannot be read).
-inline std::string read_text(const std::string& path) {
+inline std::string read_text_file(const std::string& path) {
   std::ifstream in(path);
   std::stringstream s;
   s << in.rdbuf();

@@ -26,16 +26,16 @@ namespace {
 const std::string kImages = std::string(FRAMEFIELD_SOURCE_DIR) + "/images";
 
 using ft::Outcome;
-using ft::read_text;
+using ft::read_text_file;
 using ft::run_app;
 using ft::unique_name;
 
 std::string write_file(const std::string& name, const std::string& text) {
-  return ft::write_text(name, text);
+  return ft::write_text_file(name, text);
 }
 
 nlohmann::json read_json(const std::string& path) {
-  return nlohmann::json::parse(read_text(path));
+  return nlohmann::json::parse(read_text_file(path));
 }
 
 /// A w x h RGB PPM (a gradient), private to the test.
@@ -177,7 +177,7 @@ TEST(FramewarpBorder, FlipCountAgreesWithTheMeshOut) {
   ASSERT_EQ(r.code, 0) << r.err;
   std::vector<std::array<double, 2>> v;
   int flipped = 0, faces = 0;
-  for (const std::string& line : lines_of(read_text(obj))) {
+  for (const std::string& line : lines_of(read_text_file(obj))) {
     std::istringstream l(line);
     std::string tag;
     l >> tag;
