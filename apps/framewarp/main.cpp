@@ -2,7 +2,9 @@
 // Parses flags into the library's options, runs the pipeline, writes the outputs.
 // Exit codes: 0 ok, 1 usage, 2 bad input or I/O error, 3 solver failure.
 
+#include <unistd.h>
 #include <CLI/CLI.hpp>
+
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -32,11 +34,51 @@ struct Args {
 const char* const kSolveOnlyFlags[] = {"--constraints", "--mesh-out",  "--stats",        "--hatch",
                                        "--map-out",     "--triangles", "--min-angle",    "--canvas",
                                        "--fidelity",    "--soft-pins", "--allow-flips",  "--lambda",
-                                       "--iterations",  "--tolerance", "--perturbation", "--seed"};
+                                       "--iterations",  "--tolerance", "--perturbation", "--seed",
+                                       "--barrier-threshold", "--barrier-weight"};
 
 double now_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
+
+/// Stage reports of the library (WarpOptions::progress) and of the app: with -v a
+/// line as each stage starts; on a terminal a progress bar for a stage that runs
+/// longer than a second, erased when it ends.
+struct StageLog {
+  bool verbose = false, bar = false;
+  std::string stage;
+  double start = 0.0;
+  int drawn = -1;  // percentage on screen, -1: none
+
+  static void callback(const char* stage, double fraction, void* user) {
+    static_cast<StageLog*>(user)->update(stage, fraction);
+  }
+
+  void update(const char* name, double fraction) {
+    if (stage != name) {
+      clear();
+      stage = name;
+      start = now_seconds();
+      if (verbose) std::fprintf(stderr, "framewarp: %s\n", name);
+    }
+    if (fraction >= 1.0) {
+      clear();
+      return;
+    }
+    const int percent = static_cast<int>(100.0 * std::max(0.0, fraction));
+    if (!bar || percent == drawn || now_seconds() - start < 1.0) return;
+    const int filled = percent * 30 / 100;
+    std::fprintf(stderr, "\r  %-11s [%s%s] %3d%%", name, std::string(filled, '#').c_str(),
+                 std::string(30 - filled, ' ').c_str(), percent);
+    std::fflush(stderr);
+    drawn = percent;
+  }
+
+  void clear() {
+    if (drawn >= 0) std::fprintf(stderr, "\r\033[K");
+    drawn = -1;
+  }
+};
 
 void add_flags(CLI::App& app, Args& a) {
   ff::WarpOptions& o = a.options;
@@ -94,24 +136,38 @@ void add_flags(CLI::App& app, Args& a) {
 void print_report(const Args& a, const ff::WarpSolution& s, const ff::Canvas& canvas,
                   double io_seconds) {
   if (a.quiet) return;
-  double worst = 0.0;
-  for (const auto& r : s.reports) worst = std::max(worst, r.error);
+  double worst = 0.0, worst_direction = 0.0;
+  for (const auto& r : s.reports) {
+    worst = std::max(worst, r.error);
+    worst_direction = std::max(worst_direction, r.direction_error);
+  }
   std::fprintf(stderr,
                "%s: %lld x %lld, %d triangles, E_d %.4f, %d flipped, worst constraint error "
-               "%.1f%%\n",
+               "%.1f%% (%.1f%% in the worst direction)\n",
                a.output.c_str(), static_cast<long long>(canvas.width),
                static_cast<long long>(canvas.height), s.mesh.num_faces(), s.deformation.E_d,
-               s.deformation.flipped_triangles, 100.0 * worst);
+               s.deformation.flipped_triangles, 100.0 * worst, 100.0 * worst_direction);
+  // The first few warnings; --stats lists them all.
+  const size_t shown = std::min<size_t>(s.warnings.size(), 10);
+  for (size_t i = 0; i < shown; ++i)
+    std::fprintf(stderr, "framewarp: warning: %s\n", s.warnings[i].c_str());
+  if (s.warnings.size() > shown)
+    std::fprintf(stderr, "framewarp: warning: %zu more warnings (--stats lists them all)\n",
+                 s.warnings.size() - shown);
   if (!a.verbose) return;
   std::fprintf(stderr,
-               "  triangulate %.3f s, interpolate %.3f s, deform %.3f s (%d iterations%s), "
+               "  triangulate %.3f s, interpolate %.3f s, deform %.3f s (%d iterations, %s), "
                "resample %.3f s, hatch %.3f s, io %.3f s\n",
                s.timings.triangulate, s.timings.interpolate, s.timings.deform,
-               s.deformation.iterations, s.deformation.converged ? ", converged" : "",
-               s.timings.resample, s.timings.hatch, io_seconds);
+               s.deformation.iterations, ff::to_string(s.deformation.status), s.timings.resample,
+               s.timings.hatch, io_seconds);
   for (const auto& r : s.reports)
-    std::fprintf(stderr, "  constraint %d: %d faces, stretch error %.2f%%\n", r.item, r.faces,
-                 100.0 * r.error);
+    if (r.faces == 0)
+      std::fprintf(stderr, "  constraint %d: no face of its own\n", r.item);
+    else
+      std::fprintf(stderr,
+                   "  constraint %d: %d faces, stretch error %.2f%%, worst direction %.2f%%\n",
+                   r.item, r.faces, 100.0 * r.error, 100.0 * r.direction_error);
   for (size_t i = 0; i < s.pin_error.size(); ++i)
     std::fprintf(stderr, "  pin %zu: %.3g px from its source position\n", i, s.pin_error[i]);
 }
@@ -151,7 +207,12 @@ void check_canvas_size(const ff::Canvas& canvas, std::int64_t max_pixels) {
   }
 }
 
-int run(const Args& a) {
+int run(Args& a) {
+  StageLog log;
+  log.verbose = a.verbose;
+  log.bar = !a.quiet && isatty(STDERR_FILENO);
+  a.options.progress = &StageLog::callback;
+  a.options.progress_user = &log;
   ff::app::OutputFiles files("framewarp");
   plan_outputs(a, files);
   ff::ImageReadOptions limits;
@@ -182,9 +243,11 @@ int run(const Args& a) {
   ff::WarpSolution solution = ff::solve_warp(w, h, constraints, a.options);
   const ff::Canvas canvas = ff::warp_canvas(solution, a.options.canvas);
   check_canvas_size(canvas, a.max_pixels);
-  ff::Image warped = ff::render_warp(source, solution, canvas, a.options.resample);
+  ff::Image warped = ff::render_warp(source, solution, canvas, a.options.resample,
+                                     a.options.progress, a.options.progress_user);
   warped.icc_profile = source.icc_profile;
 
+  log.update("write", 0.0);
   t = now_seconds();
   files.write(a.output, [&](const std::string& p) { ff::write_image(p, warped); });
   if (!a.mesh_out.empty()) {
@@ -198,6 +261,7 @@ int run(const Args& a) {
   }
   io += now_seconds() - t;
   if (!a.hatch.empty()) {
+    log.update("hatch", 0.0);
     t = now_seconds();
     // Both pictures at the source's scale, so the warped cells compare with the source's.
     ff::HatchOptions ho = ff::picture_hatch_options(source.width, source.height);
@@ -226,6 +290,7 @@ int run(const Args& a) {
                 [&](const std::string& p) { ff::write_warp_stats(p, solution, canvas, io); });
   }
   files.commit();
+  log.clear();
   io += now_seconds() - t;
   print_report(a, solution, canvas, io);
   return 0;

@@ -73,7 +73,7 @@ std::string small_image(const std::string& dir) {
 /// A constraint file that magnifies the middle of the small image.
 std::string magnify(const std::string& dir) {
   return write_text(dir + "/c.json",
-                    R"({"version": 1, "constraints": [{"point": [32, 24], "radius": 10,
+                    R"({"version": 1, "border": "identity", "constraints": [{"point": [32, 24], "radius": 10,
                         "scale": [1.5, 1.5]}]})");
 }
 

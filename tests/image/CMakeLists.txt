@@ -19,3 +19,18 @@ if(TARGET framefield_warp)
     SOURCES fold_free_warp_test.cpp
     LIBS framefield::warp)
 endif()
+
+# Hostile constraint files and the near-linear region geometry. The timeout is a
+# hang detector (these inputs ran for minutes before), not a performance test.
+framefield_add_test(image_constraint_limits_test
+  SOURCES constraints_limits_test.cpp
+  LIBS framefield::image
+  TIMEOUT 60)
+
+# The 2D pipeline: border modes, per-constraint figures, warnings, stage reports.
+if(TARGET framefield_warp)
+  framefield_add_test(image_frame_warp_test
+    SOURCES frame_warp_test.cpp
+    LIBS framefield::warp
+    TIMEOUT 120)
+endif()
