@@ -741,3 +741,39 @@ TEST(Resample, EightBitAlphaFastPathMatchesTheFloatPath) {
     }
   }
 }
+
+TEST(Resample, SizeProductsThatWrapAroundAreRefused) {
+  // 2147380029 x 1431724848 16-bit RGB: width * height * 6 wraps around 2^64 to 11936 bytes.
+  Image huge;
+  huge.width = 2147380029;
+  huge.height = 1431724848;
+  huge.channels = 3;
+  huge.type = PixelType::u16;
+  huge.data.resize(11936);
+  MatXd V(3, 2);
+  V << 0, 0, 8, 0, 0, 8;
+  MatXi F(1, 3);
+  F << 0, 1, 2;
+  try {
+    warp_image(huge, V, V, F, canvas_of(8, 8));
+    FAIL() << "a wrapped source size was accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("too large"), std::string::npos) << e.what();
+  }
+  // A map recording that source size (as --map-in would read it) is refused the same way.
+  WarpMap map;
+  map.width = 4;
+  map.height = 4;
+  map.source_width = huge.width;
+  map.source_height = huge.height;
+  map.xy.assign(32, 1.5f);
+  EXPECT_THROW(apply_warp_map(huge, map), InvalidInput);
+  // A map whose width * height * 2 wraps to 0 floats, with no data.
+  const Image small = random_image(8, 8, 3, PixelType::u8, 1);
+  WarpMap wrapped;
+  wrapped.width = std::int64_t{1} << 32;
+  wrapped.height = std::int64_t{1} << 31;
+  wrapped.source_width = 8;
+  wrapped.source_height = 8;
+  EXPECT_THROW(apply_warp_map(small, wrapped), InvalidInput);
+}
