@@ -210,6 +210,52 @@ TEST(Resample, IdentityWarpIsPixelExactForEveryTypeAndChannelCount) {
   }
 }
 
+/// Whether `out` is `src` exactly (colour bits) with a fully opaque alpha where `src` has none.
+int mismatches_with_source(const Image& src, const Image& out) {
+  if (out.width != src.width || out.height != src.height || out.type != src.type) return -1;
+  const int bpc = bytes_per_channel(src.type);
+  int bad = 0;
+  for (std::size_t p = 0; p < src.pixel_count(); ++p) {
+    bad += std::memcmp(&src.data[p * src.channels * bpc], &out.data[p * out.channels * bpc],
+                       src.channels * bpc) != 0;
+    if (!src.has_alpha()) bad += value(out, p % src.width, p / src.width, src.channels) != 1.0;
+  }
+  return bad;
+}
+
+TEST(Resample, IdentityWarpHasNoEmptyRingWhenTheSolverRoundsOff) {
+  // The solver returns the identity up to rounding: border vertices 1e-10 px outside (and
+  // inside) the image. The canvas is still the source's, and every pixel up to the last row and
+  // column is an exact copy, fully opaque.
+  const int w = 41, h = 29;
+  Grid g = grid_mesh(0, 0, w, h, 6, 4, 0.3, 5);
+  MatXd D = g.V;
+  for (int v = 0; v < D.rows(); ++v) {
+    D(v, 0) += (v % 3 == 0 ? -1e-10 : 1e-10) + 3e-9 * std::sin(v);
+    D(v, 1) += (v % 2 == 0 ? 2e-10 : -1e-10);
+  }
+  const Canvas canvas = bounding_canvas(D);
+  EXPECT_EQ(canvas.origin_x, 0.0);
+  EXPECT_EQ(canvas.origin_y, 0.0);
+  EXPECT_EQ(canvas.width, w);
+  EXPECT_EQ(canvas.height, h);
+  for (PixelType type : {PixelType::u8, PixelType::u16, PixelType::f32}) {
+    for (int channels = 1; channels <= 4; ++channels) {
+      const Image src = random_image(w, h, channels, type, 3 + channels);
+      for (Interpolation interp : {Interpolation::nearest, Interpolation::linear,
+                                   Interpolation::cubic, Interpolation::lanczos}) {
+        ResampleOptions opt;
+        opt.interpolation = interp;
+        const std::string what = "type " + std::to_string(int(type)) + " channels " +
+                                 std::to_string(channels) + " interpolation " +
+                                 std::to_string(int(interp));
+        EXPECT_EQ(mismatches_with_source(src, warp_image(src, g.V, D, g.F, canvas, opt)), 0)
+            << what;
+      }
+    }
+  }
+}
+
 TEST(Resample, AlphaIsPremultipliedSoTransparentColourDoesNotBleed) {
   // Left: fully transparent red; one half-transparent green column; right: opaque green.
   const int w = 16, h = 8;

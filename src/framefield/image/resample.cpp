@@ -47,6 +47,12 @@ constexpr int kMaxTapsPerAxis = 64;
 /// that pixel exactly (identity warps are bit-exact, also for float and alpha).
 constexpr double kSnap = 1e-4;
 
+/// A coordinate on the rasteriser's grid of 1/kSub pixel (where it snaps vertices for scan
+/// conversion; far coordinates, which it refuses or culls, are left as they are).
+double snap_to_subpixel(double v) {
+  return std::abs(v) < kMaxCoord ? std::round(v * double(kSub)) / double(kSub) : v;
+}
+
 i64 floor_div(i64 a, i64 b) {  // b > 0
   i64 q = a / b;
   if ((a % b != 0) && (a < 0)) --q;
@@ -1319,10 +1325,12 @@ Canvas bounding_canvas(const MatXd& deformed) {
       throw InvalidInput("bounding_canvas: position of vertex " + std::to_string(v) +
                          " is not finite");
     }
-    x0 = std::min(x0, x);
-    x1 = std::max(x1, x);
-    y0 = std::min(y0, y);
-    y1 = std::max(y1, y);
+    // On the rasteriser's grid: a mesh that ends 1e-10 px past a pixel edge (a solver's
+    // rounding) covers nothing of the next pixel, so it gets no ring of empty pixels.
+    x0 = std::min(x0, snap_to_subpixel(x));
+    x1 = std::max(x1, snap_to_subpixel(x));
+    y0 = std::min(y0, snap_to_subpixel(y));
+    y1 = std::max(y1, snap_to_subpixel(y));
   }
   Canvas c;
   c.origin_x = std::floor(x0);

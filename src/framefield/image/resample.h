@@ -40,7 +40,9 @@ struct Canvas {
   std::int64_t height = 0;
 };
 
-/// The canvas enclosing the deformed positions (pixel-aligned, at least 1 x 1).
+/// The canvas enclosing the deformed positions (pixel-aligned, at least 1 x 1), with the positions
+/// rounded to the rasteriser's 1/256 pixel grid first: a mesh of [0, w] x [0, h] that a solver
+/// returns 1e-10 px larger still gets the w x h canvas at the origin, not a ring of empty pixels.
 /// \param deformed #V x 2 (or x 3) positions, pixels.
 /// \throw InvalidInput if empty or not finite.
 Canvas bounding_canvas(const MatXd& deformed);
