@@ -6,6 +6,8 @@
 //     same float map, best of `runs` (default 5) in one process, and the ratio. threads 0 = all
 //     cores for both. FRAMEFIELD_BENCH_CPU_TIME=1 reports process CPU time instead of wall time.
 //     Then the same for an RGBA u8 image (premultiplied alpha) against cv::remap on 4 channels.
+//     Both also time the coverage alpha of the outline against the binary outline (alpha 0 or
+//     1), measured alternately in the same run.
 //   resample_bench --end-to-end in.png out.png
 //     read_image -> warp_image -> write_image with the same kind of mesh; the time of each
 //     stage and the peak resident memory against the decoded input.
@@ -57,6 +59,17 @@ double best_ms(int runs, const std::function<void()>& fn) {
     best = std::min(best, 1e3 * (g_cpu_time ? cpu_seconds() - c0 : seconds_since(t0)));
   }
   return best;
+}
+
+/// Best times of two variants measured alternately (a, b, a, b, ...), so that a change of load
+/// on a shared machine hits both alike.
+void best_ms_alternating(int runs, const std::function<void()>& fa, const std::function<void()>& fb,
+                         double& a, double& b) {
+  a = b = std::numeric_limits<double>::infinity();
+  for (int r = 0; r < runs; ++r) {
+    a = std::min(a, best_ms(1, fa));
+    b = std::min(b, best_ms(1, fb));
+  }
 }
 
 double peak_rss_mb() {
@@ -141,10 +154,12 @@ int compare(std::int64_t size, int runs, int threads) {
               (long long)size, (long long)size, (long long)mesh.F.rows(), (long long)canvas.width,
               (long long)canvas.height, std::thread::hardware_concurrency());
 
-  ff::ResampleOptions aa;  // the default: bilinear, antialiased
+  ff::ResampleOptions aa;  // the default: bilinear, antialiased, coverage alpha on the outline
   aa.threads = threads;
   ff::ResampleOptions plain = aa;
   plain.antialias = false;
+  ff::ResampleOptions binary = aa;  // the outline stair-stepped (alpha 0 or 1)
+  binary.coverage_alpha = false;
   // "reused": the output storage of the previous run is reused (warp_image_into, OpenCV's dst);
   // "fresh": a new output every run, so its first-touch page faults are timed as well.
   ff::Image out;
@@ -158,6 +173,20 @@ int compare(std::int64_t size, int runs, int threads) {
   const double t_plain = best_ms(runs, [&] {
     ff::warp_image_into(src, mesh.source, mesh.deformed, mesh.F, canvas, plain, out);
   });
+  // The cost of the outline's coverage alpha: the default against the binary outline.
+  double t_cov = 0.0, t_binary = 0.0;
+  best_ms_alternating(
+      runs, [&] { ff::warp_image_into(src, mesh.source, mesh.deformed, mesh.F, canvas, aa, out); },
+      [&] { ff::warp_image_into(src, mesh.source, mesh.deformed, mesh.F, canvas, binary, out); },
+      t_cov, t_binary);
+  std::size_t outline_px = 0;
+  {
+    const ff::Image a = ff::warp_image(src, mesh.source, mesh.deformed, mesh.F, canvas, aa);
+    const ff::Image b = ff::warp_image(src, mesh.source, mesh.deformed, mesh.F, canvas, binary);
+    for (std::size_t p = 0; p < a.pixel_count(); ++p) {
+      outline_px += a.data[4 * p + 3] != b.data[4 * p + 3];
+    }
+  }
   ff::WarpMap map;
   const double t_raster = best_ms(runs, [&] {
     map = ff::WarpMap();
@@ -243,6 +272,12 @@ int compare(std::int64_t size, int runs, int threads) {
   row("apply_warp_map AA off (reused)", t_apply, t_cv);
   row("apply_warp_map AA (reused)", t_apply_aa, t_cv);
   std::printf("  %-34s %8.1f  (fresh map, for --map-out only)\n", "rasterize_warp_map", t_raster);
+  std::printf("coverage alpha on the outline (%zu pixels with fractional alpha, %.3f%%):\n",
+              outline_px, 100.0 * double(outline_px) / (mpix * 1e6));
+  std::printf("  %-34s %8.1f  %8.1f  ratio to binary outline %5.3f\n",
+              "warp_image default (coverage)", t_cov, mpix / t_cov * 1e3, t_cov / t_binary);
+  std::printf("  %-34s %8.1f  %8.1f\n", "warp_image binary outline", t_binary,
+              mpix / t_binary * 1e3);
   std::printf("outside pixels %.1f%%; mean |ours - OpenCV| inside %.3f levels (8-bit)\n",
               100.0 * double(outside) / double(cv_xy.size()),
               diff / double(std::max<std::size_t>(n, 1)));
@@ -261,10 +296,20 @@ int compare(std::int64_t size, int runs, int threads) {
   const double t_rgba_plain = best_ms(runs, [&] {
     ff::warp_image_into(rgba, mesh.source, mesh.deformed, mesh.F, canvas, plain, out);
   });
+  double t_rgba_cov = 0.0, t_rgba_binary = 0.0;
+  best_ms_alternating(
+      runs, [&] { ff::warp_image_into(rgba, mesh.source, mesh.deformed, mesh.F, canvas, aa, out); },
+      [&] { ff::warp_image_into(rgba, mesh.source, mesh.deformed, mesh.F, canvas, binary, out); },
+      t_rgba_cov, t_rgba_binary);
   std::printf("RGBA u8 (premultiplied alpha), same map\n");
   row("cv::remap INTER_LINEAR 4ch (reused)", t_cv4, t_cv4);
   row("warp_image RGBA default AA (reused)", t_rgba, t_cv4);
   row("warp_image RGBA AA off (reused)", t_rgba_plain, t_cv4);
+  std::printf("  %-34s %8.1f  %8.1f  ratio to binary outline %5.3f\n",
+              "warp_image RGBA default (coverage)", t_rgba_cov, mpix / t_rgba_cov * 1e3,
+              t_rgba_cov / t_rgba_binary);
+  std::printf("  %-34s %8.1f  %8.1f\n", "warp_image RGBA binary outline", t_rgba_binary,
+              mpix / t_rgba_binary * 1e3);
   std::printf("peak RSS %.0f MB (source %.0f MB)\n", peak_rss_mb(), src.data.size() / 1048576.0);
   return 0;
 }

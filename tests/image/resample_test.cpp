@@ -490,7 +490,9 @@ TEST(Resample, OutsideTheMeshIsTransparentAndInsideIsOpaque) {
   D << 5, 5, 35, 8, 9, 30;
   MatXi F(1, 3);
   F << 0, 1, 2;
-  const Image out = warp_image(src, S, D, F, canvas_of(40, 40));
+  ResampleOptions binary;  // alpha 1 where a pixel centre is covered, else 0
+  binary.coverage_alpha = false;
+  const Image out = warp_image(src, S, D, F, canvas_of(40, 40), binary);
   const std::vector<std::uint8_t> cover = coverage_count(D, F, canvas_of(40, 40));
   int wrong = 0, inside = 0;
   for (int p = 0; p < 40 * 40; ++p) {
@@ -611,9 +613,12 @@ TEST(Resample, WarpMapRoundTripAndNearestLabelMask) {
   for (float v : map.xy) nan += std::isnan(v);
   EXPECT_GT(nan, 0) << "the bulged mesh leaves the canvas corners empty";
 
-  // The map reproduces the direct warp.
+  // The map reproduces the direct warp (but for the coverage of the outline, which a map of
+  // pixel centres does not hold).
   const Image photo = random_image(w, h, 3, PixelType::u8, 11);
-  const Image direct = warp_image(photo, g.V, D, g.F, canvas);
+  ResampleOptions binary;
+  binary.coverage_alpha = false;
+  const Image direct = warp_image(photo, g.V, D, g.F, canvas, binary);
   const Image via_map = apply_warp_map(photo, back);
   ASSERT_EQ(via_map.data.size(), direct.data.size());
   double diff = 0.0;
@@ -822,4 +827,311 @@ TEST(Resample, SizeProductsThatWrapAroundAreRefused) {
   wrapped.source_width = 8;
   wrapped.source_height = 8;
   EXPECT_THROW(apply_warp_map(small, wrapped), InvalidInput);
+}
+
+namespace {
+
+using Polygon = std::vector<std::array<double, 2>>;
+
+/// Area of a simple polygon clipped to the pixel square [x, x + 1] x [y, y + 1]
+/// (Sutherland-Hodgman against the square's four sides).
+double clipped_area(Polygon P, double x, double y) {
+  auto clip = [&](int axis, double bound, bool keep_above) {
+    Polygon out;
+    for (std::size_t k = 0; k < P.size(); ++k) {
+      const auto& a = P[k];
+      const auto& b = P[(k + 1) % P.size()];
+      const bool ia = keep_above ? a[axis] >= bound : a[axis] <= bound;
+      const bool ib = keep_above ? b[axis] >= bound : b[axis] <= bound;
+      if (ia) out.push_back(a);
+      if (ia != ib) {
+        const double t = (bound - a[axis]) / (b[axis] - a[axis]);
+        out.push_back({a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])});
+      }
+    }
+    P = out;
+  };
+  clip(0, x, true);
+  clip(0, x + 1, false);
+  clip(1, y, true);
+  clip(1, y + 1, false);
+  double area = 0.0;
+  for (std::size_t k = 0; k < P.size(); ++k) {
+    const auto& a = P[k];
+    const auto& b = P[(k + 1) % P.size()];
+    area += a[0] * b[1] - a[1] * b[0];
+  }
+  return std::abs(0.5 * area);
+}
+
+/// The image of (x, y) under a rotation by `deg` about (cx, cy), an optional mirror in x, and a
+/// shift.
+std::array<double, 2> rigid(double x, double y, double deg, double cx, double cy, bool mirror,
+                            double sx, double sy) {
+  const double a = deg * 3.14159265358979323846 / 180.0, c = std::cos(a), s = std::sin(a);
+  const double dx = mirror ? cx - x : x - cx, dy = y - cy;
+  return {cx + c * dx - s * dy + sx, cy + s * dx + c * dy + sy};
+}
+
+/// Largest representable step of a channel type (the tolerance of a stored alpha).
+double level(PixelType type) {
+  return type == PixelType::u8 ? 1.0 / 255 : type == PixelType::u16 ? 1.0 / 65535 : 1e-6;
+}
+
+}  // namespace
+
+TEST(Resample, OutlineAlphaIsTheAnalyticCoverageOfTheWarpedImage) {
+  // The image rotated by 30 degrees (and mirrored, with the faces given the other way round):
+  // pixels the outline crosses have alpha = the exact covered fraction of their square, within
+  // one level of the type; interior pixels are those of the binary path bit for bit, exterior
+  // ones transparent. Interior edges of the (jittered) mesh leave no trace.
+  const int w = 60, h = 40;
+  const Grid g = grid_mesh(0, 0, w, h, 6, 4, 0.3, 2);
+  for (bool mirror : {false, true}) {
+    MatXd D = g.V;
+    MatXi F = g.F;
+    if (mirror) F.col(1).swap(F.col(2));
+    for (int v = 0; v < D.rows(); ++v) {
+      const auto p = rigid(g.V(v, 0), g.V(v, 1), 30.0, 30.0, 20.0, mirror, 0.37, 0.21);
+      D(v, 0) = p[0];
+      D(v, 1) = p[1];
+    }
+    Polygon outline;
+    for (auto [x, y] : {std::pair{0, 0}, {w, 0}, {w, h}, {0, h}}) {
+      outline.push_back(rigid(x, y, 30.0, 30.0, 20.0, mirror, 0.37, 0.21));
+    }
+    const Canvas canvas = bounding_canvas(D);
+    for (PixelType type : {PixelType::u8, PixelType::u16, PixelType::f32}) {
+      for (int channels = 1; channels <= 4; ++channels) {
+        Image src = random_image(w, h, channels, type, 40 + channels);
+        if (src.has_alpha()) {  // opaque here: the source's own alpha is the next test's
+          for (std::size_t p = 0; p < src.pixel_count(); ++p) {
+            const std::size_t k = p * channels + channels - 1;
+            if (type == PixelType::u8) src.pixels<std::uint8_t>()[k] = 255;
+            if (type == PixelType::u16) src.pixels<std::uint16_t>()[k] = 65535;
+            if (type == PixelType::f32) src.pixels<float>()[k] = 1.0f;
+          }
+        }
+        for (Interpolation interp : {Interpolation::nearest, Interpolation::linear,
+                                     Interpolation::cubic, Interpolation::lanczos}) {
+          ResampleOptions on, off;
+          on.interpolation = off.interpolation = interp;
+          off.coverage_alpha = false;
+          const Image a = warp_image(src, g.V, D, F, canvas, on);
+          const Image b = warp_image(src, g.V, D, F, canvas, off);
+          const int oc = a.channels, bpc = bytes_per_channel(type);
+          int partial = 0, bad_alpha = 0, bad_interior = 0, bad_colour = 0, stairs = 0;
+          double worst = 0.0;
+          for (std::int64_t y = 0; y < a.height; ++y) {
+            for (std::int64_t x = 0; x < a.width; ++x) {
+              const double cov = clipped_area(outline, canvas.origin_x + x, canvas.origin_y + y);
+              const double alpha = value(a, x, y, oc - 1);
+              const std::size_t at = std::size_t(y * a.width + x) * oc * bpc;
+              if (cov > 1.0 - 1e-12) {
+                bad_interior += std::memcmp(&a.data[at], &b.data[at], oc * bpc) != 0;
+                continue;
+              }
+              worst = std::max(worst, std::abs(alpha - cov));
+              bad_alpha += std::abs(alpha - cov) > level(type) + 1e-7;
+              if (cov < 1e-12) continue;
+              ++partial;
+              stairs += value(b, x, y, oc - 1) != 0.0 && value(b, x, y, oc - 1) != 1.0;
+              // Where a face covers the centre, the colour is the binary path's.
+              if (value(b, x, y, oc - 1) > 0.0) {
+                bad_colour += std::memcmp(&a.data[at], &b.data[at], (oc - 1) * bpc) != 0;
+              }
+            }
+          }
+          const std::string what =
+              (mirror ? "mirrored, type " : "type ") + std::to_string(int(type)) + " channels " +
+              std::to_string(channels) + " interpolation " + std::to_string(int(interp));
+          EXPECT_GT(partial, 250) << what;  // about 1.4 per pixel of the 200 px perimeter
+          EXPECT_EQ(stairs, 0) << what << ": the binary path must be 0 or 1";
+          EXPECT_EQ(bad_alpha, 0) << what << ", worst |alpha - coverage| " << worst;
+          EXPECT_EQ(bad_interior, 0) << what;
+          EXPECT_EQ(bad_colour, 0) << what;
+        }
+      }
+    }
+  }
+}
+
+TEST(Resample, OutlinePixelsKeepTheColourOfTheImage) {
+  // A flat colour rotated (and shrunk, so footprints are filtered): every pixel with any alpha
+  // shows exactly that colour, also those whose centre falls outside the mesh (no black or
+  // transparent colour bleeds in at the outline).
+  const int w = 50, h = 30;
+  const Grid g = grid_mesh(0, 0, w, h, 5, 3);
+  for (double scale : {1.0, 0.4}) {
+    MatXd D = g.V;
+    for (int v = 0; v < D.rows(); ++v) {
+      const auto p = rigid(scale * g.V(v, 0), scale * g.V(v, 1), 30.0, 0, 0, false, 0.3, 0.6);
+      D(v, 0) = p[0];
+      D(v, 1) = p[1];
+    }
+    for (PixelType type : {PixelType::u8, PixelType::u16, PixelType::f32}) {
+      for (int channels : {1, 3, 4}) {
+        Image src(w, h, channels, type);
+        const double colour[4] = {0.8, 0.4, 0.2, 1.0};
+        for (std::size_t p = 0; p < src.pixel_count(); ++p) {
+          for (int c = 0; c < channels; ++c) {
+            const double v = c == channels - 1 && channels == 4 ? 1.0 : colour[c];
+            const std::size_t k = p * channels + c;
+            if (type == PixelType::u8) src.pixels<std::uint8_t>()[k] = std::uint8_t(v * 255);
+            if (type == PixelType::u16) src.pixels<std::uint16_t>()[k] = std::uint16_t(v * 65535);
+            if (type == PixelType::f32) src.pixels<float>()[k] = float(v);
+          }
+        }
+        const Image out = warp_image(src, g.V, D, g.F, bounding_canvas(D));
+        int partial = 0, bled = 0;
+        for (std::int64_t y = 0; y < out.height; ++y) {
+          for (std::int64_t x = 0; x < out.width; ++x) {
+            const double a = value(out, x, y, out.channels - 1);
+            if (a == 0.0) continue;
+            partial += a < 1.0;
+            for (int c = 0; c + 1 < out.channels; ++c) {
+              // Float sums of equal taps may round in the last bit.
+              bled += std::abs(value(out, x, y, c) - value(src, 0, 0, c)) >
+                      (type == PixelType::f32 ? 1e-6 : 0.0);
+            }
+          }
+        }
+        EXPECT_GT(partial, 50) << "scale " << scale;
+        EXPECT_EQ(bled, 0) << "scale " << scale << " type " << int(type) << " channels "
+                           << channels;
+      }
+    }
+  }
+}
+
+TEST(Resample, SourceAlphaIsMultipliedByTheOutlineCoverage) {
+  // RGBA and grey + alpha with their own (random) alpha: along the outline the stored alpha is
+  // the source's sampled alpha times the coverage, the colour that of the binary path.
+  const int w = 60, h = 40;
+  const Grid g = grid_mesh(0, 0, w, h, 6, 4, 0.3, 2);
+  MatXd D = g.V;
+  for (int v = 0; v < D.rows(); ++v) {
+    const auto p = rigid(g.V(v, 0), g.V(v, 1), 30.0, 30.0, 20.0, false, 0.37, 0.21);
+    D(v, 0) = p[0];
+    D(v, 1) = p[1];
+  }
+  Polygon outline;
+  for (auto [x, y] : {std::pair{0, 0}, {w, 0}, {w, h}, {0, h}}) {
+    outline.push_back(rigid(x, y, 30.0, 30.0, 20.0, false, 0.37, 0.21));
+  }
+  const Canvas canvas = bounding_canvas(D);
+  for (PixelType type : {PixelType::u8, PixelType::u16, PixelType::f32}) {
+    for (int channels : {2, 4}) {
+      const Image src = random_image(w, h, channels, type, 60 + channels);
+      ResampleOptions off;
+      off.coverage_alpha = false;
+      const Image a = warp_image(src, g.V, D, g.F, canvas);
+      const Image b = warp_image(src, g.V, D, g.F, canvas, off);
+      const int bpc = bytes_per_channel(type);
+      int multiplied = 0, bad = 0;
+      for (std::int64_t y = 0; y < a.height; ++y) {
+        for (std::int64_t x = 0; x < a.width; ++x) {
+          const double cov = clipped_area(outline, canvas.origin_x + x, canvas.origin_y + y);
+          const double sampled = value(b, x, y, channels - 1);
+          if (cov < 1e-12 || cov > 1.0 - 1e-12 || sampled == 0.0) continue;
+          ++multiplied;
+          // The exact product, rounded once to the type (plus the coverage's own error).
+          bad += std::abs(value(a, x, y, channels - 1) - sampled * cov) > level(type) + 1e-7;
+          const std::size_t at = std::size_t(y * a.width + x) * channels * bpc;
+          bad += std::memcmp(&a.data[at], &b.data[at], (channels - 1) * bpc) != 0;
+        }
+      }
+      EXPECT_GT(multiplied, 100);  // about half the outline pixels: those with covered centres
+      EXPECT_EQ(bad, 0) << "type " << int(type) << " channels " << channels;
+    }
+  }
+}
+
+TEST(Resample, OutlineCoverageOfAHoleAndOfACanvasThatCutsTheImage) {
+  // A frame-shaped mesh (a square hole in the middle), rotated, on a canvas that cuts off its
+  // top-left part: the hole's outline is antialiased too, and the part of the outline outside
+  // the canvas still counts for the pixels inside it.
+  const int n = 64;
+  Grid g = grid_mesh(0, 0, n, n, 8, 8);
+  std::vector<int> keep;
+  for (int f = 0; f < g.F.rows(); ++f) {
+    const int cell = f / 2, cx = cell % 8, cy = cell / 8;
+    if (!(cx >= 2 && cx < 6 && cy >= 2 && cy < 6)) keep.push_back(f);  // hole [16, 48]^2
+  }
+  MatXi F(static_cast<Eigen::Index>(keep.size()), 3);
+  for (std::size_t k = 0; k < keep.size(); ++k) F.row(Eigen::Index(k)) = g.F.row(keep[k]);
+  MatXd D = g.V;
+  for (int v = 0; v < D.rows(); ++v) {
+    const auto p = rigid(g.V(v, 0), g.V(v, 1), 30.0, 32.0, 32.0, false, 0.25, 0.5);
+    D(v, 0) = p[0];
+    D(v, 1) = p[1];
+  }
+  Polygon outer, hole;
+  for (auto [x, y] : {std::pair{0, 0}, {n, 0}, {n, n}, {0, n}}) {
+    outer.push_back(rigid(x, y, 30.0, 32.0, 32.0, false, 0.25, 0.5));
+  }
+  for (auto [x, y] : {std::pair{16, 16}, {48, 16}, {48, 48}, {16, 48}}) {
+    hole.push_back(rigid(x, y, 30.0, 32.0, 32.0, false, 0.25, 0.5));
+  }
+  Canvas canvas = bounding_canvas(D);
+  canvas.origin_x += 13.0;
+  canvas.origin_y += 9.0;
+  canvas.width -= 13;
+  canvas.height -= 9;
+  const Image src = random_image(n, n, 3, PixelType::u8, 8);
+  const Image out = warp_image(src, g.V, D, F, canvas);
+  int partial = 0, bad = 0, in_hole = 0;
+  double worst = 0.0;
+  for (std::int64_t y = 0; y < out.height; ++y) {
+    for (std::int64_t x = 0; x < out.width; ++x) {
+      const double px = canvas.origin_x + x, py = canvas.origin_y + y;
+      const double cov = clipped_area(outer, px, py) - clipped_area(hole, px, py);
+      const double alpha = value(out, x, y, 3);
+      worst = std::max(worst, std::abs(alpha - cov));
+      bad += std::abs(alpha - cov) > 1.0 / 255 + 1e-7;
+      partial += cov > 1e-12 && cov < 1.0 - 1e-12;
+      in_hole += clipped_area(hole, px, py) > 1e-12 && clipped_area(hole, px, py) < 1.0 - 1e-12;
+    }
+  }
+  EXPECT_GT(partial, 200);
+  EXPECT_GT(in_hole, 100);
+  EXPECT_EQ(bad, 0) << "worst |alpha - coverage| " << worst;
+}
+
+TEST(Resample, FarAwayFacesAndFoldsKeepTheOutlineBounded) {
+  // A square on its canvas plus a triangle far to its left (1e300 px, culled by the rasteriser):
+  // the triangle's outline crosses the canvas rows but cancels in each, so the square comes out
+  // as alone. A triangle soup with folds and both windings never leaves alpha outside [0, 1]
+  // and does not depend on the thread count.
+  const Image src = random_image(10, 10, 3, PixelType::u8, 4);
+  MatXd S(7, 2), D(7, 2);
+  S << 0, 0, 10, 0, 10, 10, 0, 10, 0, 0, 5, 5, 0, 10;
+  D << 0, 0, 10, 0, 10, 10, 0, 10, -1e300, -3, -1e300, 14, -2, 5;
+  MatXi F(3, 3), square(2, 3);
+  F << 0, 1, 2, 0, 2, 3, 4, 5, 6;
+  square << 0, 1, 2, 0, 2, 3;
+  const Image with = warp_image(src, S, D, F, canvas_of(10, 10));
+  const Image alone = warp_image(src, S.topRows(4), D.topRows(4), square, canvas_of(10, 10));
+  EXPECT_EQ(mismatches_with_source(src, with), 0);
+  EXPECT_EQ(with.data, alone.data);
+
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> u(-5.0, 45.0);
+  MatXd V(60, 2), W(60, 2);
+  for (int v = 0; v < 60; ++v) V.row(v) << u(rng), u(rng), W.row(v) << u(rng), u(rng);
+  MatXi T(40, 3);
+  for (int t = 0; t < 40; ++t) T.row(t) << t, (t * 7 + 1) % 60, (t * 13 + 5) % 60;
+  const Image f32 = random_image(40, 40, 4, PixelType::f32, 3);
+  ResampleOptions one, many;
+  one.threads = 1;
+  many.threads = 5;
+  const Image a = warp_image(f32, V, W, T, canvas_of(40, 40), one);
+  const Image b = warp_image(f32, V, W, T, canvas_of(40, 40), many);
+  EXPECT_EQ(a.data, b.data);
+  int out_of_range = 0;
+  for (std::size_t p = 0; p < a.pixel_count(); ++p) {
+    const float alpha = a.pixels<float>()[4 * p + 3];
+    out_of_range += !(alpha >= 0.0f && alpha <= 1.0f);
+  }
+  EXPECT_EQ(out_of_range, 0);
 }

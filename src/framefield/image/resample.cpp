@@ -99,14 +99,18 @@ inline int footprint_taps(double len2, bool antialias) {
 // ---------------------------------------------------------------------------------------------
 // Rasteriser
 
-/// A face ready for scan conversion, in canvas-relative coordinates.
-struct RasterTri {
-  std::array<i64, 3> X{}, Y{};            ///< fixed-point vertices, positive orientation (y down)
-  std::array<bool, 3> top_left{};         ///< edge k (vertex k -> k + 1) owns pixel centres on it
-  i64 row_begin = 0, row_end = 0;         ///< candidate rows [begin, end), clipped to the canvas
+/// The affine map of a face from output pixels to source positions, and its footprint.
+struct FaceMap {
   double ox = 0, oy = 0;                  ///< source position of the centre of pixel (0, 0)
   double ax = 0, ay = 0, bx = 0, by = 0;  ///< source step per output pixel along x and along y
   int taps_a = 1, taps_b = 1;             ///< footprint taps along the output x and y axes
+};
+
+/// A face ready for scan conversion, in canvas-relative coordinates.
+struct RasterTri : FaceMap {
+  std::array<i64, 3> X{}, Y{};     ///< fixed-point vertices, positive orientation (y down)
+  std::array<bool, 3> top_left{};  ///< edge k (vertex k -> k + 1) owns pixel centres on it
+  i64 row_begin = 0, row_end = 0;  ///< candidate rows [begin, end), clipped to the canvas
 };
 
 struct MeshInput {
@@ -168,6 +172,30 @@ void check_canvas(const char* fn, const Canvas& canvas) {
   }
 }
 
+/// The map of the face with vertices v at canvas-relative deformed positions (dx, dy): source
+/// position s = s0 + A (d - d0), A = S D^-1. False when the face is degenerate.
+bool face_map(const MeshInput& m, const std::array<int, 3>& v, const std::array<double, 3>& dx,
+              const std::array<double, 3>& dy, bool antialias, FaceMap& r) {
+  const double d00 = dx[1] - dx[0], d01 = dx[2] - dx[0];
+  const double d10 = dy[1] - dy[0], d11 = dy[2] - dy[0];
+  const double det = d00 * d11 - d01 * d10;
+  if (det == 0.0 || !std::isfinite(det)) return false;
+  const double i00 = d11 / det, i01 = -d01 / det, i10 = -d10 / det, i11 = d00 / det;
+  const double s0x = m.source_pos(v[0], 0), s0y = m.source_pos(v[0], 1);
+  const double s00 = m.source_pos(v[1], 0) - s0x, s01 = m.source_pos(v[2], 0) - s0x;
+  const double s10 = m.source_pos(v[1], 1) - s0y, s11 = m.source_pos(v[2], 1) - s0y;
+  r.ax = s00 * i00 + s01 * i10;
+  r.bx = s00 * i01 + s01 * i11;
+  r.ay = s10 * i00 + s11 * i10;
+  r.by = s10 * i01 + s11 * i11;
+  r.ox = s0x + r.ax * (0.5 - dx[0]) + r.bx * (0.5 - dy[0]);
+  r.oy = s0y + r.ay * (0.5 - dx[0]) + r.by * (0.5 - dy[0]);
+  r.taps_a = footprint_taps(r.ax * r.ax + r.ay * r.ay, antialias);
+  r.taps_b = footprint_taps(r.bx * r.bx + r.by * r.by, antialias);
+  // A nearly degenerate face can overflow its map: it covers no pixel worth sampling.
+  return std::isfinite(r.ox + r.oy + r.ax + r.ay + r.bx + r.by);
+}
+
 /// Sets up every face that can cover a pixel centre of the canvas.
 std::vector<RasterTri> setup_faces(const char* fn, const MeshInput& m, const Canvas& canvas,
                                    bool antialias) {
@@ -215,23 +243,7 @@ std::vector<RasterTri> setup_faces(const char* fn, const MeshInput& m, const Can
     r.row_end = std::min<i64>(canvas.height, floor_div(ymax - kHalf, kSub) + 1);
     if (r.row_begin >= r.row_end) continue;
 
-    // Affine map deformed -> source: s = s0 + A (d - d0), A = S D^-1.
-    const double d00 = dx[1] - dx[0], d01 = dx[2] - dx[0];
-    const double d10 = dy[1] - dy[0], d11 = dy[2] - dy[0];
-    const double det = d00 * d11 - d01 * d10;
-    if (det == 0.0 || !std::isfinite(det)) continue;
-    const double i00 = d11 / det, i01 = -d01 / det, i10 = -d10 / det, i11 = d00 / det;
-    const double s0x = m.source_pos(v[0], 0), s0y = m.source_pos(v[0], 1);
-    const double s00 = m.source_pos(v[1], 0) - s0x, s01 = m.source_pos(v[2], 0) - s0x;
-    const double s10 = m.source_pos(v[1], 1) - s0y, s11 = m.source_pos(v[2], 1) - s0y;
-    r.ax = s00 * i00 + s01 * i10;
-    r.bx = s00 * i01 + s01 * i11;
-    r.ay = s10 * i00 + s11 * i10;
-    r.by = s10 * i01 + s11 * i11;
-    r.ox = s0x + r.ax * (0.5 - dx[0]) + r.bx * (0.5 - dy[0]);
-    r.oy = s0y + r.ay * (0.5 - dx[0]) + r.by * (0.5 - dy[0]);
-    r.taps_a = footprint_taps(r.ax * r.ax + r.ay * r.ay, antialias);
-    r.taps_b = footprint_taps(r.bx * r.bx + r.by * r.by, antialias);
+    if (!face_map(m, v, dx, dy, antialias, r)) continue;
     tris.push_back(r);
   }
   return tris;
@@ -288,10 +300,11 @@ void row_span(const RasterTri& t, i64 j, i64 width, i64& i0, i64& i1) {
 }
 
 /// Scan-converts every face band by band; shade(face, row, i0, i1) for every non-empty span.
-/// begin_band(r0, r1) runs first for every band of rows [r0, r1), on the thread that shades it.
-template <class BeginBand, class Shade>
+/// begin_band(r0, r1) runs first for every band of rows [r0, r1), and end_band(r0, r1) last, on
+/// the thread that shades it.
+template <class BeginBand, class Shade, class EndBand>
 void rasterize(const std::vector<RasterTri>& tris, const Canvas& canvas, int threads,
-               BeginBand&& begin_band, Shade&& shade) {
+               BeginBand&& begin_band, Shade&& shade, EndBand&& end_band) {
   const Bins bins = bin_faces(tris, canvas.height);
   for_each_band(bins.bands, threads, [&](i64 band) {
     const i64 r0 = band * kBandRows, r1 = std::min(canvas.height, r0 + kBandRows);
@@ -305,7 +318,278 @@ void rasterize(const std::vector<RasterTri>& tris, const Canvas& canvas, int thr
         if (i0 < i1) shade(t, j, i0, i1);
       }
     }
+    end_band(r0, r1);
   });
+}
+
+template <class BeginBand, class Shade>
+void rasterize(const std::vector<RasterTri>& tris, const Canvas& canvas, int threads,
+               BeginBand&& begin_band, Shade&& shade) {
+  rasterize(tris, canvas, threads, begin_band, shade, [](i64, i64) {});
+}
+
+// ---------------------------------------------------------------------------------------------
+// Outline coverage
+//
+// A pixel crossed by the outline of the deformed mesh gets alpha = the fraction of its square
+// that the mesh covers; every other pixel is fully inside or fully outside, as its centre says,
+// and keeps the plain path. The outline is the boundary chain of the faces oriented positively
+// in the source (the two half-edges of an inner edge cancel), so in the output it winds once
+// around the warped image (the other way round when the warp mirrors it, and around holes the
+// other way). Its winding number is integrated over each pixel as scanline font rasterisers do:
+// every piece of an outline edge inside a pixel adds its signed height to every pixel on its
+// right (cover) and its height times its distance to the pixel's right side to its own pixel
+// (area); a running sum of covers along the row plus the pixel's own area is the covered
+// fraction. Only the pixels the outline enters are kept, sorted by row and column.
+
+/// Coverage this close to 0 or 1 is taken as 0 or 1.
+constexpr double kCoverageSnap = 1e-6;
+
+/// A pixel the outline crosses.
+struct OutlineCell {
+  std::int32_t y = 0, x = 0;
+  float coverage = 0.0f;   ///< covered fraction of the pixel square, in [0, 1]
+  std::uint32_t edge = 0;  ///< the outline edge nearest the pixel centre
+  bool shaded = false;     ///< set by the rasteriser when a face covers the pixel centre
+};
+
+struct Outline {
+  std::vector<OutlineCell> cells;       ///< sorted by row, then column
+  std::vector<std::size_t> row_offset;  ///< cells of row j: [row_offset[j], row_offset[j + 1])
+  std::vector<FaceMap> edge_map;        ///< per outline edge: the map of its face
+  std::vector<bool> edge_map_ok;        ///< false where that face is degenerate
+
+  bool empty() const { return cells.empty(); }
+
+  /// Marks the cells of row j in [i0, i1) as shaded (called for every span; a handful of
+  /// comparisons on rows the outline crosses, two loads on the others).
+  void mark(i64 j, i64 i0, i64 i1) {
+    std::size_t k = row_offset[static_cast<std::size_t>(j)];
+    const std::size_t end = row_offset[static_cast<std::size_t>(j) + 1];
+    if (k == end || cells[end - 1].x < i0 || cells[k].x >= i1) return;
+    if (end - k > 8) {  // a row along the outline: search
+      k = static_cast<std::size_t>(
+          std::lower_bound(cells.begin() + static_cast<std::ptrdiff_t>(k),
+                           cells.begin() + static_cast<std::ptrdiff_t>(end), i0,
+                           [](const OutlineCell& c, i64 x) { return c.x < x; }) -
+          cells.begin());
+    }
+    for (; k < end && cells[k].x < i1; ++k) cells[k].shaded |= cells[k].x >= i0;
+  }
+};
+
+/// The outline edges: each a vertex pair (a, b) with a < b and the net number of times the
+/// oriented faces run a -> b (b -> a counts -1), and one face that runs it that way.
+struct OutlineEdge {
+  int a = 0, b = 0;
+  int net = 0;
+  std::uint32_t face = 0;
+};
+
+std::vector<OutlineEdge> outline_edges(const MeshInput& m) {
+  const Eigen::Index nv = m.source_pos.rows(), nf = m.F.rows();
+  // Half-edges bucketed by their smaller vertex (counting sort), then matched in each bucket.
+  struct Half {
+    int other;
+    int dir;
+    std::uint32_t face;
+  };
+  std::vector<std::size_t> offset(static_cast<std::size_t>(nv) + 1, 0);
+  auto oriented = [&](Eigen::Index t) {
+    std::array<int, 3> v{m.F(t, 0), m.F(t, 1), m.F(t, 2)};
+    const double ux = m.source_pos(v[1], 0) - m.source_pos(v[0], 0);
+    const double uy = m.source_pos(v[1], 1) - m.source_pos(v[0], 1);
+    const double wx = m.source_pos(v[2], 0) - m.source_pos(v[0], 0);
+    const double wy = m.source_pos(v[2], 1) - m.source_pos(v[0], 1);
+    if (ux * wy - uy * wx < 0.0) std::swap(v[1], v[2]);
+    return v;
+  };
+  for (Eigen::Index t = 0; t < nf; ++t) {
+    for (int k = 0; k < 3; ++k) {
+      ++offset[static_cast<std::size_t>(std::min(m.F(t, k), m.F(t, (k + 1) % 3))) + 1];
+    }
+  }
+  for (std::size_t i = 1; i < offset.size(); ++i) offset[i] += offset[i - 1];
+  std::vector<Half> half(offset.back());
+  std::vector<std::size_t> fill(offset.begin(), offset.end() - 1);
+  for (Eigen::Index t = 0; t < nf; ++t) {
+    const std::array<int, 3> v = oriented(t);
+    for (int k = 0; k < 3; ++k) {
+      const int a = v[k], b = v[(k + 1) % 3];
+      const int lo = std::min(a, b);
+      half[fill[static_cast<std::size_t>(lo)]++] =
+          Half{std::max(a, b), a < b ? 1 : -1, static_cast<std::uint32_t>(t)};
+    }
+  }
+  std::vector<OutlineEdge> edges;
+  for (Eigen::Index v = 0; v < nv; ++v) {
+    const auto first = half.begin() + static_cast<std::ptrdiff_t>(offset[v]);
+    const auto last = half.begin() + static_cast<std::ptrdiff_t>(offset[v + 1]);
+    std::sort(first, last, [](const Half& p, const Half& q) { return p.other < q.other; });
+    for (auto it = first; it != last;) {
+      OutlineEdge e;
+      e.a = static_cast<int>(v);
+      e.b = it->other;
+      std::uint32_t forward = 0, backward = 0;  // a face running a -> b, one running b -> a
+      for (; it != last && it->other == e.b; ++it) {
+        e.net += it->dir;
+        (it->dir > 0 ? forward : backward) = it->face;
+      }
+      if (e.net == 0) continue;  // an inner edge
+      e.face = e.net > 0 ? forward : backward;
+      edges.push_back(e);
+    }
+  }
+  return edges;
+}
+
+/// One outline edge's contribution to one pixel.
+struct CellPiece {
+  std::int32_t y, x;  ///< x = -1: left of the canvas (adds its cover to the whole row)
+  double area, cover;
+  double distance;  ///< from the pixel centre to the edge
+  std::uint32_t edge;
+};
+
+/// Distance from (px, py) to the segment (x0, y0) - (x1, y1).
+double segment_distance(double px, double py, double x0, double y0, double x1, double y1) {
+  const double ex = x1 - x0, ey = y1 - y0, len2 = ex * ex + ey * ey;
+  double t = len2 > 0.0 ? ((px - x0) * ex + (py - y0) * ey) / len2 : 0.0;
+  t = std::min(1.0, std::max(0.0, t));
+  return std::hypot(px - x0 - t * ex, py - y0 - t * ey);
+}
+
+/// Cuts the edge (x0, y0) -> (x1, y1) (canvas pixels), counted `weight` times, into its pieces
+/// inside the pixels of a width x height canvas. Pieces left of the canvas become one cover per
+/// row (x = -1); pieces right of it, above or below it add nothing.
+void cut_edge(double x0, double y0, double x1, double y1, double weight, std::uint32_t edge,
+              i64 width, i64 height, std::vector<CellPiece>& out) {
+  const double ex0 = x0, ey0 = y0, ex1 = x1, ey1 = y1;  // the whole edge, for the distances
+  const double W = double(width), H = double(height);
+  if (std::max(y0, y1) <= 0.0 || std::min(y0, y1) >= H || std::min(x0, x1) >= W) return;
+  if (std::max(x0, x1) < 0.0) {  // left of the canvas: only its height in each row counts
+    const double ylo = std::max(std::min(y0, y1), 0.0), yhi = std::min(std::max(y0, y1), H);
+    const double sign = y1 > y0 ? weight : -weight;
+    for (i64 r = static_cast<i64>(std::floor(ylo)); double(r) < yhi; ++r) {
+      const double dy = std::min(yhi, double(r + 1)) - std::max(ylo, double(r));
+      if (dy > 0.0) out.push_back({std::int32_t(r), -1, 0.0, sign * dy, 0.0, edge});
+    }
+    return;
+  }
+  // What reaches the canvas lies within 2^21 px of it (setup_faces refuses faces beyond that).
+  if (!(std::max(std::abs(x0), std::abs(x1)) < 4 * kMaxCoord &&
+        std::max(std::abs(y0), std::abs(y1)) < 4 * kMaxCoord)) {
+    return;
+  }
+  // x as a function of y, and y of x, along the edge.
+  const double dxdy = y1 != y0 ? (x1 - x0) / (y1 - y0) : 0.0;
+  const double dydx = x1 != x0 ? (y1 - y0) / (x1 - x0) : 0.0;
+  auto x_at = [&](double y) { return y == y0 ? x0 : y == y1 ? x1 : x0 + (y - y0) * dxdy; };
+  auto y_at = [&](double x) { return x == x0 ? y0 : x == x1 ? y1 : y0 + (x - x0) * dydx; };
+  // One piece within row r, from (xa, ya) to (xb, yb) in the edge's direction.
+  auto row_piece = [&](i64 r, double xa, double ya, double xb, double yb) {
+    const double lo = std::min(xa, xb), hi = std::max(xa, xb);
+    if (lo < 0.0) {  // the part left of the canvas: its height counts for the whole row
+      const double xc = std::min(hi, 0.0);
+      const double yl = xa == xb ? ya : y_at(lo), yc = xa == xb ? yb : y_at(xc);
+      const double dy = xa <= xb ? yc - yl : yl - yc;
+      if (dy != 0.0) out.push_back({std::int32_t(r), -1, 0.0, weight * dy, 0.0, edge});
+    }
+    if (hi < 0.0 || lo >= W) return;
+    const i64 c0 = static_cast<i64>(std::floor(std::max(lo, 0.0)));
+    const i64 c1 = std::min<i64>(width - 1, static_cast<i64>(std::floor(std::min(hi, W))));
+    for (i64 c = c0; c <= c1; ++c) {
+      double l = std::max(lo, double(c)), h = std::min(hi, double(c + 1));
+      double dy;
+      if (xa == xb) {  // vertical: one pixel
+        dy = yb - ya;
+      } else {
+        if (!(h > l)) continue;  // touches the pixel's side only
+        dy = xa < xb ? y_at(h) - y_at(l) : y_at(l) - y_at(h);
+      }
+      const double mid = xa == xb ? xa : 0.5 * (l + h);
+      const double px = double(c) + 0.5, py = double(r) + 0.5;
+      out.push_back({std::int32_t(r), std::int32_t(c), weight * dy * (double(c + 1) - mid),
+                     weight * dy, segment_distance(px, py, ex0, ey0, ex1, ey1), edge});
+    }
+  };
+  if (y0 == y1) {  // horizontal: encloses nothing, but the pixels it crosses are partly covered
+    if (y0 == std::floor(y0)) return;  // along the pixels' sides
+    row_piece(static_cast<i64>(std::floor(y0)), x0, y0, x1, y1);
+    return;
+  }
+  const double ylo = std::max(std::min(y0, y1), 0.0), yhi = std::min(std::max(y0, y1), H);
+  const bool down = y1 > y0;
+  for (i64 r = static_cast<i64>(std::floor(ylo)); double(r) < yhi; ++r) {
+    const double ya = std::max(ylo, double(r)), yb = std::min(yhi, double(r + 1));
+    if (!(yb > ya)) continue;
+    if (down) {
+      row_piece(r, x_at(ya), ya, x_at(yb), yb);
+    } else {
+      row_piece(r, x_at(yb), yb, x_at(ya), ya);
+    }
+  }
+}
+
+/// The outline cells of the deformed mesh on the canvas, with the map of every outline face.
+Outline trace_outline(const MeshInput& m, const Canvas& canvas, bool antialias) {
+  Outline o;
+  const std::vector<OutlineEdge> edges = outline_edges(m);
+  auto at = [&](int v, int c) {  // canvas-relative (not snapped: the coverage is exact)
+    return m.deformed_pos(v, c) - (c == 0 ? canvas.origin_x : canvas.origin_y);
+  };
+  std::vector<CellPiece> pieces;
+  o.edge_map.resize(edges.size());
+  o.edge_map_ok.resize(edges.size());
+  for (std::size_t k = 0; k < edges.size(); ++k) {
+    const OutlineEdge& e = edges[k];
+    cut_edge(at(e.a, 0), at(e.a, 1), at(e.b, 0), at(e.b, 1), double(e.net),
+             static_cast<std::uint32_t>(k), canvas.width, canvas.height, pieces);
+    const std::array<int, 3> v{m.F(e.face, 0), m.F(e.face, 1), m.F(e.face, 2)};
+    std::array<double, 3> dx{}, dy{};
+    for (int i = 0; i < 3; ++i) {
+      dx[i] = m.deformed_pos(v[i], 0) - canvas.origin_x;
+      dy[i] = m.deformed_pos(v[i], 1) - canvas.origin_y;
+    }
+    o.edge_map_ok[k] = face_map(m, v, dx, dy, antialias, o.edge_map[k]);
+  }
+  std::sort(pieces.begin(), pieces.end(), [](const CellPiece& p, const CellPiece& q) {
+    return p.y < q.y || (p.y == q.y && p.x < q.x);
+  });
+  // Merge the pieces of each pixel; the running cover along the row gives the winding number.
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  double running = 0.0;  // the cover of the pixels left of the current one
+  for (std::size_t i = 0; i < pieces.size();) {
+    const std::int32_t y = pieces[i].y, x = pieces[i].x;
+    if (i == 0 || pieces[i - 1].y != y) running = 0.0;
+    double area = 0.0, cover = 0.0, nearest = kInf;
+    std::uint32_t edge = pieces[i].edge;
+    for (; i < pieces.size() && pieces[i].y == y && pieces[i].x == x; ++i) {
+      area += pieces[i].area;
+      cover += pieces[i].cover;
+      const double d = o.edge_map_ok[pieces[i].edge] ? pieces[i].distance : kInf;
+      if (d < nearest) {
+        nearest = d;
+        edge = pieces[i].edge;
+      }
+    }
+    if (x >= 0) {
+      OutlineCell c;
+      c.y = y;
+      c.x = x;
+      // Within 1e-6 of full or empty is full or empty: a solver's rounding (1e-7 px on a
+      // border that should be the image's) leaves alpha exactly 1, also in float.
+      const double f = std::abs(running + area);
+      c.coverage = f > 1.0 - kCoverageSnap ? 1.0f : f < kCoverageSnap ? 0.0f : float(f);
+      c.edge = edge;
+      o.cells.push_back(c);
+    }
+    running += cover;
+  }
+  o.row_offset.assign(static_cast<std::size_t>(canvas.height) + 1, 0);
+  for (const OutlineCell& c : o.cells) ++o.row_offset[static_cast<std::size_t>(c.y) + 1];
+  for (std::size_t r = 1; r < o.row_offset.size(); ++r) o.row_offset[r] += o.row_offset[r - 1];
+  return o;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -419,6 +703,16 @@ struct Source {
   static void zero(T* out) {
     for (int c = 0; c < CO; ++c) out[c] = T(0);
   }
+  /// Multiplies the alpha of an output pixel by a coverage in [0, 1]; the colour, stored
+  /// unpremultiplied, stays (as `store` keeps it under an alpha that rounds to 0). Zero
+  /// coverage: transparent black, as outside the mesh.
+  static void cover(T* out, float coverage) {
+    if (!(coverage > 0.0f)) {
+      zero(out);
+      return;
+    }
+    out[K] = PixelTraits<T>::from_float(PixelTraits<T>::to_float(out[K]) * coverage);
+  }
 };
 
 /// Where the taps of an N-tap kernel start for a sample at source position x, and the fraction.
@@ -530,6 +824,30 @@ inline void shade_pixel(const Source<T, C>& s, const Footprint& f, T* out) {
     const float inv = 1.0f / float(f.na * f.nb);
     for (int c = 0; c < S::CO; ++c) acc[c] *= inv;
     S::store(acc, out);
+  }
+}
+
+/// Finishes the outline pixels of rows [r0, r1) (of `W` pixels at `dst`): a pixel whose
+/// centre no face covered is shaded through the nearest outline face (its colour continues the
+/// image's edge), then every outline pixel's alpha is multiplied by its coverage.
+template <class Kernel, class T, int C>
+void shade_outline(const Source<T, C>& s, const Outline& outline, i64 r0, i64 r1, i64 W, T* dst) {
+  using S = Source<T, C>;
+  const std::size_t first = outline.row_offset[static_cast<std::size_t>(r0)];
+  const std::size_t last = outline.row_offset[static_cast<std::size_t>(r1)];
+  for (std::size_t k = first; k < last; ++k) {
+    const OutlineCell& c = outline.cells[k];
+    if (c.shaded && c.coverage == 1.0f) continue;
+    T* o = dst + (i64{c.y} * W + c.x) * S::CO;
+    if (!c.shaded) {
+      if (c.coverage == 0.0f || !outline.edge_map_ok[c.edge]) continue;
+      const FaceMap& m = outline.edge_map[c.edge];
+      Footprint f{0, 0, m.ax, m.ay, m.bx, m.by, m.taps_a, m.taps_b};
+      f.x = m.ox + double(c.x) * m.ax + double(c.y) * m.bx;
+      f.y = m.oy + double(c.x) * m.ay + double(c.y) * m.by;
+      shade_pixel<Kernel>(s, f, o);
+    }
+    if (c.coverage < 1.0f) S::cover(o, c.coverage);
   }
 }
 
@@ -1064,6 +1382,7 @@ struct WarpShader {
   const Canvas& canvas;
   Interpolation interpolation;
   int threads;
+  Outline* outline;  ///< null: alpha is 1 where a face covers the pixel centre, else 0
   Image& out;
 
   template <class T, int C>
@@ -1132,7 +1451,7 @@ struct WarpShader {
       auto clear = [&](i64 r0, i64 r1) {  // outside the mesh: transparent black
         std::memset(dst + r0 * W * CO, 0, static_cast<std::size_t>((r1 - r0) * W * CO) * sizeof(T));
       };
-      rasterize(tris, canvas, threads, clear, [&](const RasterTri& t, i64 j, i64 i0, i64 i1) {
+      auto shade_span = [&](const RasterTri& t, i64 j, i64 i0, i64 i1) {
         T* o = dst + (j * W + i0) * CO;
         Footprint f{0, 0, t.ax, t.ay, t.bx, t.by, t.taps_a, t.taps_b};
         const double rx = t.ox + double(j) * t.bx, ry = t.oy + double(j) * t.by;
@@ -1186,7 +1505,18 @@ struct WarpShader {
           f.y = ry + double(i) * t.ay;
           shade_pixel<Kernel>(s, f, o);
         }
-      });
+      };
+      if (!outline) {
+        rasterize(tris, canvas, threads, clear, shade_span);
+        return;
+      }
+      rasterize(
+          tris, canvas, threads, clear,
+          [&](const RasterTri& t, i64 j, i64 i0, i64 i1) {
+            outline->mark(j, i0, i1);
+            shade_span(t, j, i0, i1);
+          },
+          [&](i64 r0, i64 r1) { shade_outline<Kernel>(s, *outline, r0, r1, W, dst); });
     });
   }
 };
@@ -1377,8 +1707,11 @@ void warp_image_into(const Image& source, const MatXd& source_pos, const MatXd& 
   const int threads = resolve_threads(options.threads, fn);
   const bool aa = options.antialias && options.interpolation != Interpolation::nearest;
   const std::vector<RasterTri> tris = setup_faces(fn, mesh, canvas, aa);
+  Outline outline;
+  if (options.coverage_alpha) outline = trace_outline(mesh, canvas, aa);
   reshape(out, canvas.width, canvas.height, output_channels(source.channels), source.type);
-  dispatch_pixel(source, WarpShader{source, tris, canvas, options.interpolation, threads, out});
+  dispatch_pixel(source, WarpShader{source, tris, canvas, options.interpolation, threads,
+                                    outline.empty() ? nullptr : &outline, out});
 }
 
 WarpMap rasterize_warp_map(const MatXd& source_pos, const MatXd& deformed_pos, const MatXi& F,

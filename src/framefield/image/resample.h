@@ -28,6 +28,14 @@ struct ResampleOptions {
   /// ceil(extent) kernel taps along each of its axes whose extent exceeds one source pixel
   /// (at most 64 per axis), box-weighted. Ignored for `nearest`.
   bool antialias = true;
+  /// Antialiased outline (warp_image only; a map holds no outline): a pixel that the outline of
+  /// the deformed mesh crosses gets alpha = the exact fraction of its square that the mesh
+  /// covers, times the sampled alpha, with its colour unchanged; one whose centre falls just
+  /// outside is shaded through the nearest outline face. Label masks through `nearest` keep
+  /// their values (only the alpha is fractional). Off: alpha 1 where a face covers the pixel
+  /// centre and 0 elsewhere (stair-stepped). Pixels the outline does not cross are shaded as
+  /// before, bit for bit.
+  bool coverage_alpha = true;
   int threads = 0;  ///< worker threads over bands of output rows; 0: all cores
 };
 
@@ -60,13 +68,15 @@ struct WarpMap {
 /// Warps `source` by the mesh map source position -> deformed position.
 /// Every face covers the output pixels whose centres it contains (top-left fill rule: faces
 /// sharing an edge cover each pixel once, no gaps); each pixel samples the source at the
-/// barycentric image of its centre, in premultiplied alpha. Works tile by tile (bands of rows):
-/// no full-size map is built.
+/// barycentric image of its centre, in premultiplied alpha. Along the outline of the mesh (the
+/// boundary of its faces, oriented as in the source) alpha is the covered fraction of each pixel
+/// (options.coverage_alpha). Works tile by tile (bands of rows): no full-size map is built.
 /// \param source_pos #V x 2 (or x 3) positions in the source, pixels.
 /// \param deformed_pos #V x 2 (or x 3) positions in the output frame, pixels.
 /// \param F #F x 3 faces (either orientation; fold-overs are drawn in face order).
 /// \return the source's type with an alpha channel (grey -> grey + alpha, RGB -> RGBA), colour
-///   stored unpremultiplied; alpha 0 (and colour 0) outside the mesh.
+///   stored unpremultiplied; alpha 0 (and colour 0) outside the mesh, the source's alpha times
+///   the coverage along its outline.
 /// \throw InvalidInput on sizes, bad indices, non-finite positions, an empty image or canvas, a
 ///   canvas over 2^21 pixels on a side, or a face reaching 2^21 pixels beyond the canvas origin.
 Image warp_image(const Image& source, const MatXd& source_pos, const MatXd& deformed_pos,
