@@ -373,8 +373,10 @@ struct Outline {
                            cells.begin() + static_cast<std::ptrdiff_t>(end), i0,
                            [](const OutlineCell& c, i64 x) { return c.x < x; }) -
           cells.begin());
+    } else {
+      while (cells[k].x < i0) ++k;  // the last cell is at i0 or beyond
     }
-    for (; k < end && cells[k].x < i1; ++k) cells[k].shaded |= cells[k].x >= i0;
+    for (; k < end && cells[k].x < i1; ++k) cells[k].shaded = true;
   }
 };
 
@@ -447,16 +449,17 @@ std::vector<OutlineEdge> outline_edges(const MeshInput& m) {
 struct CellPiece {
   std::int32_t y, x;  ///< x = -1: left of the canvas (adds its cover to the whole row)
   double area, cover;
-  double distance;  ///< from the pixel centre to the edge
+  double distance2;  ///< squared, from the pixel centre to the edge
   std::uint32_t edge;
 };
 
-/// Distance from (px, py) to the segment (x0, y0) - (x1, y1).
-double segment_distance(double px, double py, double x0, double y0, double x1, double y1) {
+/// Squared distance from (px, py) to the segment (x0, y0) - (x1, y1).
+double segment_distance2(double px, double py, double x0, double y0, double x1, double y1) {
   const double ex = x1 - x0, ey = y1 - y0, len2 = ex * ex + ey * ey;
   double t = len2 > 0.0 ? ((px - x0) * ex + (py - y0) * ey) / len2 : 0.0;
   t = std::min(1.0, std::max(0.0, t));
-  return std::hypot(px - x0 - t * ex, py - y0 - t * ey);
+  const double dx = px - x0 - t * ex, dy = py - y0 - t * ey;
+  return dx * dx + dy * dy;
 }
 
 /// Cuts the edge (x0, y0) -> (x1, y1) (canvas pixels), counted `weight` times, into its pieces
@@ -510,7 +513,7 @@ void cut_edge(double x0, double y0, double x1, double y1, double weight, std::ui
       const double mid = xa == xb ? xa : 0.5 * (l + h);
       const double px = double(c) + 0.5, py = double(r) + 0.5;
       out.push_back({std::int32_t(r), std::int32_t(c), weight * dy * (double(c + 1) - mid),
-                     weight * dy, segment_distance(px, py, ex0, ey0, ex1, ey1), edge});
+                     weight * dy, segment_distance2(px, py, ex0, ey0, ex1, ey1), edge});
     }
   };
   if (y0 == y1) {  // horizontal: encloses nothing, but the pixels it crosses are partly covered
@@ -567,7 +570,7 @@ Outline trace_outline(const MeshInput& m, const Canvas& canvas, bool antialias) 
     for (; i < pieces.size() && pieces[i].y == y && pieces[i].x == x; ++i) {
       area += pieces[i].area;
       cover += pieces[i].cover;
-      const double d = o.edge_map_ok[pieces[i].edge] ? pieces[i].distance : kInf;
+      const double d = o.edge_map_ok[pieces[i].edge] ? pieces[i].distance2 : kInf;
       if (d < nearest) {
         nearest = d;
         edge = pieces[i].edge;
@@ -830,8 +833,11 @@ inline void shade_pixel(const Source<T, C>& s, const Footprint& f, T* out) {
 /// Finishes the outline pixels of rows [r0, r1) (of `W` pixels at `dst`): a pixel whose
 /// centre no face covered is shaded through the nearest outline face (its colour continues the
 /// image's edge), then every outline pixel's alpha is multiplied by its coverage.
+/// Kept out of line: it is cold (a few pixels per row), and inlined it costs the hot loops of the
+/// band their registers.
 template <class Kernel, class T, int C>
-void shade_outline(const Source<T, C>& s, const Outline& outline, i64 r0, i64 r1, i64 W, T* dst) {
+[[gnu::noinline]] void shade_outline(const Source<T, C>& s, const Outline& outline, i64 r0, i64 r1,
+                                     i64 W, T* dst) {
   using S = Source<T, C>;
   const std::size_t first = outline.row_offset[static_cast<std::size_t>(r0)];
   const std::size_t last = outline.row_offset[static_cast<std::size_t>(r1)];
