@@ -542,6 +542,14 @@ Outline trace_outline(const MeshInput& m, const Canvas& canvas, bool antialias) 
     return m.deformed_pos(v, c) - (c == 0 ? canvas.origin_x : canvas.origin_y);
   };
   std::vector<CellPiece> pieces;
+  {  // an edge enters at most |dx| + |dy| + 2 pixels (a bound, to allocate once)
+    double n = 0.0;
+    for (const OutlineEdge& e : edges) {
+      const double dx = std::abs(at(e.a, 0) - at(e.b, 0)), dy = std::abs(at(e.a, 1) - at(e.b, 1));
+      n += std::min(dx, double(canvas.width)) + std::min(dy, double(canvas.height)) + 2.0;
+    }
+    pieces.reserve(static_cast<std::size_t>(std::min(n, 1e8)));
+  }
   o.edge_map.resize(edges.size());
   o.edge_map_ok.resize(edges.size());
   for (std::size_t k = 0; k < edges.size(); ++k) {
