@@ -273,7 +273,8 @@ TEST(Framewarp, SavedMapAppliesTheSameWarpToALabelMask) {
   const std::string map = unique_name("map.exr"), warped = unique_name("warped.png");
   Outcome r = framewarp(small_image() + " -c " + c + " -o " + warped + " --map-out " + map);
   ASSERT_EQ(r.code, 0) << r.err;
-  // Applying the saved map to the same image reproduces the warp.
+  // Applying the saved map to the same image reproduces the warp (but for the antialiased
+  // outline, which a map of pixel centres does not hold).
   const std::string again = unique_name("again.png");
   r = framewarp(small_image() + " --map-in " + map + " -o " + again);
   ASSERT_EQ(r.code, 0) << r.err;
@@ -281,8 +282,11 @@ TEST(Framewarp, SavedMapAppliesTheSameWarpToALabelMask) {
   ASSERT_EQ(a.width, b.width);
   ASSERT_EQ(a.height, b.height);
   int differ = 0;
-  for (std::size_t k = 0; k < a.data.size(); ++k)
+  for (std::size_t k = 0; k < a.data.size(); ++k) {
+    const int alpha = a.data[k / 4 * 4 + 3];
+    if (alpha > 0 && alpha < 255) continue;  // on the outline
     differ += std::abs(int(a.data[k]) - int(b.data[k])) > 2;
+  }
   EXPECT_LT(differ, static_cast<int>(a.data.size() / 200)) << "of " << a.data.size();
 
   // A label mask with nearest-neighbour sampling keeps exactly its label values.
