@@ -180,39 +180,13 @@ std::filesystem::path scratch_dir(const std::string& name) {
 
 }  // namespace
 
-TEST(Resample, IdentityWarpIsPixelExactForEveryTypeAndChannelCount) {
-  const int w = 37, h = 23;
-  const Grid g = grid_mesh(0, 0, w, h, 5, 4, 0.3);
-  for (PixelType type : {PixelType::u8, PixelType::u16, PixelType::f32}) {
-    for (int channels = 1; channels <= 4; ++channels) {
-      const Image src = random_image(w, h, channels, type, 7 + channels);
-      for (Interpolation interp : {Interpolation::nearest, Interpolation::linear,
-                                   Interpolation::cubic, Interpolation::lanczos}) {
-        ResampleOptions opt;
-        opt.interpolation = interp;
-        const Image out = warp_image(src, g.V, g.V, g.F, canvas_of(w, h), opt);
-        ASSERT_EQ(out.type, type);
-        const bool alpha = channels == 2 || channels == 4;
-        ASSERT_EQ(out.channels, alpha ? channels : channels + 1);
-        const int bpc = bytes_per_channel(type);
-        int bad = 0;
-        for (std::size_t p = 0; p < src.pixel_count(); ++p) {
-          if (std::memcmp(&src.data[p * channels * bpc], &out.data[p * out.channels * bpc],
-                          channels * bpc) != 0) {
-            ++bad;
-          }
-          if (!alpha && value(out, p % w, p / w, channels) != 1.0) ++bad;
-        }
-        EXPECT_EQ(bad, 0) << "type " << int(type) << " channels " << channels << " interpolation "
-                          << int(interp);
-      }
-    }
-  }
-}
-
 /// Whether `out` is `src` exactly (colour bits) with a fully opaque alpha where `src` has none.
 int mismatches_with_source(const Image& src, const Image& out) {
-  if (out.width != src.width || out.height != src.height || out.type != src.type) return -1;
+  const int expected_channels = src.has_alpha() ? src.channels : src.channels + 1;
+  if (out.width != src.width || out.height != src.height || out.type != src.type ||
+      out.channels != expected_channels) {
+    return -1;
+  }
   const int bpc = bytes_per_channel(src.type);
   int bad = 0;
   for (std::size_t p = 0; p < src.pixel_count(); ++p) {
@@ -223,25 +197,25 @@ int mismatches_with_source(const Image& src, const Image& out) {
   return bad;
 }
 
-TEST(Resample, IdentityWarpHasNoEmptyRingWhenTheSolverRoundsOff) {
-  // The solver returns the identity up to rounding: border vertices 1e-10 px outside (and
-  // inside) the image. The canvas is still the source's, and every pixel up to the last row and
-  // column is an exact copy, fully opaque.
-  const int w = 41, h = 29;
-  Grid g = grid_mesh(0, 0, w, h, 6, 4, 0.3, 5);
-  MatXd D = g.V;
-  for (int v = 0; v < D.rows(); ++v) {
-    D(v, 0) += (v % 3 == 0 ? -1e-10 : 1e-10) + 3e-9 * std::sin(v);
-    D(v, 1) += (v % 2 == 0 ? 2e-10 : -1e-10);
+TEST(Resample, IdentityWarpIsPixelExactForEveryTypeAndChannelCount) {
+  // Exactly, and as a solver returns it: border vertices 1e-10 px outside (and inside) the
+  // image. Either way the canvas is the source's, and every pixel up to the last row and column
+  // is an exact copy, fully opaque (no empty ring, no fractional coverage on the border).
+  const int w = 37, h = 23;
+  const Grid g = grid_mesh(0, 0, w, h, 5, 4, 0.3);
+  MatXd rounded = g.V;
+  for (int v = 0; v < rounded.rows(); ++v) {
+    rounded(v, 0) += (v % 3 == 0 ? -1e-10 : 1e-10) + 3e-9 * std::sin(v);
+    rounded(v, 1) += (v % 2 == 0 ? 2e-10 : -1e-10);
   }
-  const Canvas canvas = bounding_canvas(D);
+  const Canvas canvas = bounding_canvas(rounded);
   EXPECT_EQ(canvas.origin_x, 0.0);
   EXPECT_EQ(canvas.origin_y, 0.0);
   EXPECT_EQ(canvas.width, w);
   EXPECT_EQ(canvas.height, h);
   for (PixelType type : {PixelType::u8, PixelType::u16, PixelType::f32}) {
     for (int channels = 1; channels <= 4; ++channels) {
-      const Image src = random_image(w, h, channels, type, 3 + channels);
+      const Image src = random_image(w, h, channels, type, 7 + channels);
       for (Interpolation interp : {Interpolation::nearest, Interpolation::linear,
                                    Interpolation::cubic, Interpolation::lanczos}) {
         ResampleOptions opt;
@@ -249,8 +223,11 @@ TEST(Resample, IdentityWarpHasNoEmptyRingWhenTheSolverRoundsOff) {
         const std::string what = "type " + std::to_string(int(type)) + " channels " +
                                  std::to_string(channels) + " interpolation " +
                                  std::to_string(int(interp));
-        EXPECT_EQ(mismatches_with_source(src, warp_image(src, g.V, D, g.F, canvas, opt)), 0)
+        EXPECT_EQ(mismatches_with_source(src, warp_image(src, g.V, g.V, g.F, canvas_of(w, h), opt)),
+                  0)
             << what;
+        EXPECT_EQ(mismatches_with_source(src, warp_image(src, g.V, rounded, g.F, canvas, opt)), 0)
+            << what << " (rounded off)";
       }
     }
   }
@@ -703,6 +680,36 @@ TEST(Resample, BadInputIsRefusedWithTheFunctionName) {
   broken.source_width = 8;
   broken.source_height = 8;
   EXPECT_THROW(apply_warp_map(src, broken), InvalidInput);
+
+  // Sizes whose byte count wraps around 2^64: 2147380029 x 1431724848 16-bit RGB is
+  // width * height * 6 = 11936 bytes after wrapping.
+  Image huge;
+  huge.width = 2147380029;
+  huge.height = 1431724848;
+  huge.channels = 3;
+  huge.type = PixelType::u16;
+  huge.data.resize(11936);
+  try {
+    warp_image(huge, V, V, F, canvas_of(8, 8));
+    FAIL() << "a wrapped source size was accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("too large"), std::string::npos) << e.what();
+  }
+  // A map recording that source size (as --map-in would read it) is refused the same way.
+  WarpMap recorded;
+  recorded.width = 4;
+  recorded.height = 4;
+  recorded.source_width = huge.width;
+  recorded.source_height = huge.height;
+  recorded.xy.assign(32, 1.5f);
+  EXPECT_THROW(apply_warp_map(huge, recorded), InvalidInput);
+  // A map whose width * height * 2 wraps to 0 floats, with no data.
+  WarpMap wrapped;
+  wrapped.width = std::int64_t{1} << 32;
+  wrapped.height = std::int64_t{1} << 31;
+  wrapped.source_width = 8;
+  wrapped.source_height = 8;
+  EXPECT_THROW(apply_warp_map(src, wrapped), InvalidInput);
 }
 
 TEST(Resample, ResultDoesNotDependOnTheThreadCount) {
@@ -793,42 +800,6 @@ TEST(Resample, EightBitAlphaFastPathMatchesTheFloatPath) {
   }
 }
 
-TEST(Resample, SizeProductsThatWrapAroundAreRefused) {
-  // 2147380029 x 1431724848 16-bit RGB: width * height * 6 wraps around 2^64 to 11936 bytes.
-  Image huge;
-  huge.width = 2147380029;
-  huge.height = 1431724848;
-  huge.channels = 3;
-  huge.type = PixelType::u16;
-  huge.data.resize(11936);
-  MatXd V(3, 2);
-  V << 0, 0, 8, 0, 0, 8;
-  MatXi F(1, 3);
-  F << 0, 1, 2;
-  try {
-    warp_image(huge, V, V, F, canvas_of(8, 8));
-    FAIL() << "a wrapped source size was accepted";
-  } catch (const InvalidInput& e) {
-    EXPECT_NE(std::string(e.what()).find("too large"), std::string::npos) << e.what();
-  }
-  // A map recording that source size (as --map-in would read it) is refused the same way.
-  WarpMap map;
-  map.width = 4;
-  map.height = 4;
-  map.source_width = huge.width;
-  map.source_height = huge.height;
-  map.xy.assign(32, 1.5f);
-  EXPECT_THROW(apply_warp_map(huge, map), InvalidInput);
-  // A map whose width * height * 2 wraps to 0 floats, with no data.
-  const Image small = random_image(8, 8, 3, PixelType::u8, 1);
-  WarpMap wrapped;
-  wrapped.width = std::int64_t{1} << 32;
-  wrapped.height = std::int64_t{1} << 31;
-  wrapped.source_width = 8;
-  wrapped.source_height = 8;
-  EXPECT_THROW(apply_warp_map(small, wrapped), InvalidInput);
-}
-
 namespace {
 
 using Polygon = std::vector<std::array<double, 2>>;
@@ -873,6 +844,29 @@ std::array<double, 2> rigid(double x, double y, double deg, double cx, double cy
   return {cx + c * dx - s * dy + sx, cy + s * dx + c * dy + sy};
 }
 
+/// A w x h image mesh rotated by 30 degrees about its centre (optionally mirrored), shifted by a
+/// fraction of a pixel: deformed positions, the exact outline and the bounding canvas.
+struct Rotated {
+  MatXd D;
+  Polygon outline;
+  Canvas canvas;
+};
+Rotated rotated_30(const Grid& g, int w, int h, bool mirror) {
+  auto move = [&](double x, double y) {
+    return rigid(x, y, 30.0, w / 2.0, h / 2.0, mirror, 0.37, 0.21);
+  };
+  Rotated r;
+  r.D = g.V;
+  for (int v = 0; v < r.D.rows(); ++v) {
+    const auto p = move(g.V(v, 0), g.V(v, 1));
+    r.D(v, 0) = p[0];
+    r.D(v, 1) = p[1];
+  }
+  for (auto [x, y] : {std::pair{0, 0}, {w, 0}, {w, h}, {0, h}}) r.outline.push_back(move(x, y));
+  r.canvas = bounding_canvas(r.D);
+  return r;
+}
+
 /// Largest representable step of a channel type (the tolerance of a stored alpha).
 double level(PixelType type) {
   return type == PixelType::u8 ? 1.0 / 255 : type == PixelType::u16 ? 1.0 / 65535 : 1e-6;
@@ -888,19 +882,9 @@ TEST(Resample, OutlineAlphaIsTheAnalyticCoverageOfTheWarpedImage) {
   const int w = 60, h = 40;
   const Grid g = grid_mesh(0, 0, w, h, 6, 4, 0.3, 2);
   for (bool mirror : {false, true}) {
-    MatXd D = g.V;
     MatXi F = g.F;
     if (mirror) F.col(1).swap(F.col(2));
-    for (int v = 0; v < D.rows(); ++v) {
-      const auto p = rigid(g.V(v, 0), g.V(v, 1), 30.0, 30.0, 20.0, mirror, 0.37, 0.21);
-      D(v, 0) = p[0];
-      D(v, 1) = p[1];
-    }
-    Polygon outline;
-    for (auto [x, y] : {std::pair{0, 0}, {w, 0}, {w, h}, {0, h}}) {
-      outline.push_back(rigid(x, y, 30.0, 30.0, 20.0, mirror, 0.37, 0.21));
-    }
-    const Canvas canvas = bounding_canvas(D);
+    const auto [D, outline, canvas] = rotated_30(g, w, h, mirror);
     for (PixelType type : {PixelType::u8, PixelType::u16, PixelType::f32}) {
       for (int channels = 1; channels <= 4; ++channels) {
         Image src = random_image(w, h, channels, type, 40 + channels);
@@ -1009,17 +993,7 @@ TEST(Resample, SourceAlphaIsMultipliedByTheOutlineCoverage) {
   // the source's sampled alpha times the coverage, the colour that of the binary path.
   const int w = 60, h = 40;
   const Grid g = grid_mesh(0, 0, w, h, 6, 4, 0.3, 2);
-  MatXd D = g.V;
-  for (int v = 0; v < D.rows(); ++v) {
-    const auto p = rigid(g.V(v, 0), g.V(v, 1), 30.0, 30.0, 20.0, false, 0.37, 0.21);
-    D(v, 0) = p[0];
-    D(v, 1) = p[1];
-  }
-  Polygon outline;
-  for (auto [x, y] : {std::pair{0, 0}, {w, 0}, {w, h}, {0, h}}) {
-    outline.push_back(rigid(x, y, 30.0, 30.0, 20.0, false, 0.37, 0.21));
-  }
-  const Canvas canvas = bounding_canvas(D);
+  const auto [D, outline, canvas] = rotated_30(g, w, h, false);
   for (PixelType type : {PixelType::u8, PixelType::u16, PixelType::f32}) {
     for (int channels : {2, 4}) {
       const Image src = random_image(w, h, channels, type, 60 + channels);
