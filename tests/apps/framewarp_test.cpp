@@ -203,23 +203,28 @@ TEST(Framewarp, WrongVersion) {
 }
 
 TEST(Framewarp, IdentityWarpIsPixelExact) {
-  const std::string c =
-      write_file(unique_name("identity.json"), R"({"version": 1, "constraints": []})");
-  // Also on the default (bounding box) canvas: no ring of empty pixels around the image.
-  for (const char* canvas : {" --canvas source", ""}) {
-    const Outcome r =
-        framewarp(small_image() + " -c " + c + " -o " + unique_name("out.png") + canvas);
-    ASSERT_EQ(r.code, 0) << r.err;
-    const ff::Image in = ff::read_image(small_image());
-    const ff::Image out = ff::read_image(unique_name("out.png"));
-    ASSERT_EQ(out.width, in.width) << canvas;
-    ASSERT_EQ(out.height, in.height) << canvas;
-    ASSERT_EQ(out.channels, 4);
-    for (std::size_t p = 0; p < in.pixel_count(); ++p) {
-      for (int k = 0; k < 3; ++k)
-        ASSERT_EQ(out.pixels<std::uint8_t>()[4 * p + k], in.pixels<std::uint8_t>()[3 * p + k])
-            << "pixel " << p << canvas;
-      ASSERT_EQ(out.pixels<std::uint8_t>()[4 * p + 3], 255) << "pixel " << p << canvas;
+  // Every border mode, also on the default (bounding box) canvas: no ring of empty pixels
+  // around the image where the solver leaves the border 1e-10 px off.
+  for (const char* border : {"fixed", "identity", "free"}) {
+    const std::string c =
+        write_file(unique_name("identity.json"), std::string(R"({"version": 1, "border": ")") +
+                                                     border + R"(", "constraints": []})");
+    for (const char* canvas : {" --canvas source", ""}) {
+      const std::string what = std::string(border) + canvas;
+      const Outcome r =
+          framewarp(small_image() + " -c " + c + " -o " + unique_name("out.png") + canvas);
+      ASSERT_EQ(r.code, 0) << r.err;
+      const ff::Image in = ff::read_image(small_image());
+      const ff::Image out = ff::read_image(unique_name("out.png"));
+      ASSERT_EQ(out.width, in.width) << what;
+      ASSERT_EQ(out.height, in.height) << what;
+      ASSERT_EQ(out.channels, 4);
+      for (std::size_t p = 0; p < in.pixel_count(); ++p) {
+        for (int k = 0; k < 3; ++k)
+          ASSERT_EQ(out.pixels<std::uint8_t>()[4 * p + k], in.pixels<std::uint8_t>()[3 * p + k])
+              << "pixel " << p << " " << what;
+        ASSERT_EQ(out.pixels<std::uint8_t>()[4 * p + 3], 255) << "pixel " << p << " " << what;
+      }
     }
   }
 }
