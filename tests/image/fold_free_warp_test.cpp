@@ -80,10 +80,13 @@ TEST_P(FoldFree, NoFlipNoCollapseNoStallAndTheUnlimitedAccuracy) {
   for (double e : s.pin_error) EXPECT_LT(e, 1e-9);
   const double eu = worst_direction_error(u, set.items.size());
   const double ef = worst_direction_error(s, set.items.size());
-  if (eu <= 0.06 && u.deformation.flipped_triangles == 0)
+  if (eu <= 0.06 && u.deformation.flipped_triangles == 0) {
     EXPECT_LE(ef, 0.06) << "unlimited " << eu;
+  }
   // Never far worse than the paper's energy where that one stays fold-free.
-  if (u.deformation.flipped_triangles == 0) EXPECT_LE(ef, eu + 0.02) << "unlimited " << eu;
+  if (u.deformation.flipped_triangles == 0) {
+    EXPECT_LE(ef, eu + 0.02) << "unlimited " << eu;
+  }
 }
 
 std::vector<std::string> configurations() {
