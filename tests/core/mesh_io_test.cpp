@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <initializer_list>
@@ -11,6 +12,7 @@
 #include <string>
 
 #include "framefield/core/error.h"
+#include "framefield/core/polygon_triangulation.h"
 
 using namespace framefield;
 
@@ -193,6 +195,89 @@ TEST(MeshIo, ConcavePolygonIsEarClippedInItsPlane) {
   EXPECT_EQ(euler_characteristic(m), 1);
 }
 
+// One OBJ face through the given corners (x, y, z = 0), one `v` line each.
+void write_polygon_obj(const std::string& path, const std::vector<Vec2>& corners) {
+  std::ofstream o(path);
+  o << "# one polygon\n";
+  for (const Vec2& c : corners) o << "v " << c(0) << ' ' << c(1) << " 0\n";
+  o << "f";
+  for (size_t i = 0; i < corners.size(); ++i) o << ' ' << i + 1;
+  o << "\n";
+}
+
+TEST(MeshIo, LargePolygonFacesAreTriangulatedOrRefusedByName) {
+  const double pi = 3.14159265358979323846;
+  // 8000 corners, star-shaped with varying radius: not convex, so ear-clipped.
+  std::vector<Vec2> star;
+  for (int i = 0; i < 8000; ++i) {
+    const double a = 2 * pi * i / 8000, r = 1.0 + 0.3 * std::sin(37 * a) * std::cos(5 * a);
+    star.emplace_back(r * std::cos(a), r * std::sin(a));
+  }
+  write_polygon_obj("star8000.obj", star);
+  MeshReport rep;
+  const TriMesh m = read_mesh("star8000.obj", {}, &rep);
+  EXPECT_EQ(m.num_faces(), 7998);
+  EXPECT_EQ(rep.num_polygons_split, 1);
+  EXPECT_EQ(count_boundary_loops(m), 1);
+  // 1000 corners in random order cross themselves: said so, not "zero area".
+  std::vector<Vec2> random;
+  unsigned x = 12345;
+  auto next = [&] { return (x = x * 1103515245u + 12345u) / 4294967296.0; };
+  for (int i = 0; i < 1000; ++i) random.emplace_back(next(), next());
+  write_polygon_obj("random1000.obj", random);
+  expect_error<IoError>([] { read_mesh("random1000.obj"); },
+                        {"random1000.obj:1002:", "face 0", "self-intersecting 1000-gon",
+                         "crosses the edge from corner"});
+  // Past the corner limit.
+  std::vector<Vec2> huge;
+  for (int i = 0; i <= kMaxPolygonCorners; ++i)
+    huge.emplace_back(std::cos(2 * pi * i / (kMaxPolygonCorners + 1)),
+                      std::sin(2 * pi * i / (kMaxPolygonCorners + 1)));
+  write_polygon_obj("huge_polygon.obj", huge);
+  expect_error<IoError>([] { read_mesh("huge_polygon.obj"); },
+                        {"huge_polygon.obj:", "face 0", "100001 corners", "more than 100000"});
+}
+
+TEST(MeshIo, PolygonCrowdedAtOnePointIsRefusedAsTooIntricate) {
+  const double pi = 3.14159265358979323846;
+  std::vector<Vec2> sun;
+  for (int i = 0; i < 10000; ++i) {
+    const double a = 2 * pi * i / 10000;
+    sun.emplace_back(1e-3 * std::cos(a), 1e-3 * std::sin(a));
+    sun.emplace_back(std::cos(a + pi / 10000), std::sin(a + pi / 10000));
+  }
+  write_polygon_obj("sun.obj", sun);
+  expect_error<IoError>([] { read_mesh("sun.obj"); },
+                        {"sun.obj:20002:", "face 0", "20000-gon", "too intricate"});
+}
+
+TEST(MeshIo, MessagesNeverParseNumbersOutOfThePath) {
+  // A folder whose name looks like a face number (too large for an int): the message
+  // names the file and the real offender, and nothing is parsed from the path.
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path("face 99999999999 and 3");
+  fs::create_directories(dir);
+  fs::copy_file(data("inconsistent_orientation.off"), dir / "mesh.off",
+                fs::copy_options::overwrite_existing);
+  fs::copy_file(data("nonmanifold_edge.off"), dir / "edge.off",
+                fs::copy_options::overwrite_existing);
+  expect_error<InvalidInput>(
+      [&] { read_mesh((dir / "mesh.off").string()); },
+      {"face 99999999999 and 3/mesh.off: face 0 (line 7) and face 1 (line 8)",
+       "inconsistently oriented"});
+  expect_error<InvalidInput>([&] { read_mesh((dir / "edge.off").string()); },
+                             {"face 99999999999 and 3/edge.off: non-manifold edge (0, 1)"});
+  // A split polygon is named as a triangle of its file face.
+  {
+    std::ofstream o(dir / "quads.obj");
+    o << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\n"
+         "f 1 2 3 4\nf 2 3 6 5\n";  // the second quad runs against the first
+  }
+  expect_error<InvalidInput>([&] { read_mesh((dir / "quads.obj").string()); },
+                             {"quads.obj: triangle", "(file face 0 (line 7))",
+                              "(file face 1 (line 8))", "inconsistently oriented"});
+}
+
 TEST(MeshIo, DegeneratePolygonIsRefused) {
   expect_read_error_io("degenerate_polygon.off", {"degenerate_polygon.off:7:", "face 0", "4-gon"});
 }
@@ -210,7 +295,7 @@ TEST(MeshIo, NonManifoldVertexNamesTheVertex) {
 TEST(MeshIo, InconsistentOrientationNamesTheFaces) {
   expect_read_error_invalid(
       "inconsistent_orientation.off",
-      {"inconsistent_orientation.off", "faces 0 and 1", "(1, 2)", "file face 1 (line 8)"});
+      {"inconsistent_orientation.off", "face 0 (line 7) and face 1 (line 8)", "(1, 2)"});
 }
 
 TEST(MeshIo, ZeroAreaFaceNamesTheFaceAndLine) {
@@ -250,6 +335,7 @@ TEST(MeshIo, SeveralComponentsAreRefusedOrTheLargestKept) {
   EXPECT_EQ(m.num_faces(), 2);
   EXPECT_EQ(m.num_vertices(), 4);
   EXPECT_EQ(rep.num_components, 2);
+  EXPECT_EQ(rep.component_sizes, (std::vector<int>{2, 1}));
   EXPECT_EQ(rep.num_components_dropped, 1);
   EXPECT_EQ(rep.num_faces_dropped, 1);
   EXPECT_EQ(rep.num_vertices_dropped, 3);
@@ -299,6 +385,45 @@ TEST(MeshIo, CountsBeyondTheDataAreRefusedWithoutAllocating) {
   }
   expect_error<IoError>([] { read_mesh("huge_list.ply"); }, {"huge_list.ply", "element 'face' 0",
                                                              "list count 2147483647", "truncated"});
+}
+
+// Hostile counts: each is refused from the header and the file size alone.
+TEST(MeshIo, HostileHeaderCountsAreCheckedAgainstTheFileSize) {
+  auto write = [](const std::string& name, const std::string& bytes) {
+    std::ofstream(name, std::ios::binary) << bytes;
+  };
+  // Binary OFF claiming 2^31 - 1 vertices and faces in 12 bytes of data.
+  write("hostile_binary.off", std::string("OFF BINARY\n") + "\x7f\xff\xff\xff\x7f\xff\xff\xff" +
+                                  std::string(4, '\0'));
+  expect_error<IoError>([] { read_mesh("hostile_binary.off"); },
+                        {"hostile_binary.off", "2147483647 vertices", "holds at most 0"});
+  write("hostile_negative.off", "OFF\n-1 5 0\n");
+  expect_error<IoError>([] { read_mesh("hostile_negative.off"); },
+                        {"hostile_negative.off:2:", "out of range"});
+  write("hostile_int64.off", "OFF\n99999999999999999999 1 0\n");
+  expect_error<IoError>([] { read_mesh("hostile_int64.off"); },
+                        {"hostile_int64.off:2:", "bad vertex count"});
+  const std::string xyz = "property float x\nproperty float y\nproperty float z\n";
+  write("hostile_count.ply", "ply\nformat ascii 1.0\nelement vertex 9223372036854775807\n" + xyz +
+                                 "element face 1\nproperty list uchar int vertex_indices\n"
+                                 "end_header\n0 0 0\n");
+  expect_error<IoError>([] { read_mesh("hostile_count.ply"); },
+                        {"hostile_count.ply", "element count too large"});
+  // An element we skip, with a count whose size in bytes would wrap around 2^64.
+  write("hostile_other.ply", "ply\nformat binary_little_endian 1.0\nelement junk "
+                             "4611686018427387904\nproperty double a\nproperty double b\n"
+                             "element vertex 0\n" + xyz +
+                             "element face 0\nproperty list uchar int vertex_indices\n"
+                             "end_header\n" + std::string(16, '\0'));
+  expect_error<IoError>([] { read_mesh("hostile_other.ply"); },
+                        {"hostile_other.ply", "element 'junk' count 4611686018427387904",
+                         "exceeds the data"});
+  // Binary faces whose list count claims 2^32 - 1 indices.
+  write("hostile_list.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 3\n" + xyz +
+                            "element face 1\nproperty list uint int vertex_indices\nend_header\n" +
+                            std::string(36, '\0') + "\xff\xff\xff\xff");
+  expect_error<IoError>([] { read_mesh("hostile_list.ply"); },
+                        {"hostile_list.ply", "list count 4294967295", "truncated"});
 }
 
 TEST(MeshIo, BadHeadersAreRefused) {

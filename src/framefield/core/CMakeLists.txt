@@ -5,6 +5,7 @@ framefield_add_module(core
     frame.cpp
     frame_field.cpp
     mesh_io.cpp
+    polygon_triangulation.cpp
     primitives.cpp
     sparse_solver.cpp
     file_io.cpp

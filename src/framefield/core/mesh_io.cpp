@@ -16,8 +16,9 @@
 #include <string_view>
 #include <vector>
 
-#include "framefield/core/file_io.h"
 #include "framefield/core/error.h"
+#include "framefield/core/file_io.h"
+#include "framefield/core/polygon_triangulation.h"
 
 namespace framefield {
 namespace {
@@ -121,89 +122,6 @@ std::string read_file(const std::string& path) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Polygon triangulation
-
-double cross2(const Vec2& a, const Vec2& b) {
-  return a(0) * b(1) - a(1) * b(0);
-}
-
-// Triangles (local corner ids) covering the polygon P (n >= 4 corners), or an empty list if
-// the polygon is degenerate in its best-fit plane.
-std::vector<Tri> triangulate_polygon(const std::vector<Vec3>& P) {
-  const int n = static_cast<int>(P.size());
-  Vec3 c = Vec3::Zero();
-  for (const Vec3& p : P) c += p;
-  c /= n;
-  // Newell normal: twice the vector area, normal of the best-fit plane.
-  Vec3 normal = Vec3::Zero();
-  double scale = 0.0;
-  for (int i = 0; i < n; ++i) {
-    normal += (P[i] - c).cross(P[(i + 1) % n] - c);
-    scale = std::max(scale, (P[i] - c).norm());
-  }
-  const double eps = 1e-14 * scale * scale;
-  if (!(normal.norm() > eps)) return {};
-  normal.normalize();
-  const Vec3 u = normal.unitOrthogonal();
-  const Vec3 v = normal.cross(u);
-  std::vector<Vec2> Q(n);
-  for (int i = 0; i < n; ++i) Q[i] = Vec2((P[i] - c).dot(u), (P[i] - c).dot(v));
-  // (u, v, normal) is right-handed, so the polygon is counter-clockwise in Q.
-
-  // Convex (strictly, turning once): a fan from corner 0.
-  bool convex = true;
-  double turning = 0.0;
-  for (int i = 0; i < n && convex; ++i) {
-    const Vec2 a = Q[(i + 1) % n] - Q[i], b = Q[(i + 2) % n] - Q[(i + 1) % n];
-    const double cr = cross2(a, b);
-    if (!(cr > eps)) convex = false;
-    turning += std::atan2(cr, a.dot(b));
-  }
-  std::vector<Tri> out;
-  if (convex && std::abs(turning - 2.0 * 3.14159265358979323846) < 1e-6) {
-    for (int k = 1; k + 1 < n; ++k) out.push_back({0, k, k + 1});
-    return out;
-  }
-
-  // Ear clipping. An ear is a strictly convex corner whose triangle contains no other
-  // remaining corner (closed test, corners at the same position excepted).
-  std::vector<int> ring(n);
-  std::iota(ring.begin(), ring.end(), 0);
-  auto inside = [&](const Vec2& p, const Vec2& a, const Vec2& b, const Vec2& d) {
-    return cross2(b - a, p - a) >= 0 && cross2(d - b, p - b) >= 0 && cross2(a - d, p - d) >= 0;
-  };
-  while (ring.size() > 3) {
-    const int m = static_cast<int>(ring.size());
-    int ear = -1, best = -1;
-    double best_cross = 0.0;
-    for (int i = 0; i < m && ear < 0; ++i) {
-      const int ia = ring[(i + m - 1) % m], ib = ring[i], ic = ring[(i + 1) % m];
-      const double cr = cross2(Q[ib] - Q[ia], Q[ic] - Q[ib]);
-      if (!(cr > eps)) continue;
-      if (cr > best_cross) {
-        best_cross = cr;
-        best = i;
-      }
-      bool empty = true;
-      for (int j = 0; j < m && empty; ++j) {
-        const int ij = ring[j];
-        if (ij == ia || ij == ib || ij == ic) continue;
-        if (Q[ij] == Q[ia] || Q[ij] == Q[ib] || Q[ij] == Q[ic]) continue;
-        if (inside(Q[ij], Q[ia], Q[ib], Q[ic])) empty = false;
-      }
-      if (empty) ear = i;
-    }
-    // A self-intersecting polygon may have no ear: clip its most convex corner.
-    if (ear < 0) ear = best;
-    if (ear < 0) return {};
-    out.push_back({ring[(ear + m - 1) % m], ring[ear], ring[(ear + 1) % m]});
-    ring.erase(ring.begin() + ear);
-  }
-  out.push_back({ring[0], ring[1], ring[2]});
-  return out;
-}
-
-// ---------------------------------------------------------------------------------------------
 // Parsed data with where each item came from
 
 struct Parsed {
@@ -249,11 +167,35 @@ void add_face(Parsed& p, const std::vector<int>& ids, const std::vector<int>& tc
     if (!P[k].allFinite())
       throw IoError(where() + "cannot be triangulated: corner " + std::to_string(k) + " (vertex " +
                     std::to_string(ids[k]) + ") has a non-finite coordinate");
-  const std::vector<Tri> tris = triangulate_polygon(P);
-  if (tris.empty())
-    throw IoError(where() + "is a degenerate " + std::to_string(n) +
-                  "-gon (zero area in its best-fit plane) and cannot be triangulated");
-  for (const Tri& t : tris) push(t[0], t[1], t[2]);
+  using Status = PolygonTriangulation::Status;
+  const PolygonTriangulation split = triangulate_polygon(P);
+  const std::string gon = std::to_string(n) + "-gon";
+  switch (split.status) {
+    case Status::kOk:
+      break;
+    case Status::kTooManyCorners:
+      throw IoError(where() + "has " + std::to_string(n) + " corners; faces with more than " +
+                    std::to_string(kMaxPolygonCorners) + " corners are not triangulated");
+    case Status::kDegenerate:
+      throw IoError(where() + "is a degenerate " + gon +
+                    " (zero area in its best-fit plane) and cannot be triangulated");
+    case Status::kSelfIntersecting:
+      throw IoError(where() + "is a self-intersecting " + gon +
+                    " and cannot be triangulated: in its best-fit plane the edge from corner " +
+                    std::to_string(split.edge_a) + " to " + std::to_string((split.edge_a + 1) % n) +
+                    " crosses the edge from corner " + std::to_string(split.edge_b) + " to " +
+                    std::to_string((split.edge_b + 1) % n));
+    case Status::kTooIntricate:
+      throw IoError(where() + "is a " + gon +
+                    " too intricate to triangulate within the work limit (many long edges "
+                    "crowd together in its best-fit plane); split it into smaller faces");
+    case Status::kNoEar:
+      throw IoError(where() + "is a " + gon +
+                    " that overlaps itself in its best-fit plane and cannot be triangulated "
+                    "(no ear left after " +
+                    std::to_string(split.triangles_done) + " triangles)");
+  }
+  for (const auto& t : split.triangles) push(t[0], t[1], t[2]);
   ++p.num_polygons_split;
 }
 
@@ -933,41 +875,19 @@ class Namer {
       s += " (line " + std::to_string(p_.face_line[f]) + ")";
     return s;
   }
+  // As face_of_triangle, saying which triangle of a split polygon is meant.
+  std::string triangle(int t) const {
+    if (p_.num_polygons_split == 0) return face_of_triangle(t);
+    return "triangle " + std::to_string(t) + " (file " + face_of_triangle(t) + ")";
+  }
+  // How make_tri_mesh names what it refuses: in the file's terms, from the indices.
+  ElementNames element_names() const {
+    return {[this](int t) { return triangle(t); }, [this](int v) { return vertex(v); }};
+  }
 
  private:
   const Parsed& p_;
 };
-
-// make_tri_mesh names faces by triangle index; add the file face (and line) of each.
-std::string annotate(const std::string& msg, const Parsed& p, const Namer& name) {
-  std::string notes;
-  size_t pos = 0;
-  while ((pos = msg.find("face", pos)) != std::string::npos) {
-    pos += 4;
-    if (pos < msg.size() && msg[pos] == 's') ++pos;
-    // numbers separated by " " or " and "
-    while (true) {
-      size_t q = pos;
-      if (msg.compare(q, 5, " and ") == 0)
-        q += 5;
-      else if (q < msg.size() && msg[q] == ' ')
-        ++q;
-      else
-        break;
-      size_t e = q;
-      while (e < msg.size() && std::isdigit(static_cast<unsigned char>(msg[e]))) ++e;
-      if (e == q) break;
-      const int t = std::stoi(msg.substr(q, e - q));
-      if (t >= 0 && t < static_cast<int>(p.tri_source.size())) {
-        const std::string desc = name.face_of_triangle(t);
-        if (desc != "face " + std::to_string(t))
-          notes += "; triangle " + std::to_string(t) + " is file " + desc;
-      }
-      pos = e;
-    }
-  }
-  return notes.empty() ? msg : msg + " [" + notes.substr(2) + "]";
-}
 
 }  // namespace
 
@@ -1021,12 +941,7 @@ TriMesh read_mesh(const std::string& path, const MeshReadOptions& options, MeshR
     for (int k = 0; k < 3; ++k) F(t, k) = p.F[t][k];
 
   // Topology on the file's own numbering (unused vertices do not disturb make_tri_mesh).
-  TriMesh full;
-  try {
-    full = make_tri_mesh(V, F, path);
-  } catch (const InvalidInput& e) {
-    throw InvalidInput(annotate(e.what(), p, name));
-  }
+  TriMesh full = make_tri_mesh(V, F, path, name.element_names());
 
   std::vector<int> used(nv, 0);
   for (const Tri& f : p.F)
@@ -1063,6 +978,7 @@ TriMesh read_mesh(const std::string& path, const MeshReadOptions& options, MeshR
     }
   }
   rep.num_components = static_cast<int>(sizes.size());
+  rep.component_sizes = sizes;
   std::vector<char> keep_face(nt, 1);
   if (sizes.size() > 1) {
     if (options.components == ComponentMode::kRefuse) {

@@ -15,6 +15,7 @@
 /// element index (binary formats) and the field that is wrong.
 
 #include <string>
+#include <vector>
 
 #include "framefield/core/tri_mesh.h"
 
@@ -22,10 +23,12 @@ namespace framefield {
 
 /// What to do with faces that have more than three vertices.
 enum class PolygonMode {
-  /// Split into triangles: a fan from the first corner when the polygon is convex in its
-  /// best-fit plane (Newell normal), else ear clipping of the polygon projected to that
-  /// plane. A polygon that is degenerate in that plane (zero area, all corners collinear)
-  /// is refused with an IoError naming the face.
+  /// Split into triangles (polygon_triangulation.h): a fan from the first corner when the
+  /// polygon is convex in its best-fit plane (Newell normal), else ear clipping of the
+  /// polygon projected to that plane, in near-linear time. Refused with an IoError naming
+  /// the file, the face (and line) and the reason: zero area in that plane, two edges
+  /// that cross there (naming them by their corners), an overlap that leaves no ear, or
+  /// more than kMaxPolygonCorners (100000) corners.
   kTriangulate,
   /// Refuse the file with an IoError naming the first such face and its vertex count.
   kRefuse,
@@ -73,6 +76,7 @@ struct MeshReport {
   int num_polygons_split = 0;           ///< file faces with more than three vertices, triangulated
   int num_unused_vertices_removed = 0;  ///< vertices referenced by no face in the file, removed
   int num_components = 0;               ///< edge-connected components in the file
+  std::vector<int> component_sizes;     ///< triangles of each component, by first triangle
   int num_components_dropped = 0;       ///< removed by ComponentMode::kKeepLargest
   int num_faces_dropped = 0;            ///< triangles of the dropped components
   int num_vertices_dropped = 0;         ///< vertices used only by the dropped components

@@ -32,7 +32,15 @@ struct UnionFind {
   void unite(int a, int b) { parent[find(a)] = find(b); }
 };
 
-void build_connectivity(TriMesh& m, const std::string& name) {
+std::string face_name(const ElementNames& names, int f) {
+  return names.face ? names.face(f) : "face " + std::to_string(f);
+}
+
+std::string vertex_name(const ElementNames& names, int v) {
+  return names.vertex ? names.vertex(v) : "vertex " + std::to_string(v);
+}
+
+void build_connectivity(TriMesh& m, const std::string& name, const ElementNames& names) {
   const int nf = m.num_faces();
   // Sort the 3F half-edges by their undirected key so that twins are adjacent.
   struct HalfEdge {
@@ -61,7 +69,7 @@ void build_connectivity(TriMesh& m, const std::string& name) {
     if (t - s > 2)
       throw InvalidInput(name + ": non-manifold edge (" + std::to_string(he[s].lo) + ", " +
                          std::to_string(he[s].hi) + ") is shared by " + std::to_string(t - s) +
-                         " faces, first face " + std::to_string(he[s].face));
+                         " faces, first " + face_name(names, he[s].face));
     const HalfEdge& h0 = he[s];
     const int a0 = m.F(h0.face, h0.index);
     const int b0 = m.F(h0.face, (h0.index + 1) % 3);
@@ -71,8 +79,11 @@ void build_connectivity(TriMesh& m, const std::string& name) {
     if (t - s == 2) {
       const HalfEdge& h1 = he[s + 1];
       if (m.F(h1.face, h1.index) == a0)
-        throw InvalidInput(name + ": faces " + std::to_string(h0.face) + " and " +
-                           std::to_string(h1.face) + " are inconsistently oriented across edge (" +
+        throw InvalidInput(name + ": " +
+                           (names.face ? names.face(h0.face) + " and " + names.face(h1.face)
+                                       : "faces " + std::to_string(h0.face) + " and " +
+                                             std::to_string(h1.face)) +
+                           " are inconsistently oriented across edge (" +
                            std::to_string(h0.lo) + ", " + std::to_string(h0.hi) + ")");
       ef.back()[1] = h1.face;
       m.FE(h1.face, h1.index) = e;
@@ -119,8 +130,8 @@ void build_connectivity(TriMesh& m, const std::string& name) {
       if (fan_root[v] < 0)
         fan_root[v] = r;
       else if (fan_root[v] != r)
-        throw InvalidInput(name + ": non-manifold vertex " + std::to_string(v) +
-                           " (its faces form more than one fan; face " + std::to_string(f) + ")");
+        throw InvalidInput(name + ": non-manifold " + vertex_name(names, v) +
+                           " (its faces form more than one fan; " + face_name(names, f) + ")");
     }
 }
 
@@ -205,7 +216,8 @@ void rotate_face_bases(TriMesh& m, const VecXd& angles) {
   compute_transport(m);
 }
 
-TriMesh make_tri_mesh(const MatXd& V, const MatXi& F, const std::string& name) {
+TriMesh make_tri_mesh(const MatXd& V, const MatXi& F, const std::string& name,
+                      const ElementNames& names) {
   if (V.cols() != 3 && V.cols() != 2)
     throw InvalidInput(name + ": vertex array must be #V x 3 (or #V x 2), got " +
                        std::to_string(V.rows()) + " x " + std::to_string(V.cols()));
@@ -219,18 +231,18 @@ TriMesh make_tri_mesh(const MatXd& V, const MatXi& F, const std::string& name) {
   m.F = F;
   for (int v = 0; v < m.V.rows(); ++v)
     if (!m.V.row(v).allFinite())
-      throw InvalidInput(name + ": vertex " + std::to_string(v) + " has a non-finite coordinate");
+      throw InvalidInput(name + ": " + vertex_name(names, v) + " has a non-finite coordinate");
   const int nv = static_cast<int>(m.V.rows());
   for (int f = 0; f < m.F.rows(); ++f) {
     for (int i = 0; i < 3; ++i)
       if (m.F(f, i) < 0 || m.F(f, i) >= nv)
-        throw InvalidInput(name + ": face " + std::to_string(f) + " refers to vertex " +
+        throw InvalidInput(name + ": " + face_name(names, f) + " refers to vertex " +
                            std::to_string(m.F(f, i)) + ", out of range [0, " + std::to_string(nv) +
                            ")");
     if (m.F(f, 0) == m.F(f, 1) || m.F(f, 1) == m.F(f, 2) || m.F(f, 2) == m.F(f, 0))
-      throw InvalidInput(name + ": face " + std::to_string(f) + " repeats a vertex");
+      throw InvalidInput(name + ": " + face_name(names, f) + " repeats a vertex");
   }
-  build_connectivity(m, name);
+  build_connectivity(m, name, names);
   update_geometry(m, name);
   return m;
 }

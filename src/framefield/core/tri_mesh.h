@@ -3,6 +3,7 @@
 /// Triangle mesh with edge/face adjacency, per-face orthonormal bases and the
 /// transport angle across every interior edge (DESIGN §3, docs/conventions.md).
 
+#include <functional>
 #include <string>
 
 #include "framefield/core/types.h"
@@ -53,16 +54,27 @@ struct TriMesh {
   int edge_index_in_face(int f, int e) const;
 };
 
+/// How make_tri_mesh names faces and vertices in its messages, for callers whose own
+/// numbering differs (a file whose polygons were split, with line numbers): each function
+/// gets an index and returns its name, e.g. "face 12 (line 40)". An empty function gives
+/// "face 12" or "vertex 7".
+struct ElementNames {
+  std::function<std::string(int)> face;
+  std::function<std::string(int)> vertex;
+};
+
 /// Builds a TriMesh from vertex positions and faces and validates it.
 ///
 /// \param V #V x 3 positions (a #V x 2 matrix is accepted and given z = 0).
 /// \param F #F x 3 vertex indices.
 /// \param name the name of the input used in error messages (a file name, say).
+/// \param names how faces and vertices are named in error messages.
 /// \throw InvalidInput on wrong shapes, non-finite coordinates, indices out of
 ///   range, a face that repeats a vertex, a zero-area face, an edge shared by more
 ///   than two faces, inconsistent orientation, or a non-manifold vertex. The
 ///   message names the first offending face or vertex.
-TriMesh make_tri_mesh(const MatXd& V, const MatXi& F, const std::string& name = "mesh");
+TriMesh make_tri_mesh(const MatXd& V, const MatXi& F, const std::string& name = "mesh",
+                      const ElementNames& names = {});
 
 /// Recomputes normals, areas, bases and transport after `V` changed (same F).
 /// \throw InvalidInput if a face became degenerate.
