@@ -83,7 +83,8 @@ TEST(ConstraintText, ErrorsNameFileLineAndField) {
       {good + "-1 1 0 0 0 1 0\n", "neg.txt", ":4:", "out of range", false},
       {good + "2 1 0 0 nan 1 0\n", "nan.txt", ":4:", "'v2x'", false},
       {good + "2 1 0 0 2 0 0\n", "par.txt", ":4:", "parallel", false},
-      {good + "2 0 0 1 0 0 2\n", "normal.txt", ":4:", "parallel", false},
+      {good + "2 0 0 1 0 0 2\n", "normal.txt", ":4:", "'v1' lies along the normal", false},
+      {good + "2 1 0 0 0 0 0\n", "zero.txt", ":4:", "'v2' is the zero vector", false},
       {good + "1 1 0 0 0 1 0\n", "dup.txt", ":4:", "line 3", false},
   };
   for (const auto& c : cases) {
@@ -94,6 +95,44 @@ TEST(ConstraintText, ErrorsNameFileLineAndField) {
       expect_error<InvalidInput>([&] { read_face_constraints_text(p, m); },
                                  {c.file, c.line, c.field});
   }
+}
+
+// The grid lies in z = 0 (normal +z): the checks work on the tangent parts, relative to
+// the vectors' own lengths, and name the file, the line and the face.
+TEST(ConstraintText, VectorsAreProjectedAndCheckedRelativeToTheirLengths) {
+  const TriMesh m = make_grid(2, 2);
+  auto read = [&](const std::string& name, const std::string& line) {
+    return read_face_constraints_text(write_text(name, "# c\n" + line + "\n"), m);
+  };
+  // A second vector along the normal, or mostly along it.
+  expect_error<InvalidInput>([&] { read("n1.txt", "3 1 0 0 0 0 1"); },
+                             {"n1.txt:2:", "face 3", "'v2' lies along the normal", "0%"});
+  expect_error<InvalidInput>([&] { read("n2.txt", "3 1 0 0 0 0.1 1"); },
+                             {"n2.txt:2:", "face 3", "'v2'", "9.95%", "at least 50%"});
+  // 45 degrees out of the plane is kept, and projected.
+  FrameConstraints c = read("n3.txt", "3 1 0 0 0 1 1");
+  ASSERT_EQ(c.faces, std::vector<int>{3});
+  EXPECT_LT((m.to_world(3, c.frames[0].col(1)) - Vec3(0, 1, 0)).norm(), 1e-14);
+  // Nearly parallel after projection: 1e-4 rad apart is refused, 1e-2 kept.
+  expect_error<InvalidInput>([&] { read("p1.txt", "5 1 0 0 1 1e-4 0"); },
+                             {"p1.txt:2:", "face 5", "'v1' and 'v2' are parallel", "0.00573"});
+  expect_error<InvalidInput>([&] { read("p2.txt", "5 1 0 0 2 0 1"); },  // parallel once projected
+                             {"p2.txt:2:", "face 5", "parallel"});
+  EXPECT_EQ(read("p3.txt", "5 1 0 0 1 1e-2 0").faces.size(), 1u);
+  // Scale: the same pair at 1e-100 and 1e100 gives the same frame, scaled; lengths whose
+  // products overflow are refused by value, never as "zero".
+  const Mat2 unit = read("s0.txt", "2 1 0.5 0.2 -0.3 2 0.1").frames[0];
+  for (double scale : {1e-100, 1e100}) {
+    char line[200];
+    std::snprintf(line, sizeof line, "2 %.17g %.17g %.17g %.17g %.17g %.17g", scale, 0.5 * scale,
+                  0.2 * scale, -0.3 * scale, 2 * scale, 0.1 * scale);
+    const Mat2 f = read("s1.txt", line).frames[0];
+    EXPECT_LT((f / scale - unit).norm(), 1e-14 * unit.norm()) << scale;
+  }
+  expect_error<InvalidInput>([&] { read("s2.txt", "2 1e200 0 0 0 1e200 0"); },
+                             {"s2.txt:2:", "face 2", "'v1' has tangent length 1e+200", "overflow"});
+  expect_error<InvalidInput>([&] { read("s3.txt", "2 1 0 0 0 1e-200 0"); },
+                             {"s3.txt:2:", "face 2", "'v2' has tangent length 1e-200"});
 }
 
 TEST(ConstraintText, NegatesSecondVectorOfLeftHandedPairs) {
@@ -151,7 +190,17 @@ TEST(ConstraintJson, ErrorsNameItemAndField) {
   expect_error<IoError>([&] { parse(items(R"({"face":2,"u":[1,0,0],"v":[0,1e999,0]})")); },
                         {"c.json", "1e999"});
   expect_error<InvalidInput>([&] { parse(items(R"({"face":2,"u":[1,0,0],"v":[3,0,0]})")); },
-                             {"faces[1]", "parallel"});
+                             {"faces[1] (face 2)", "fields 'u' and 'v' are parallel"});
+  expect_error<InvalidInput>([&] { parse(items(R"({"face":2,"u":[1,0,0],"v":[0,0,1]})")); },
+                             {"faces[1] (face 2)", "field 'v' lies along the normal"});
+  expect_error<InvalidInput>([&] { parse(items(R"({"face":2,"u":[1,0,0],"v":[1,1e-5,0]})")); },
+                             {"faces[1] (face 2)", "parallel"});
+  expect_error<InvalidInput>([&] { parse(items(R"({"face":2,"u":[0,0,0],"v":[0,1,0]})")); },
+                             {"faces[1] (face 2)", "'u' is the zero vector"});
+  expect_error<InvalidInput>([&] { parse(items(R"({"face":2,"u":[1e200,0,0],"v":[0,1e200,0]})")); },
+                             {"faces[1] (face 2)", "'u' has tangent length 1e+200"});
+  EXPECT_EQ(parse(items(R"({"face":2,"u":[1e100,0,0],"v":[0,1e100,1e100]})")).faces,
+            (std::vector<int>{1, 2}));
   expect_error<InvalidInput>([&] { parse(items(R"({"face":1,"u":[1,0,0],"v":[0,1,0]})")); },
                              {"faces[1]", "repeats faces[0]"});
   expect_error<IoError>([&] { read_face_constraints_json(temp_path("nope.json"), m); },

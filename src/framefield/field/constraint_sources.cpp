@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <limits>
@@ -17,16 +18,77 @@
 namespace framefield {
 namespace {
 
-// Frame (columns in the face basis) from two world vectors; det > 0 after flipping v.
-// Returns false if the projected vectors are zero or parallel.
-bool frame_from_world(const TriMesh& mesh, int f, const Vec3& u, const Vec3& v, Mat2& frame) {
-  frame.col(0) = mesh.to_local(f, u);
-  frame.col(1) = mesh.to_local(f, v);
-  const double scale = frame.col(0).norm() * frame.col(1).norm();
-  const double det = frame.determinant();
-  if (!(scale > 0.0) || !(std::abs(det) > 1e-10 * scale)) return false;
-  if (det < 0) frame.col(1) = -frame.col(1);
-  return true;
+// A vector as m * 2^e with the largest |m_i| in [0.5, 1): exact, so that the checks below
+// do not depend on the vector's scale and nothing in them overflows or underflows.
+struct Scaled {
+  Vec3 m = Vec3::Zero();
+  int e = 0;
+};
+
+Scaled scaled(const Vec3& x) {
+  Scaled s;
+  std::frexp(x.cwiseAbs().maxCoeff(), &s.e);
+  for (int k = 0; k < 3; ++k) s.m(k) = std::ldexp(x(k), -s.e);
+  return s;
+}
+
+std::string percent(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g%%", 100.0 * x);
+  return b;
+}
+
+// A frame (columns in the face basis) from two world vectors named `nu` and `nv`, det > 0
+// after negating the second if needed. Returns why they cannot be one, or "" and the frame.
+// Each vector is projected into the face's tangent plane, and must keep at least
+// kMinTangentPart of its length there; the projections must not be parallel (|sin| of
+// their angle at least kMinSine); all of it computed on scaled copies, so any finite
+// vectors pass or fail alike whatever their scale. Lengths whose squares or products
+// overflow or underflow (outside kMinLength .. kMaxLength) are refused by value.
+constexpr double kMinTangentPart = 0.5;  // at most 60 degrees out of the face's plane
+constexpr double kMinSine = 1e-3;        // at least 0.057 degrees apart after projection
+constexpr double kMinLength = 1e-150, kMaxLength = 1e150;
+
+std::string frame_from_world(const TriMesh& mesh, int f, const Vec3& u, const Vec3& v,
+                             const std::string& nu, const std::string& nv, Mat2& frame) {
+  const std::string face = "face " + std::to_string(f);
+  const Vec3 n = mesh.N.row(f).transpose();
+  const Vec3* in[2] = {&u, &v};
+  const std::string* name[2] = {&nu, &nv};
+  Vec2 t[2];  // unit tangent directions in the face basis
+  double length[2];
+  for (int k = 0; k < 2; ++k) {
+    if (in[k]->isZero(0.0)) return "field '" + *name[k] + "' is the zero vector";
+    const Scaled s = scaled(*in[k]);
+    const Vec3 tangent = s.m - s.m.dot(n) * n;
+    const double part = tangent.norm() / s.m.norm();
+    if (!(part >= kMinTangentPart))
+      return "field '" + *name[k] + "' lies along the normal of " + face + ": only " +
+             percent(part) + " of its length is tangent to the face (at least " +
+             percent(kMinTangentPart) + " must be)";
+    t[k] = mesh.to_local(f, tangent / tangent.norm());
+    length[k] = std::ldexp(tangent.norm(), s.e);
+    if (!(length[k] >= kMinLength && length[k] <= kMaxLength)) {
+      char b[200];
+      std::snprintf(b, sizeof b,
+                    "' has tangent length %.3g, outside [%.0e, %.0e] (lengths are squared "
+                    "and multiplied, which must not overflow)",
+                    length[k], kMinLength, kMaxLength);
+      return "field '" + *name[k] + b;
+    }
+  }
+  const double sine = t[0](0) * t[1](1) - t[0](1) * t[1](0);
+  if (!(std::abs(sine) >= kMinSine)) {
+    char b[160];
+    std::snprintf(
+        b, sizeof b, "' are parallel in the plane of %s (%.3g degrees apart; at least %.3g needed)",
+        face.c_str(), std::asin(std::min(1.0, std::abs(sine))) * 180.0 / 3.14159265358979323846,
+        std::asin(kMinSine) * 180.0 / 3.14159265358979323846);
+    return "fields '" + nu + "' and '" + nv + b;
+  }
+  frame.col(0) = length[0] * t[0];
+  frame.col(1) = (sine < 0 ? -length[1] : length[1]) * t[1];
+  return "";
 }
 
 bool parse_double(const std::string& token, double& value) {
@@ -87,9 +149,9 @@ FrameConstraints read_face_constraints_text(const std::string& path, const TriMe
                          " already constrained on line " + std::to_string(line_of_face[f]));
     line_of_face[f] = line_no;
     Mat2 frame;
-    if (!frame_from_world(mesh, f, Vec3(x[0], x[1], x[2]), Vec3(x[3], x[4], x[5]), frame))
-      throw InvalidInput(where + "fields 'v1'/'v2': vectors are zero or parallel in face " +
-                         std::to_string(f));
+    const std::string problem = frame_from_world(mesh, f, Vec3(x[0], x[1], x[2]),
+                                                 Vec3(x[3], x[4], x[5]), "v1", "v2", frame);
+    if (!problem.empty()) throw InvalidInput(where + "face " + std::to_string(f) + ": " + problem);
     c.faces.push_back(f);
     c.frames.push_back(frame);
   }
@@ -164,9 +226,9 @@ FrameConstraints parse_face_constraints_json(const std::string& text, const TriM
                          std::to_string(item_of_face[f]) + "]");
     item_of_face[f] = static_cast<int>(i);
     Mat2 frame;
-    if (!frame_from_world(mesh, f, uv[0], uv[1], frame))
-      throw InvalidInput(where + ": fields 'u'/'v': vectors are zero or parallel in face " +
-                         std::to_string(f));
+    const std::string problem = frame_from_world(mesh, f, uv[0], uv[1], "u", "v", frame);
+    if (!problem.empty())
+      throw InvalidInput(where + " (face " + std::to_string(f) + "): " + problem);
     c.faces.push_back(f);
     c.frames.push_back(frame);
   }
