@@ -11,8 +11,8 @@
 #include <string>
 
 #include "app_main.h"
-#include "framefield/core/file_io.h"
 #include "framefield/core/error.h"
+#include "framefield/core/file_io.h"
 #include "framefield/core/mesh_io.h"
 #include "framefield/deform/frame_deformer.h"
 #include "framefield/field/constraint_sources.h"
@@ -82,19 +82,62 @@ void add_flags(CLI::App& app, Args& a) {
   app.add_flag("-v,--verbose", a.verbose, "Print every stage");
 }
 
+// Reads the mesh. Several components are refused here rather than by the library, so
+// that the message names this program's flag.
+ff::TriMesh load_mesh(const Args& a, ff::MeshReport& report) {
+  ff::MeshReadOptions options;
+  options.components =
+      a.keep_largest ? ff::ComponentMode::kKeepLargest : ff::ComponentMode::kKeepAll;
+  ff::TriMesh mesh = ff::read_mesh(a.mesh, options, &report);
+  if (!a.keep_largest && report.num_components > 1) {
+    std::string sizes;
+    for (size_t i = 0; i < report.component_sizes.size() && i < 10; ++i)
+      sizes += (i ? ", " : "") + std::to_string(report.component_sizes[i]);
+    if (report.component_sizes.size() > 10) sizes += ", ...";
+    throw ff::InvalidInput(a.mesh + ": the mesh has " + std::to_string(report.num_components) +
+                           " connected components (triangles in each: " + sizes +
+                           "); --keep-largest-component keeps only the largest");
+  }
+  return mesh;
+}
+
+// The constraints of the chosen source; a source that constrains no face is an error
+// naming that source (the file, or the flag).
 ff::FrameConstraints load_constraints(const Args& a, const ff::TriMesh& mesh,
                                       const ff::MeshReport& report) {
-  if (a.curvature) return ff::curvature_constraints(mesh, a.curvature_options);
-  if (a.uv_jacobian) {
+  ff::FrameConstraints c;
+  if (a.curvature) {
+    c = ff::curvature_constraints(mesh, a.curvature_options);
+    if (c.faces.empty())
+      throw ff::InvalidInput(a.mesh +
+                             ": --curvature found no face curved and anisotropic enough to "
+                             "constrain (--anisotropy " +
+                             CLI::detail::to_string(a.curvature_options.anisotropy) + ")");
+  } else if (a.uv_jacobian) {
     const ff::MeshData data = ff::read_mesh_data(a.mesh);
     if (data.FTC.rows() == 0)
       throw ff::InvalidInput(a.mesh + ": --uv-jacobian needs texture coordinates on every face");
     ff::MatXi FTC(mesh.num_faces(), 3);
     for (int f = 0; f < mesh.num_faces(); ++f) FTC.row(f) = data.FTC.row(report.face_source(f));
-    return ff::uv_jacobian_constraints(mesh, data.TC, FTC, a.uv_scale);
+    c = ff::uv_jacobian_constraints(mesh, data.TC, FTC, a.uv_scale);
+    if (c.faces.empty())
+      throw ff::InvalidInput(a.mesh +
+                             ": --uv-jacobian found no face away from UV seams with a "
+                             "non-degenerate UV triangle");
+  } else if (ends_with(a.constraints, ".json")) {
+    c = ff::read_face_constraints_json(a.constraints, mesh);
+    if (c.faces.empty())
+      throw ff::InvalidInput(a.constraints +
+                             ": constrains no face ('faces' is empty and no 'quads' item "
+                             "covers a face of " +
+                             a.mesh + ")");
+  } else {
+    c = ff::read_face_constraints_text(a.constraints, mesh);
+    if (c.faces.empty())
+      throw ff::InvalidInput(a.constraints +
+                             ": constrains no face (every line is blank or a comment)");
   }
-  if (ends_with(a.constraints, ".json")) return ff::read_face_constraints_json(a.constraints, mesh);
-  return ff::read_face_constraints_text(a.constraints, mesh);
+  return c;
 }
 
 void write_field(const std::string& path, const ff::TriMesh& mesh, const ff::FrameField& field) {
@@ -109,13 +152,9 @@ void write_field(const std::string& path, const ff::TriMesh& mesh, const ff::Fra
 }
 
 int run(const Args& a) {
-  ff::MeshReadOptions read_options;
-  if (a.keep_largest) read_options.components = ff::ComponentMode::kKeepLargest;
   ff::MeshReport report;
-  const ff::TriMesh mesh = ff::read_mesh(a.mesh, read_options, &report);
+  const ff::TriMesh mesh = load_mesh(a, report);
   const ff::FrameConstraints constraints = load_constraints(a, mesh, report);
-  if (constraints.faces.empty())
-    throw ff::InvalidInput(a.mesh + ": the constraint source gave no constrained face");
 
   auto t0 = Clock::now();
   const ff::FrameField field = ff::interpolate_frame_field(mesh, constraints);

@@ -5,6 +5,7 @@
 
 #include "app_runner.h"
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -123,7 +124,7 @@ INSTANTIATE_TEST_SUITE_P(
                       std::make_pair("zero_area.off", "face"),
                       std::make_pair("repeated_vertex.off", "face"),
                       std::make_pair("nan_coordinate.off", "vertex"),
-                      std::make_pair("two_components.off", "components"),
+                      std::make_pair("two_components.off", "--keep-largest-component"),
                       std::make_pair("truncated.off", "truncated"),
                       std::make_pair("index_out_of_range.ply", "out of range"),
                       std::make_pair("inconsistent_orientation.off", "orient"),
@@ -136,4 +137,104 @@ TEST(Framequad, BadConstraintFile) {
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("bad_constraints.txt"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("2"), std::string::npos) << r.err;  // the line
+}
+
+TEST(Framequad, ErrorsNameTheUsersFlagsNotInternalNames) {
+  const Outcome r = framequad(kBad + "/two_components.off --curvature --field-only");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("2 connected components (triangles in each: 2, 1)"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("--keep-largest-component"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("ComponentMode"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("kKeep"), std::string::npos) << r.err;
+}
+
+TEST(Framequad, AnEmptyConstraintFileIsReportedAgainstItself) {
+  const std::string txt = unique_name("empty.txt"), json = unique_name("empty.json");
+  std::ofstream(txt) << "# nothing here\n\n";
+  std::ofstream(json) << R"({"version": 1, "faces": []})";
+  for (const std::string& file : {txt, json}) {
+    const Outcome r = framequad(kMeshes + "/hand.off -c " + file + " --field-only");
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find(file + ": constrains no face"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("hand.off:"), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+}
+
+TEST(Framequad, SurfaceVectorsAlongTheNormalOrParallelAreRefusedByFace) {
+  // Face 0 of the grid-like first faces of bumpy_cube: take its normal from the mesh.
+  const framefield::TriMesh m = framefield::read_mesh(kMeshes + "/bumpy_cube.off");
+  const framefield::Vec3 n = m.N.row(0), t = m.B1.row(0), b = m.B2.row(0);
+  auto line = [](int f, const framefield::Vec3& u, const framefield::Vec3& v) {
+    std::ostringstream o;
+    o.precision(17);
+    o << f << ' ' << u(0) << ' ' << u(1) << ' ' << u(2) << ' ' << v(0) << ' ' << v(1) << ' ' << v(2)
+      << '\n';
+    return o.str();
+  };
+  const std::string normal = unique_name("normal.txt"), parallel = unique_name("parallel.txt");
+  std::ofstream(normal) << line(1, m.B1.row(1), m.B2.row(1)) << line(0, t, n);
+  std::ofstream(parallel) << line(0, t, t + 1e-5 * b);
+  Outcome r = framequad(kMeshes + "/bumpy_cube.off -c " + normal + " --field-only");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find(normal + ":2: face 0: field 'v2' lies along the normal"), std::string::npos)
+      << r.err;
+  r = framequad(kMeshes + "/bumpy_cube.off -c " + parallel + " --field-only");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find(parallel + ":1: face 0: fields 'v1' and 'v2' are parallel"),
+            std::string::npos)
+      << r.err;
+}
+
+TEST(Framequad, HostilePolygonFacesAndPathsGetTheRealMessage) {
+  // A folder named like a face number too large for an int, holding meshes whose faces are
+  // a self-intersecting 1000-gon and an inconsistent orientation.
+  const fs::path dir = fs::path(unique_name("face 99999999999"));
+  fs::create_directories(dir);
+  {
+    std::ofstream o(dir / "random.obj");
+    unsigned x = 7;
+    auto next = [&] { return (x = x * 1103515245u + 12345u) / 4294967296.0; };
+    for (int i = 0; i < 1000; ++i) o << "v " << next() << ' ' << next() << " 0\n";
+    o << "f";
+    for (int i = 1; i <= 1000; ++i) o << ' ' << i;
+    o << "\n";
+  }
+  fs::copy_file(kBad + "/inconsistent_orientation.off", dir / "orient.off",
+                fs::copy_options::overwrite_existing);
+  Outcome r = framequad("'" + (dir / "random.obj").string() + "' --curvature --field-only");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("random.obj:1001: face 0 is a self-intersecting 1000-gon"),
+            std::string::npos)
+      << r.err;
+  r = framequad("'" + (dir / "orient.off").string() + "' --curvature --field-only");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("orient.off: face 0 (line 7) and face 1 (line 8) are inconsistently"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("stoi"), std::string::npos) << r.err;
+}
+
+TEST(Framequad, AnEightThousandCornerFaceIsTriangulated) {
+  const std::string obj = unique_name("disc8000.obj");
+  {
+    // A wavy disc (not convex) plus a ring of triangles around it, so the mesh is curved
+    // nowhere but still valid; --uv-jacobian is not needed, curvature finds nothing, so
+    // the run stops with the source's message after the mesh was read.
+    std::ofstream o(obj);
+    const double pi = 3.14159265358979323846;
+    for (int i = 0; i < 8000; ++i) {
+      const double a = 2 * pi * i / 8000, r = 1.0 + 0.2 * std::sin(40 * a);
+      o << "v " << r * std::cos(a) << ' ' << r * std::sin(a) << " 0\n";
+    }
+    o << "f";
+    for (int i = 1; i <= 8000; ++i) o << ' ' << i;
+    o << "\n";
+  }
+  const Outcome r = framequad(obj + " --curvature --field-only");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find(obj + ": --curvature found no face curved and anisotropic enough"),
+            std::string::npos)
+      << r.err;
 }
