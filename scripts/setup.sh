@@ -2,6 +2,8 @@
 # Installs every build and test dependency of framefield from Debian packages.
 # Idempotent: packages that are already installed are not touched, and nothing
 # is fetched when nothing is missing. Run as root (or with sudo available).
+# Extra package names given as arguments are installed the same way (tests/fuzz/run.sh
+# passes the clang runtimes it needs).
 set -euo pipefail
 
 packages=(
@@ -14,6 +16,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev
   libgtest-dev
 )
+packages+=("$@")
 
 missing=()
 for p in "${packages[@]}"; do

@@ -393,8 +393,8 @@ TEST(MeshIo, HostileHeaderCountsAreCheckedAgainstTheFileSize) {
     std::ofstream(name, std::ios::binary) << bytes;
   };
   // Binary OFF claiming 2^31 - 1 vertices and faces in 12 bytes of data.
-  write("hostile_binary.off", std::string("OFF BINARY\n") + "\x7f\xff\xff\xff\x7f\xff\xff\xff" +
-                                  std::string(4, '\0'));
+  write("hostile_binary.off",
+        std::string("OFF BINARY\n") + "\x7f\xff\xff\xff\x7f\xff\xff\xff" + std::string(4, '\0'));
   expect_error<IoError>([] { read_mesh("hostile_binary.off"); },
                         {"hostile_binary.off", "2147483647 vertices", "holds at most 0"});
   write("hostile_negative.off", "OFF\n-1 5 0\n");
@@ -410,18 +410,22 @@ TEST(MeshIo, HostileHeaderCountsAreCheckedAgainstTheFileSize) {
   expect_error<IoError>([] { read_mesh("hostile_count.ply"); },
                         {"hostile_count.ply", "element count too large"});
   // An element we skip, with a count whose size in bytes would wrap around 2^64.
-  write("hostile_other.ply", "ply\nformat binary_little_endian 1.0\nelement junk "
-                             "4611686018427387904\nproperty double a\nproperty double b\n"
-                             "element vertex 0\n" + xyz +
-                             "element face 0\nproperty list uchar int vertex_indices\n"
-                             "end_header\n" + std::string(16, '\0'));
-  expect_error<IoError>([] { read_mesh("hostile_other.ply"); },
-                        {"hostile_other.ply", "element 'junk' count 4611686018427387904",
-                         "exceeds the data"});
+  write("hostile_other.ply",
+        "ply\nformat binary_little_endian 1.0\nelement junk "
+        "4611686018427387904\nproperty double a\nproperty double b\n"
+        "element vertex 0\n" +
+            xyz +
+            "element face 0\nproperty list uchar int vertex_indices\n"
+            "end_header\n" +
+            std::string(16, '\0'));
+  expect_error<IoError>(
+      [] { read_mesh("hostile_other.ply"); },
+      {"hostile_other.ply", "element 'junk' count 4611686018427387904", "exceeds the data"});
   // Binary faces whose list count claims 2^32 - 1 indices.
-  write("hostile_list.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 3\n" + xyz +
-                            "element face 1\nproperty list uint int vertex_indices\nend_header\n" +
-                            std::string(36, '\0') + "\xff\xff\xff\xff");
+  write("hostile_list.ply",
+        "ply\nformat binary_little_endian 1.0\nelement vertex 3\n" + xyz +
+            "element face 1\nproperty list uint int vertex_indices\nend_header\n" +
+            std::string(36, '\0') + "\xff\xff\xff\xff");
   expect_error<IoError>([] { read_mesh("hostile_list.ply"); },
                         {"hostile_list.ply", "list count 4294967295", "truncated"});
 }

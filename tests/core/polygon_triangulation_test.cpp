@@ -21,6 +21,11 @@ std::vector<Vec3> lift(const std::vector<Vec2>& Q) {
   return P;
 }
 
+double triangle_area(const std::vector<Vec2>& Q, const std::array<int, 3>& t) {
+  const Vec2 e1 = Q[t[1]] - Q[t[0]], e2 = Q[t[2]] - Q[t[0]];
+  return 0.5 * (e1(0) * e2(1) - e1(1) * e2(0));
+}
+
 double signed_area(const std::vector<Vec2>& Q) {
   double a = 0.0;
   for (size_t i = 0; i < Q.size(); ++i) {
@@ -42,8 +47,7 @@ void expect_triangulates(const std::vector<Vec2>& Q, const PolygonTriangulation&
   std::map<std::pair<int, int>, int> directed;
   double area = 0.0;
   for (const auto& tri : t.triangles) {
-    const Vec2 e1 = Q[tri[1]] - Q[tri[0]], e2 = Q[tri[2]] - Q[tri[0]];
-    const double a = 0.5 * (e1(0) * e2(1) - e1(1) * e2(0));
+    const double a = triangle_area(Q, tri);
     EXPECT_GT(a, 0.0);
     area += a;
     for (int k = 0; k < 3; ++k) ++directed[{tri[k], tri[(k + 1) % 3]}];
@@ -105,7 +109,8 @@ std::vector<Vec2> comb(int teeth) {
 
 TEST(PolygonTriangulation, ConvexPolygonIsAFan) {
   std::vector<Vec2> Q;
-  for (int i = 0; i < 12; ++i) Q.emplace_back(std::cos(2 * kPi * i / 12), std::sin(2 * kPi * i / 12));
+  for (int i = 0; i < 12; ++i)
+    Q.emplace_back(std::cos(2 * kPi * i / 12), std::sin(2 * kPi * i / 12));
   const PolygonTriangulation t = triangulate_polygon(lift(Q));
   expect_triangulates(Q, t);
   for (const auto& tri : t.triangles) EXPECT_EQ(tri[0], 0);
@@ -169,8 +174,7 @@ TEST(PolygonTriangulation, HoleJoinedByABridgeTouchesItselfAndClips) {
   ASSERT_EQ(t.status, Status::kOk);
   double area = 0.0;
   for (const auto& tri : t.triangles) {
-    const Vec2 e1 = Q[tri[1]] - Q[tri[0]], e2 = Q[tri[2]] - Q[tri[0]];
-    const double a = 0.5 * (e1(0) * e2(1) - e1(1) * e2(0));
+    const double a = triangle_area(Q, tri);
     EXPECT_GE(a, 0.0);
     area += a;
   }

@@ -189,16 +189,18 @@ TEST(ConstraintJson, ErrorsNameItemAndField) {
                              {"faces[1]", "'v'[1]"});
   expect_error<IoError>([&] { parse(items(R"({"face":2,"u":[1,0,0],"v":[0,1e999,0]})")); },
                         {"c.json", "1e999"});
-  expect_error<InvalidInput>([&] { parse(items(R"({"face":2,"u":[1,0,0],"v":[3,0,0]})")); },
-                             {"faces[1] (face 2)", "fields 'u' and 'v' are parallel"});
-  expect_error<InvalidInput>([&] { parse(items(R"({"face":2,"u":[1,0,0],"v":[0,0,1]})")); },
-                             {"faces[1] (face 2)", "field 'v' lies along the normal"});
-  expect_error<InvalidInput>([&] { parse(items(R"({"face":2,"u":[1,0,0],"v":[1,1e-5,0]})")); },
-                             {"faces[1] (face 2)", "parallel"});
-  expect_error<InvalidInput>([&] { parse(items(R"({"face":2,"u":[0,0,0],"v":[0,1,0]})")); },
-                             {"faces[1] (face 2)", "'u' is the zero vector"});
-  expect_error<InvalidInput>([&] { parse(items(R"({"face":2,"u":[1e200,0,0],"v":[0,1e200,0]})")); },
-                             {"faces[1] (face 2)", "'u' has tangent length 1e+200"});
+  // Vector checks on face 2 (normal +z), each with the part of the message that says why.
+  const std::pair<const char*, const char*> vector_cases[] = {
+      {R"("u":[1,0,0],"v":[3,0,0])", "fields 'u' and 'v' are parallel"},
+      {R"("u":[1,0,0],"v":[0,0,1])", "field 'v' lies along the normal"},
+      {R"("u":[1,0,0],"v":[1,1e-5,0])", "parallel"},
+      {R"("u":[0,0,0],"v":[0,1,0])", "'u' is the zero vector"},
+      {R"("u":[1e200,0,0],"v":[0,1e200,0])", "'u' has tangent length 1e+200"},
+  };
+  for (const auto& [vectors, why] : vector_cases)
+    expect_error<InvalidInput>(
+        [&] { parse(items(std::string(R"({"face":2,)") + vectors + "}")); },
+        {"faces[1] (face 2)", why});
   EXPECT_EQ(parse(items(R"({"face":2,"u":[1e100,0,0],"v":[0,1e100,1e100]})")).faces,
             (std::vector<int>{1, 2}));
   expect_error<InvalidInput>([&] { parse(items(R"({"face":1,"u":[1,0,0],"v":[0,1,0]})")); },

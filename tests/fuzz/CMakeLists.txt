@@ -1,0 +1,27 @@
+# libFuzzer harnesses, one executable each in <build>/fuzz. Built with
+# -DFRAMEFIELD_BUILD_FUZZERS=ON and clang; tests/fuzz/run.sh builds and runs them.
+
+function(framefield_add_fuzzer name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;DEFINES" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS})
+  target_compile_definitions(${name} PRIVATE ${ARG_DEFINES})
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+  framefield_warnings(${name})
+endfunction()
+
+foreach(format obj off ply)
+  framefield_add_fuzzer(fuzz_mesh_${format} SOURCES mesh_reader_fuzzer.cpp
+    LIBS framefield::core DEFINES FUZZ_EXTENSION=".${format}")
+endforeach()
+framefield_add_fuzzer(fuzz_constraints_3d_text SOURCES constraints_3d_fuzzer.cpp
+  LIBS framefield::field DEFINES FUZZ_TEXT=1)
+framefield_add_fuzzer(fuzz_constraints_3d_json SOURCES constraints_3d_fuzzer.cpp
+  LIBS framefield::field DEFINES FUZZ_TEXT=0)
+if(TARGET framefield_image)
+  framefield_add_fuzzer(fuzz_constraints_2d SOURCES constraints_2d_fuzzer.cpp
+    LIBS framefield::image)
+  framefield_add_fuzzer(fuzz_pnm SOURCES pnm_fuzzer.cpp LIBS framefield::image)
+  framefield_add_fuzzer(fuzz_warp_map SOURCES warp_map_fuzzer.cpp LIBS framefield::image)
+endif()
