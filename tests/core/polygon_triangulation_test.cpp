@@ -153,6 +153,21 @@ TEST(PolygonTriangulation, ClockwiseAndTiltedPolygonsFollowTheirNewellNormal) {
   EXPECT_NEAR(area, 0.5 * newell.norm(), 1e-9 * area);
 }
 
+TEST(PolygonTriangulation, AnyScaleOfCoordinatesGivesTheSameTriangles) {
+  const std::vector<Vec2> Q = random_star(300, 9u);
+  const PolygonTriangulation ref = triangulate_polygon(lift(Q));
+  ASSERT_EQ(ref.status, Status::kOk);
+  // Powers of two from about 1e-301 to 1e301, so that the scaled corners are exact.
+  for (int e : {-1000, -500, 500, 1000}) {
+    const double scale = std::ldexp(1.0, e);
+    std::vector<Vec3> P = lift(Q);
+    for (Vec3& p : P) p *= scale;
+    const PolygonTriangulation t = triangulate_polygon(P);
+    ASSERT_EQ(t.status, Status::kOk) << e;
+    EXPECT_EQ(t.triangles, ref.triangles) << e;
+  }
+}
+
 TEST(PolygonTriangulation, CornersOnEdgesGiveNoZeroAreaTriangle) {
   // A square with extra corners along its sides.
   std::vector<Vec2> Q;

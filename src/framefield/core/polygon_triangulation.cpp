@@ -44,6 +44,8 @@ class Grid {
     }
     inv_w_ = ext(0) > 0.0 ? nx_ / ext(0) : 0.0;
     inv_h_ = ext(1) > 0.0 ? ny_ / ext(1) : 0.0;
+    if (!std::isfinite(inv_w_)) inv_w_ = 0.0, nx_ = 1;
+    if (!std::isfinite(inv_h_)) inv_h_ = 0.0, ny_ = 1;
     cells_.assign(static_cast<size_t>(nx_) * ny_, {});
     occupied_.assign(cells_.size() / 64 + 1, 0);
   }
@@ -106,12 +108,12 @@ class Grid {
   }
 
  private:
-  int col(double x) const {
-    return static_cast<int>(std::clamp((x - lo_(0)) * inv_w_, 0.0, nx_ - 1.0));
+  static int index(double t, int cells) {
+    if (!(t > 0.0)) return 0;  // NaN too
+    return t < cells - 1 ? static_cast<int>(t) : cells - 1;
   }
-  int row(double y) const {
-    return static_cast<int>(std::clamp((y - lo_(1)) * inv_h_, 0.0, ny_ - 1.0));
-  }
+  int col(double x) const { return index((x - lo_(0)) * inv_w_, nx_); }
+  int row(double y) const { return index((y - lo_(1)) * inv_h_, ny_); }
 
   // Calls f(cell) for the cells of row r, columns c0 .. c1, that hold an id inserted with
   // insert(): empty cells are skipped 64 at a time (long thin ears cross many of them).
@@ -183,8 +185,7 @@ bool cross_properly(const Vec2& p1, const Vec2& p2, const Vec2& q1, const Vec2& 
 // The first pair of crossing edges (edge i joins Q[i] and Q[i + 1]): kDone when found.
 // Edges are added to the grid one by one, each tested against those already in its cells.
 // `round` is the rounding error of a coordinate difference (length units).
-Outcome find_crossing(const std::vector<Vec2>& Q, double round, long long& work, int& ea,
-                      int& eb) {
+Outcome find_crossing(const std::vector<Vec2>& Q, double round, long long& work, int& ea, int& eb) {
   const int n = static_cast<int>(Q.size());
   Grid grid(Q, work);
   std::vector<int> stamp(n, -1), cells;
@@ -331,15 +332,22 @@ PolygonTriangulation triangulate_polygon(const std::vector<Vec3>& P) {
     out.triangles.push_back({0, 1, 2});
     return out;
   }
+  // Scaled by a power of two to coordinates within [-1, 1] (exact), so that no product
+  // below overflows or underflows whatever the file's units.
+  double largest = 0.0;
+  for (const Vec3& p : P) largest = std::max(largest, p.cwiseAbs().maxCoeff());
+  int exponent = 0;
+  std::frexp(largest, &exponent);
+  const double unit = std::ldexp(1.0, -exponent);
   Vec3 c = Vec3::Zero();
-  for (const Vec3& p : P) c += p;
+  for (const Vec3& p : P) c += unit * p;
   c /= n;
   // Newell normal: twice the vector area, normal of the best-fit plane.
   Vec3 normal = Vec3::Zero();
   double scale = 0.0;
   for (int i = 0; i < n; ++i) {
-    normal += (P[i] - c).cross(P[(i + 1) % n] - c);
-    scale = std::max(scale, (P[i] - c).norm());
+    normal += (unit * P[i] - c).cross(unit * P[(i + 1) % n] - c);
+    scale = std::max(scale, (unit * P[i] - c).norm());
   }
   const double eps = 1e-14 * scale * scale;
   if (!(normal.norm() > eps)) {
@@ -350,7 +358,7 @@ PolygonTriangulation triangulate_polygon(const std::vector<Vec3>& P) {
   const Vec3 u = normal.unitOrthogonal();
   const Vec3 v = normal.cross(u);
   std::vector<Vec2> Q(n);
-  for (int i = 0; i < n; ++i) Q[i] = Vec2((P[i] - c).dot(u), (P[i] - c).dot(v));
+  for (int i = 0; i < n; ++i) Q[i] = Vec2((unit * P[i] - c).dot(u), (unit * P[i] - c).dot(v));
   // (u, v, normal) is right-handed, so the polygon is counter-clockwise in Q.
 
   // Rounding error of a coordinate difference, and of orient() per unit of edge length.

@@ -28,12 +28,12 @@ constexpr int kMaxPolygonCorners = 100000;
 /// The result of triangulate_polygon().
 struct PolygonTriangulation {
   enum class Status {
-    kOk,               ///< `triangles` covers the polygon
-    kTooManyCorners,   ///< more than kMaxPolygonCorners corners
-    kDegenerate,       ///< zero area in the best-fit plane (all corners collinear, or a sliver)
-    kSelfIntersecting, ///< edges `edge_a` and `edge_b` cross in the best-fit plane
-    kNoEar,            ///< ear clipping found no ear (overlapping or folded polygon)
-    kTooIntricate,     ///< the work limit was reached (many long edges crowd together)
+    kOk,                ///< `triangles` covers the polygon
+    kTooManyCorners,    ///< more than kMaxPolygonCorners corners
+    kDegenerate,        ///< zero area in the best-fit plane (all corners collinear, or a sliver)
+    kSelfIntersecting,  ///< edges `edge_a` and `edge_b` cross in the best-fit plane
+    kNoEar,             ///< ear clipping found no ear (overlapping or folded polygon)
+    kTooIntricate,      ///< the work limit was reached (many long edges crowd together)
   };
   Status status = Status::kOk;
   /// #P - 2 triangles as local corner ids (0 .. #P-1), counter-clockwise about the Newell
