@@ -19,9 +19,21 @@ framefield_add_fuzzer(fuzz_constraints_3d_text SOURCES constraints_3d_fuzzer.cpp
   LIBS framefield::field DEFINES FUZZ_TEXT=1)
 framefield_add_fuzzer(fuzz_constraints_3d_json SOURCES constraints_3d_fuzzer.cpp
   LIBS framefield::field DEFINES FUZZ_TEXT=0)
-if(TARGET framefield_image)
+# The image harnesses build only the readers they test (constraints.cpp, pnm_io.cpp and
+# image_io.cpp, which loads the OpenImageIO plugin), not the whole image module: its
+# resampler and triangulation need not compile with the fuzzing compiler.
+if(TARGET framefield_oiio)
+  set(image_src ${PROJECT_SOURCE_DIR}/src/framefield/image)
+  find_package(nlohmann_json REQUIRED)
+  add_library(framefield_fuzz_readers STATIC
+    ${image_src}/constraints.cpp ${image_src}/pnm_io.cpp ${image_src}/image_io.cpp)
+  target_link_libraries(framefield_fuzz_readers PUBLIC framefield::core
+    PRIVATE nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+  target_compile_definitions(framefield_fuzz_readers PRIVATE
+    FRAMEFIELD_PLUGIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  add_dependencies(framefield_fuzz_readers framefield_oiio)
   framefield_add_fuzzer(fuzz_constraints_2d SOURCES constraints_2d_fuzzer.cpp
-    LIBS framefield::image)
-  framefield_add_fuzzer(fuzz_pnm SOURCES pnm_fuzzer.cpp LIBS framefield::image)
-  framefield_add_fuzzer(fuzz_warp_map SOURCES warp_map_fuzzer.cpp LIBS framefield::image)
+    LIBS framefield_fuzz_readers)
+  framefield_add_fuzzer(fuzz_pnm SOURCES pnm_fuzzer.cpp LIBS framefield_fuzz_readers)
+  framefield_add_fuzzer(fuzz_warp_map SOURCES warp_map_fuzzer.cpp LIBS framefield_fuzz_readers)
 endif()

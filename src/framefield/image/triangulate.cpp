@@ -137,9 +137,7 @@ InputGraph build_input_graph(double width, double height,
     add_point(checked_point(pins[i], width, height, "points[" + std::to_string(i) + "]"));
 
   // Split every segment at the points within eps of its interior.
-  for (const auto& segment : raw) {
-    // Named copies: C++17 lambdas cannot capture structured bindings (clang refuses).
-    const int a = segment.first, b = segment.second;
+  for (const auto& [a, b] : raw) {
     const Vec2 pa = g.points[a], pb = g.points[b];
     const Vec2 d = pb - pa;
     const double len2 = d.squaredNorm();
