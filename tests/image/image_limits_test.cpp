@@ -73,8 +73,10 @@ std::string png_claiming(std::uint32_t width, std::uint32_t height) {
 /// std::bad_alloc instead of the clear error `f` checks for.
 template <class F>
 [[noreturn]] void exit_within_one_gib(F& f) {
+#if !defined(__SANITIZE_ADDRESS__)  // AddressSanitizer's shadow memory needs more than 1 GiB
   const rlimit limit{rlim_t{1} << 30, rlim_t{1} << 30};
   setrlimit(RLIMIT_AS, &limit);
+#endif
   std::exit(f() ? 0 : 1);
 }
 template <class F>

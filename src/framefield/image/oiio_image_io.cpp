@@ -16,6 +16,10 @@
 #include "framefield/core/error.h"
 #include "framefield/core/file_io.h"
 
+#if defined(__SANITIZE_ADDRESS__)
+#include <sanitizer/lsan_interface.h>
+#endif
+
 namespace framefield {
 namespace {
 
@@ -233,7 +237,15 @@ Image oiio_read_image(const std::string& path, const ImageReadOptions& options) 
       break;
   }
   Image image(spec.width, spec.height, channels, type);
+#if defined(__SANITIZE_ADDRESS__)
+  // OpenImageIO 2.4's PNG reader leaks a string when libpng jumps out of a damaged file;
+  // that leak is not ours, so the sanitizer build does not count what the decoder allocates.
+  __lsan_disable();
+#endif
   const bool decoded = in->read_image(0, 0, 0, channels, type_desc(type), image.data.data());
+#if defined(__SANITIZE_ADDRESS__)
+  __lsan_enable();
+#endif
   // Some decoders report damage only as an error message after a "successful" read: libjpeg
   // fills the missing part of a truncated JPEG with grey and says "Premature end of JPEG file".
   const std::string damage = in->geterror();
