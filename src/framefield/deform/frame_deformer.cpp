@@ -479,22 +479,6 @@ struct FrameDeformer::Impl {
     return barrier;
   }
 
-  /// Solves A X = B with the factored global matrix (B: #free x dim).
-  MatXd solve_global(const MatXd& B) const {
-    switch (kind) {
-      case GlobalSolver::direct:
-        return solver.solve(B);
-      case GlobalSolver::direct_simplicial:
-        return llt.solve(B);
-      case GlobalSolver::augmented: {
-        MatXd Baug = MatXd::Zero(ldlt.rows(), B.cols());
-        Baug.topRows(B.rows()) = B;
-        return MatXd(ldlt.solve(Baug)).topRows(B.rows());
-      }
-    }
-    return B;
-  }
-
   /// Free coordinates of P, column-major (x of every free vertex, then y, ...).
   VecXd flatten(const MatXd& P) const;
   /// Pstart with the free coordinates replaced by x.
@@ -555,10 +539,17 @@ struct FrameDeformer::Impl {
       }
     }
     MatXd X;
-    if (kind == GlobalSolver::augmented)
-      X = ldlt.solve(b);  // b holds the regulariser rows too
-    else
-      X = solve_global(b);
+    switch (kind) {
+      case GlobalSolver::direct:
+        X = solver.solve(b);
+        break;
+      case GlobalSolver::direct_simplicial:
+        X = llt.solve(b);
+        break;
+      case GlobalSolver::augmented:
+        X = ldlt.solve(b);  // b holds the regulariser rows too
+        break;
+    }
     MatXd P = Pstart;
     for (int i = 0; i < n_free; ++i)
       for (int k = 0; k < dim; ++k) P(free_vertices[i], k) = X(i, k);
@@ -1000,12 +991,6 @@ void FrameDeformer::Impl::solve_fold_free(MatXd& P, DeformResult& res) {
     for (int k = 0; k < dim; ++k) r.segment(k * n_free, n_free) = 0.5 * X.col(k);
     return r;
   };
-  const auto free_part = [this](const MatXd& full) {
-    VecXd x(n_free * dim);
-    for (int i = 0; i < n_free; ++i)
-      for (int k = 0; k < dim; ++k) x(k * n_free + i) = full(free_vertices[i], k);
-    return x;
-  };
   const auto full_motion = [this](const VecXd& d) {
     MatXd D = MatXd::Zero(nv, 3);
     for (int i = 0; i < n_free; ++i)
@@ -1014,7 +999,7 @@ void FrameDeformer::Impl::solve_fold_free(MatXd& P, DeformResult& res) {
   };
 
   LbfgsHistory history(o.lbfgs_memory);
-  VecXd g = free_part(grad);
+  VecXd g = flatten(grad);
   int quiet_iterations = 0, last_refactor = 0;
   bool last_step_full = true;
   for (int it = 1; it <= o.max_iterations; ++it) {
@@ -1086,7 +1071,7 @@ void FrameDeformer::Impl::solve_fold_free(MatXd& P, DeformResult& res) {
       Ec += face_barrier_term(C, &grad_c) - old_barrier + hinge_term(C, &grad_c);
       check_finite(Ec, C, it);
     }
-    const VecXd gc = free_part(grad_c);
+    const VecXd gc = flatten(grad_c);
     history.push(a * d, gc - g);
     last_step_full = first_trial;
     res.energy.push_back(Ec);
