@@ -24,6 +24,7 @@ function(framefield_add_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
   target_compile_definitions(${name} PRIVATE
     FRAMEFIELD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FRAMEFIELD_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")

@@ -1,6 +1,6 @@
-if(TARGET framefield_warp)
+if(TARGET framefield_warp2d AND TARGET framefield_imageio)
   add_executable(library_example library_example.cpp)
-  target_link_libraries(library_example PRIVATE framefield::warp)
+  target_link_libraries(library_example PRIVATE framefield::warp2d framefield::imageio)
   framefield_warnings(library_example)
   if(FRAMEFIELD_BUILD_TESTS)
     add_test(NAME LibraryExample COMMAND library_example ${PROJECT_SOURCE_DIR}

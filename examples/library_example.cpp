@@ -12,8 +12,8 @@
 #include "framefield/field/constraint_sources.h"
 #include "framefield/field/frame_field_interpolation.h"
 #include "framefield/field/singularities.h"
-#include "framefield/image/frame_warp.h"
-#include "framefield/image/image_io.h"
+#include "framefield/warp2d/frame_warp.h"
+#include "framefield/imageio/image_io.h"
 
 namespace ff = framefield;
 

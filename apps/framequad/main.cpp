@@ -18,7 +18,7 @@
 #include "framefield/field/constraint_sources.h"
 #include "framefield/field/frame_field_interpolation.h"
 #include "framefield/field/singularities.h"
-#include "framefield/image/image_io.h"
+#include "framefield/imageio/image_io.h"
 #include "framefield/render/hatch_render.h"
 
 namespace ff = framefield;

@@ -14,8 +14,8 @@
 #include "app_main.h"
 #include "framefield/core/error.h"
 #include "framefield/deform/frame_deformer.h"
-#include "framefield/image/frame_warp.h"
-#include "framefield/image/image_io.h"
+#include "framefield/warp2d/frame_warp.h"
+#include "framefield/imageio/image_io.h"
 #include "framefield/render/hatch.h"
 #include "output_files.h"
 

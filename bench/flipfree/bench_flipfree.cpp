@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "framefield/image/frame_warp.h"
+#include "framefield/warp2d/frame_warp.h"
 
 namespace ff = framefield;
 using Clock = std::chrono::steady_clock;

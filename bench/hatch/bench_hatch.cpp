@@ -17,8 +17,8 @@
 #include <vector>
 
 #include "framefield/deform/frame_deformer.h"
-#include "framefield/image/frame_warp.h"
-#include "framefield/image/image_io.h"
+#include "framefield/warp2d/frame_warp.h"
+#include "framefield/imageio/image_io.h"
 #include "framefield/render/hatch.h"
 #include "framefield/render/hatch_shading.h"
 #include "framefield/render/hatch_uv.h"

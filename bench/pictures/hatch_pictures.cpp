@@ -18,7 +18,7 @@
 #include "framefield/field/constraint_sources.h"
 #include "framefield/field/frame_field_interpolation.h"
 #include "framefield/render/hatch_render.h"
-#include "framefield/render/png_io.h"
+#include "framefield/imageio/png_io.h"
 
 using namespace framefield;
 using Clock = std::chrono::steady_clock;

@@ -29,8 +29,8 @@
 #include <thread>
 #include <vector>
 
-#include "framefield/image/image_io.h"
-#include "framefield/image/resample.h"
+#include "framefield/imageio/image_io.h"
+#include "framefield/warp2d/resample.h"
 
 namespace ff = framefield;
 

@@ -1,6 +1,6 @@
-if(NOT TARGET framefield_warp)
+if(NOT TARGET framefield_warp2d OR NOT TARGET framefield_imageio)
   return()
 endif()
 add_executable(bench_warp bench_warp.cpp)
-target_link_libraries(bench_warp PRIVATE framefield::warp)
+target_link_libraries(bench_warp PRIVATE framefield::warp2d framefield::imageio)
 framefield_warnings(bench_warp)

@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "framefield/image/frame_warp.h"
-#include "framefield/image/image_io.h"
+#include "framefield/warp2d/frame_warp.h"
+#include "framefield/imageio/image_io.h"
 
 namespace ff = framefield;
 using Clock = std::chrono::steady_clock;

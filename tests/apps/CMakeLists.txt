@@ -3,19 +3,19 @@ find_package(nlohmann_json REQUIRED)
 if(TARGET framewarp)
   framefield_add_test(framewarp_test
     SOURCES framewarp_test.cpp
-    LIBS framefield::image nlohmann_json::nlohmann_json)
+    LIBS framefield::warp2d framefield::imageio nlohmann_json::nlohmann_json)
   add_dependencies(framewarp_test framewarp)
   # Its outputs and inputs: checked before solving, all or none written, hostile images.
   framefield_add_test(framewarp_outputs_test
     SOURCES framewarp_outputs_test.cpp
-    LIBS framefield::image)
+    LIBS framefield::warp2d framefield::imageio)
   add_dependencies(framewarp_outputs_test framewarp)
 
   # Border modes, reported figures and hostile files; the timeout is a hang
   # detector (the hostile files ran for minutes before), not a performance test.
   framefield_add_test(framewarp_border_test
     SOURCES framewarp_border_test.cpp
-    LIBS framefield::image nlohmann_json::nlohmann_json
+    LIBS framefield::warp2d framefield::imageio nlohmann_json::nlohmann_json
     TIMEOUT 120)
   add_dependencies(framewarp_border_test framewarp)
 endif()

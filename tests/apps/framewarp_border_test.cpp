@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "framefield/image/image_io.h"
+#include "framefield/imageio/image_io.h"
 
 namespace ff = framefield;
 namespace ft = framefield::test;

@@ -16,7 +16,7 @@
 
 #include "app_runner.h"
 #include "framefield/core/image.h"
-#include "framefield/image/image_io.h"
+#include "framefield/imageio/image_io.h"
 
 namespace fs = std::filesystem;
 namespace ff = framefield;

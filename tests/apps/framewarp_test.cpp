@@ -13,7 +13,7 @@
 #include <sstream>
 #include <string>
 
-#include "framefield/image/image_io.h"
+#include "framefield/imageio/image_io.h"
 
 namespace fs = std::filesystem;
 namespace ff = framefield;

@@ -20,13 +20,15 @@ framefield_add_fuzzer(fuzz_constraints_3d_text SOURCES constraints_3d_fuzzer.cpp
 framefield_add_fuzzer(fuzz_constraints_3d_json SOURCES constraints_3d_fuzzer.cpp
   LIBS framefield::field DEFINES FUZZ_TEXT=0)
 # The image harnesses build only the readers they test (constraints.cpp, pnm_io.cpp and
-# image_io.cpp, which loads the OpenImageIO plugin), not the whole image module: its
+# image_io.cpp, which loads the OpenImageIO plugin), not the whole warp2d module: its
 # resampler and triangulation need not compile with the fuzzing compiler.
 if(TARGET framefield_oiio)
-  set(image_src ${PROJECT_SOURCE_DIR}/src/framefield/image)
+  set(warp2d_src ${PROJECT_SOURCE_DIR}/src/framefield/warp2d)
+  set(imageio_src ${PROJECT_SOURCE_DIR}/src/framefield/imageio)
   find_package(nlohmann_json REQUIRED)
   add_library(framefield_fuzz_readers STATIC
-    ${image_src}/constraints.cpp ${image_src}/pnm_io.cpp ${image_src}/image_io.cpp)
+    ${warp2d_src}/constraints.cpp ${warp2d_src}/region_geometry.cpp
+    ${imageio_src}/pnm_io.cpp ${imageio_src}/image_io.cpp)
   target_link_libraries(framefield_fuzz_readers PUBLIC framefield::core
     PRIVATE nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
   target_compile_definitions(framefield_fuzz_readers PRIVATE

@@ -1,9 +1,9 @@
-// The binary PGM/PPM reader (image/pnm_io.h) on arbitrary bytes.
+// The binary PGM/PPM reader (imageio/pnm_io.h) on arbitrary bytes.
 
 #include <cstdint>
 
 #include "framefield/core/error.h"
-#include "framefield/image/pnm_io.h"
+#include "framefield/imageio/pnm_io.h"
 #include "fuzz_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -1,10 +1,10 @@
-// The warp-map reader (read_warp_map in image/resample.h: an OpenEXR file read through the
+// The warp-map reader (read_warp_map in imageio/image_io.h: an OpenEXR file read through the
 // OpenImageIO plugin, which this process loads on first use) on arbitrary bytes.
 
 #include <cstdint>
 
 #include "framefield/core/error.h"
-#include "framefield/image/resample.h"
+#include "framefield/warp2d/resample.h"
 #include "fuzz_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

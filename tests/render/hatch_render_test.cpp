@@ -10,7 +10,9 @@
 
 #include "framefield/core/error.h"
 #include "framefield/core/primitives.h"
-#include "framefield/render/png_io.h"
+#ifdef FRAMEFIELD_HAVE_IMAGEIO
+#include "framefield/imageio/png_io.h"
+#endif
 
 using namespace framefield;
 
@@ -25,9 +27,15 @@ bool is_background(const Image& img, int x, int y, const HatchRenderOptions& o) 
   return p[0] == o.background[0] && p[1] == o.background[1] && p[2] == o.background[2];
 }
 
+/// Writes a picture for a person to look at (build/tests/render_pictures), where the codecs are built.
 void save(const Image& img, const std::string& name) {
+#ifdef FRAMEFIELD_HAVE_IMAGEIO
   std::filesystem::create_directories("render_pictures");
   write_png("render_pictures/" + name, img);
+#else
+  (void)img;
+  (void)name;
+#endif
 }
 
 // A box [0, 3] x [0, 1] x [0, 2] moved away from the origin, as a closed mesh

@@ -14,7 +14,9 @@
 #include "framefield/core/primitives.h"
 #include "framefield/render/hatch_shading.h"
 #include "framefield/render/hatch_uv.h"
-#include "framefield/render/png_io.h"
+#ifdef FRAMEFIELD_HAVE_IMAGEIO
+#include "framefield/imageio/png_io.h"
+#endif
 
 using namespace framefield;
 
@@ -228,9 +230,15 @@ double mean_ink(const Image& img, double level) {
   return s / ink.size();
 }
 
+/// Writes a picture for a person to look at (build/tests/render_pictures), where the codecs are built.
 void save(const Image& img, const std::string& name) {
+#ifdef FRAMEFIELD_HAVE_IMAGEIO
   std::filesystem::create_directories("render_pictures");
   write_png("render_pictures/" + name, img);
+#else
+  (void)img;
+  (void)name;
+#endif
 }
 
 HatchOptions coarse_only(HatchStyle style = HatchStyle::lines) {

@@ -1,7 +1,7 @@
 #pragma once
 /// \file image.h
 /// Plain interleaved image data shared by the image, render and viewer modules.
-/// Reading and writing files lives in the image module (image/image_io.h).
+/// Reading and writing files lives in the imageio module (imageio/image_io.h).
 
 #include <cstddef>
 #include <cstdint>

@@ -1,6 +1,5 @@
 # The render module: cross-hatching of frame fields (paper §4) over images and on
-# surfaces, with a small CPU rasteriser. libpng stays inside png_io.cpp.
-find_package(PNG REQUIRED)
+# surfaces, with a small CPU rasteriser. It returns images; imageio writes them.
 
 framefield_add_module(render
   SOURCES
@@ -9,6 +8,5 @@ framefield_add_module(render
     hatch_shading.cpp
     hatch.cpp
     hatch_render.cpp
-    png_io.cpp
   PUBLIC_DEPS framefield::core
-  PRIVATE_DEPS PNG::PNG Threads::Threads)
+  PRIVATE_DEPS Threads::Threads)

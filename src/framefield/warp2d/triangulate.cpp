@@ -1,0 +1,337 @@
+#include "framefield/warp2d/triangulate.h"
+
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Delaunay_mesh_face_base_2.h>
+#include <CGAL/Delaunay_mesh_size_criteria_2.h>
+#include <CGAL/Delaunay_mesh_vertex_base_2.h>
+#include <CGAL/Delaunay_mesher_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_data_structure_2.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <string>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include "framefield/core/error.h"
+#include "framefield/warp2d/region_geometry.h"
+
+namespace framefield {
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using VertexBase = CGAL::Delaunay_mesh_vertex_base_2<Kernel>;
+using FaceBase = CGAL::Delaunay_mesh_face_base_2<Kernel>;
+using Tds = CGAL::Triangulation_data_structure_2<VertexBase, FaceBase>;
+// Exact_predicates_tag: constraints may cross; crossings become vertices.
+using Cdt = CGAL::Constrained_Delaunay_triangulation_2<Kernel, Tds, CGAL::Exact_predicates_tag>;
+using Criteria = CGAL::Delaunay_mesh_size_criteria_2<Cdt>;
+using Mesher = CGAL::Delaunay_mesher_2<Cdt, Criteria>;
+using Point = Kernel::Point_2;
+
+constexpr double kMaxAngleDeg = 20.7;
+constexpr double kPiLocal = 3.14159265358979323846;
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+// Checks that p is finite and inside the rectangle (with a tiny tolerance) and
+// snaps it onto the rectangle.
+Vec2 checked_point(const Vec2& p, double width, double height, const std::string& what) {
+  const double tol = 1e-9 * std::max(width, height);
+  if (!p.allFinite()) throw InvalidInput("triangulate_image: " + what + " is not finite");
+  if (p.x() < -tol || p.x() > width + tol || p.y() < -tol || p.y() > height + tol)
+    throw InvalidInput("triangulate_image: " + what + " (" + fmt(p.x()) + ", " + fmt(p.y()) +
+                       ") is outside the image [0, " + fmt(width) + "] x [0, " + fmt(height) + "]");
+  return Vec2(std::clamp(p.x(), 0.0, width), std::clamp(p.y(), 0.0, height));
+}
+
+// The input as a planar straight-line graph without near-coincidences: points
+// closer than `eps` are merged, and a segment that passes within `eps` of a point
+// is split there. Otherwise such near-coincidences (a disk vertex 1e-15 px off an
+// edge of a polygon, say) produce slivers that no refinement can remove.
+struct InputGraph {
+  std::vector<Vec2> points;
+  std::vector<std::pair<int, int>> segments;
+};
+
+class PointGrid {
+ public:
+  PointGrid(double width, double height, double cell)
+      : cell_(cell),
+        nx_(std::max(1, static_cast<int>(std::ceil(width / cell)))),
+        ny_(std::max(1, static_cast<int>(std::ceil(height / cell)))) {}
+
+  int cell_x(double x) const { return std::clamp(static_cast<int>(x / cell_), 0, nx_ - 1); }
+  int cell_y(double y) const { return std::clamp(static_cast<int>(y / cell_), 0, ny_ - 1); }
+  long long key(int i, int j) const { return static_cast<long long>(j) * nx_ + i; }
+
+  void add(int id, const Vec2& p) { cells_[key(cell_x(p.x()), cell_y(p.y()))].push_back(id); }
+
+  // Calls f(id) for every point in the cells overlapping [lo, hi].
+  template <class F>
+  void visit(const Vec2& lo, const Vec2& hi, F&& f) const {
+    const int i0 = cell_x(lo.x()), i1 = cell_x(hi.x()), j0 = cell_y(lo.y()), j1 = cell_y(hi.y());
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) {
+        auto it = cells_.find(key(i, j));
+        if (it == cells_.end()) continue;
+        for (int id : it->second) f(id);
+      }
+  }
+
+ private:
+  double cell_;
+  int nx_, ny_;
+  std::unordered_map<long long, std::vector<int>> cells_;
+};
+
+InputGraph build_input_graph(double width, double height,
+                             const std::vector<std::vector<Vec2>>& outlines,
+                             const std::vector<Vec2>& pins) {
+  const double size = std::max(width, height);
+  const double eps = 1e-6 * size;
+  size_t total = 4 + pins.size();
+  for (const auto& l : outlines) total += l.size();
+  // About one point per cell on average, never finer than the tolerance.
+  const double cell = std::max(10.0 * eps, std::sqrt(width * height / static_cast<double>(total)));
+  PointGrid grid(width, height, cell);
+  InputGraph g;
+  auto add_point = [&](const Vec2& p) {
+    int found = -1;
+    const Vec2 e(eps, eps);
+    grid.visit(p - e, p + e, [&](int id) {
+      if (found < 0 && (g.points[id] - p).norm() <= eps) found = id;
+    });
+    if (found >= 0) return found;
+    g.points.push_back(p);
+    grid.add(static_cast<int>(g.points.size()) - 1, p);
+    return static_cast<int>(g.points.size()) - 1;
+  };
+  std::vector<std::pair<int, int>> raw;
+  auto add_segment = [&](int a, int b) {
+    if (a != b) raw.emplace_back(a, b);
+  };
+  const int c0 = add_point(Vec2(0, 0)), c1 = add_point(Vec2(width, 0)),
+            c2 = add_point(Vec2(width, height)), c3 = add_point(Vec2(0, height));
+  add_segment(c0, c1);
+  add_segment(c1, c2);
+  add_segment(c2, c3);
+  add_segment(c3, c0);
+  for (size_t i = 0; i < outlines.size(); ++i) {
+    const auto& loop = outlines[i];
+    std::vector<int> ids;
+    for (size_t j = 0; j < loop.size(); ++j)
+      ids.push_back(add_point(
+          checked_point(loop[j], width, height,
+                        "outlines[" + std::to_string(i) + "][" + std::to_string(j) + "]")));
+    const size_t n_edges = ids.size() < 2 ? 0 : ids.size() == 2 ? 1 : ids.size();
+    for (size_t j = 0; j < n_edges; ++j) add_segment(ids[j], ids[(j + 1) % ids.size()]);
+  }
+  for (size_t i = 0; i < pins.size(); ++i)
+    add_point(checked_point(pins[i], width, height, "points[" + std::to_string(i) + "]"));
+
+  // Crossings of input segments become points too (merged like the others), so
+  // that the triangulation gets a planar graph and never constructs an
+  // intersection itself: inexact intersection points of many crossing outlines
+  // otherwise end as slivers. Near-linear (a uniform grid finds the candidates).
+  {
+    std::vector<Vec2> sa, sb;
+    for (const auto& [i, j] : raw) {
+      sa.push_back(g.points[i]);
+      sb.push_back(g.points[j]);
+    }
+    for (const auto& [s, t] : segment_candidate_pairs(sa, sb)) {
+      const auto [s0, s1] = raw[s];
+      const auto [t0, t1] = raw[t];
+      if (s0 == t0 || s0 == t1 || s1 == t0 || s1 == t1) continue;
+      const Vec2 &a = sa[s], &b = sb[s], &c = sa[t], &d = sb[t];
+      const double o3 = orient(c, d, a), o4 = orient(c, d, b);
+      const double o1 = orient(a, b, c), o2 = orient(a, b, d);
+      // Proper crossings only: touching and collinear cases put an existing
+      // point on a segment, which the splitting below handles.
+      if (!((o1 > 0) != (o2 > 0) && o1 != 0 && o2 != 0 && (o3 > 0) != (o4 > 0) && o3 != 0 &&
+            o4 != 0))
+        continue;
+      const Vec2 x = a + (b - a) * (o3 / (o3 - o4));
+      add_point(Vec2(std::clamp(x.x(), 0.0, width), std::clamp(x.y(), 0.0, height)));
+    }
+  }
+
+  // Split every segment at the points within eps of its interior.
+  for (const auto& [a, b] : raw) {
+    const Vec2 pa = g.points[a], pb = g.points[b];
+    const Vec2 d = pb - pa;
+    const double len2 = d.squaredNorm();
+    const Vec2 e(eps, eps);
+    std::vector<std::pair<double, int>> on;
+    grid.visit(pa.cwiseMin(pb) - e, pa.cwiseMax(pb) + e, [&](int id) {
+      if (id == a || id == b) return;
+      const Vec2& q = g.points[id];
+      const double t = (q - pa).dot(d) / len2;
+      if (t <= 0.0 || t >= 1.0) return;
+      if ((pa + t * d - q).norm() <= eps) on.emplace_back(t, id);
+    });
+    std::sort(on.begin(), on.end());
+    int prev = a;
+    for (const auto& [t, id] : on) {
+      g.segments.emplace_back(prev, id);
+      prev = id;
+    }
+    g.segments.emplace_back(prev, b);
+  }
+  return g;
+}
+
+void insert_input(Cdt& cdt, const InputGraph& g) {
+  std::vector<Cdt::Vertex_handle> vh(g.points.size());
+  for (size_t i = 0; i < g.points.size(); ++i)
+    vh[i] = cdt.insert(Point(g.points[i].x(), g.points[i].y()));
+  for (const auto& [a, b] : g.segments) cdt.insert_constraint(vh[a], vh[b]);
+}
+
+int count_domain_faces(const Cdt& cdt);
+
+// Seeds for the refinement: a triangular lattice with the given spacing, minus
+// the points closer than half a spacing to the border or to any input point or
+// segment (the refinement fills those bands, graded to the input). Inserting the
+// lattice at once (spatially sorted) is several times faster than letting the
+// refinement insert the same points one by one, and its equilateral triangles
+// already meet the size and angle bounds.
+std::vector<Point> lattice_seeds(double width, double height, double spacing, const InputGraph& g) {
+  const double margin = 0.5 * spacing;
+  const double cell = spacing;
+  const int nx = std::max(1, static_cast<int>(std::ceil(width / cell)));
+  const int ny = std::max(1, static_cast<int>(std::ceil(height / cell)));
+  std::vector<std::vector<int>> cells(static_cast<size_t>(nx) * ny);
+  auto cx = [&](double x) { return std::clamp(static_cast<int>(x / cell), 0, nx - 1); };
+  auto cy = [&](double y) { return std::clamp(static_cast<int>(y / cell), 0, ny - 1); };
+  // Segments, then every point as a degenerate segment (pins).
+  std::vector<std::pair<int, int>> segs = g.segments;
+  for (size_t i = 0; i < g.points.size(); ++i)
+    segs.emplace_back(static_cast<int>(i), static_cast<int>(i));
+  for (size_t k = 0; k < segs.size(); ++k) {
+    const Vec2& a = g.points[segs[k].first];
+    const Vec2& b = g.points[segs[k].second];
+    const Vec2 lo = a.cwiseMin(b) - Vec2(margin, margin), hi = a.cwiseMax(b) + Vec2(margin, margin);
+    // The image border is handled below; skip its four sides.
+    if ((a.x() == b.x() && (a.x() == 0.0 || a.x() == width)) ||
+        (a.y() == b.y() && (a.y() == 0.0 || a.y() == height)))
+      continue;
+    for (int j = cy(lo.y()); j <= cy(hi.y()); ++j)
+      for (int i = cx(lo.x()); i <= cx(hi.x()); ++i)
+        cells[static_cast<size_t>(j) * nx + i].push_back(static_cast<int>(k));
+  }
+  auto near_input = [&](const Vec2& p) {
+    for (int k : cells[static_cast<size_t>(cy(p.y())) * nx + cx(p.x())]) {
+      const Vec2& a = g.points[segs[k].first];
+      const Vec2 d = g.points[segs[k].second] - a;
+      const double len2 = d.squaredNorm();
+      const double t = len2 > 0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
+      if ((a + t * d - p).squaredNorm() < margin * margin) return true;
+    }
+    return false;
+  };
+  std::vector<Point> out;
+  const double dy = spacing * std::sqrt(3.0) / 2.0;
+  int row = 0;
+  for (double y = margin; y <= height - margin; y += dy, ++row)
+    for (double x = margin + (row % 2 ? 0.5 * spacing : 0.0); x <= width - margin; x += spacing) {
+      const Vec2 p(x, y);
+      if (!near_input(p)) out.emplace_back(x, y);
+    }
+  return out;
+}
+
+// Builds the constrained triangulation of the input plus a lattice of the given
+// spacing and refines it to the size bound.
+int mesh_once(Cdt& cdt, const InputGraph& input, double width, double height, double spacing,
+              double shape_bound, double size_bound) {
+  cdt.clear();
+  insert_input(cdt, input);
+  const std::vector<Point> seeds = lattice_seeds(width, height, spacing, input);
+  cdt.insert(seeds.begin(), seeds.end());
+  Mesher mesher(cdt, Criteria(shape_bound, size_bound));
+  mesher.refine_mesh();
+  return count_domain_faces(cdt);
+}
+
+int count_domain_faces(const Cdt& cdt) {
+  int n = 0;
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f)
+    if (f->is_in_domain()) ++n;
+  return n;
+}
+
+}  // namespace
+
+int default_triangle_count(double width, double height) {
+  const double n = std::clamp(width * height / 100.0, 2000.0, 12000.0);
+  return std::isfinite(n) ? static_cast<int>(n) : 2000;
+}
+
+TriMesh triangulate_image(double width, double height,
+                          const std::vector<std::vector<Vec2>>& outlines,
+                          const std::vector<Vec2>& points, const TriangulateOptions& options) {
+  if (!(std::isfinite(width) && std::isfinite(height) && width > 0.0 && height > 0.0))
+    throw InvalidInput("triangulate_image: image size must be positive and finite (got " +
+                       fmt(width) + " x " + fmt(height) + ")");
+  if (options.target_triangles < 0)
+    throw InvalidInput("triangulate_image: options.target_triangles must be >= 0 (got " +
+                       std::to_string(options.target_triangles) + ")");
+  if (!(options.min_angle_deg >= 0.0 && options.min_angle_deg <= kMaxAngleDeg))
+    throw InvalidInput("triangulate_image: options.min_angle_deg must be in [0, 20.7] (got " +
+                       fmt(options.min_angle_deg) + ")");
+
+  const int target = options.target_triangles > 0 ? options.target_triangles
+                                                  : default_triangle_count(width, height);
+  const double sine = std::sin(options.min_angle_deg * kPiLocal / 180.0);
+  const double shape_bound = sine * sine;
+  // Edge length of an equilateral triangle with area (w * h) / target: the
+  // lattice spacing. The size bound on the longest edge lets the refinement
+  // grade the mesh towards the input without splitting lattice triangles.
+  double spacing = std::sqrt(4.0 / std::sqrt(3.0) * width * height / target);
+  const InputGraph input = build_input_graph(width, height, outlines, points);
+  Cdt cdt;
+  int count = mesh_once(cdt, input, width, height, spacing, shape_bound, 1.5 * spacing);
+  // Input features (short outline edges, narrow gaps) add triangles: rescale
+  // the spacing by the observed ratio, at most twice.
+  for (int pass = 0; pass < 2; ++pass) {
+    const double ratio = static_cast<double>(count) / target;
+    if (ratio > 0.9 && ratio < 1.1) break;
+    spacing *= std::sqrt(ratio);
+    const int previous = count;
+    count = mesh_once(cdt, input, width, height, spacing, shape_bound, 1.5 * spacing);
+    if (count == previous) break;
+  }
+
+  std::unordered_map<Cdt::Vertex_handle, int> index;
+  index.reserve(cdt.number_of_vertices());
+  MatXd V(static_cast<Eigen::Index>(cdt.number_of_vertices()), 3);
+  MatXi F(count, 3);
+  int nv = 0, nf = 0;
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+    if (!f->is_in_domain()) continue;
+    for (int i = 0; i < 3; ++i) {
+      const Cdt::Vertex_handle v = f->vertex(i);
+      auto it = index.find(v);
+      if (it == index.end()) {
+        it = index.emplace(v, nv).first;
+        V.row(nv) << v->point().x(), v->point().y(), 0.0;
+        ++nv;
+      }
+      F(nf, i) = it->second;  // CGAL faces are counter-clockwise
+    }
+    ++nf;
+  }
+  V.conservativeResize(nv, 3);
+  return make_tri_mesh(V, F, "triangulate_image");
+}
+
+}  // namespace framefield
