@@ -10,7 +10,7 @@ packages=(
   build-essential cmake pkg-config
   libeigen3-dev
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev
-  libopenimageio-dev openimageio-tools
+  libopenimageio-dev openimageio-tools libpng-dev libjpeg-dev
   libopencv-imgproc-dev libopencv-core-dev
   libsuitesparse-dev
   libcli11-dev nlohmann-json3-dev

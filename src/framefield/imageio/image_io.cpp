@@ -15,7 +15,9 @@
 #include <vector>
 
 #include "framefield/core/error.h"
+#include "framefield/imageio/jpeg_io.h"
 #include "framefield/imageio/oiio_codec.h"
+#include "framefield/imageio/png_io.h"
 #include "framefield/imageio/pnm_io.h"
 #include "framefield/core/warp_map.h"
 
@@ -106,6 +108,10 @@ Image read_image(const std::string& path, const ImageReadOptions& options) {
   check_exists(path);
   if (is_pnm_path(path))
     if (std::optional<Image> pnm = read_pnm(path, options)) return std::move(*pnm);
+  if (options.builtin_codecs && is_png_path(path))
+    if (std::optional<Image> png = read_png(path, options)) return std::move(*png);
+  if (options.builtin_codecs && is_jpeg_path(path))
+    if (std::optional<Image> jpeg = read_jpeg(path, options)) return std::move(*jpeg);
   Image image;
   std::string error;
   raise(codec(path).read_image(path, options, image, error), error);
@@ -126,6 +132,8 @@ void write_image(const std::string& path, const Image& image) {
                        " (writing '" + path + "')");
   }
   if (is_pnm_path(path) && write_pnm(path, image)) return;
+  if (is_png_path(path) && write_png(path, image)) return;
+  if (is_jpeg_path(path) && write_jpeg(path, image)) return;
   std::string error;
   raise(codec(path).write_image(path, image, error), error);
 }
@@ -133,7 +141,7 @@ void write_image(const std::string& path, const Image& image) {
 void check_image_format(const std::string& path) {
   if (lower_extension(path).empty())
     throw IoError("'" + path + "' has no extension to choose an image format by (e.g. .png)");
-  if (is_pnm_path(path)) return;
+  if (is_pnm_path(path) || is_png_path(path) || is_jpeg_path(path)) return;
   std::string error;
   raise(codec(path).check_image_format(path, error), error);
 }

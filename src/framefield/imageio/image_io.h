@@ -1,7 +1,8 @@
 #pragma once
 /// \file image_io.h
-/// Reading and writing images: binary PGM/PPM directly, every other format (PNG, JPEG,
-/// TIFF, EXR, ...) through OpenImageIO.
+/// Reading and writing images: binary PGM/PPM, PNG and JPEG directly (pnm_io.h, png_io.h,
+/// jpeg_io.h), every other format (TIFF, EXR, WebP, ...) and the rare PNG/JPEG variants those
+/// codecs decline through OpenImageIO, loaded as a plugin on first use (oiio_codec.h).
 ///
 /// What a reader does beyond decoding: it refuses images above a pixel limit before
 /// allocating any pixel memory (ImageReadOptions), turns the pixels as the EXIF
@@ -36,6 +37,9 @@ struct ImageReadOptions {
   /// How the caller lets a user raise the limit (e.g. "--max-pixels"), named in the
   /// message when it is hit; empty: not named.
   std::string max_pixels_hint;
+  /// PNG and JPEG through the codecs built in (libpng, libjpeg), which decode as the general
+  /// reader does without loading it; false: through OpenImageIO (tests compare the two).
+  bool builtin_codecs = true;
 };
 
 /// Refuses a width x height image above options.max_pixels (or whose size overflows)

@@ -15,6 +15,7 @@
 
 #include "framefield/core/error.h"
 #include "framefield/core/file_io.h"
+#include "framefield/imageio/pixel_ops.h"
 
 #if defined(__SANITIZE_ADDRESS__)
 #include <sanitizer/lsan_interface.h>
@@ -92,81 +93,12 @@ Image srgb_encoded(const Image& image) {
   return out;
 }
 
-/// The pixels as a viewer shows them: `orientation` is the EXIF / TIFF tag (1 as stored,
-/// 2 mirrored, 3 turned 180 degrees, 4 flipped, 5 transposed, 6 turned 90 degrees clockwise,
-/// 7 transversed, 8 turned 90 degrees counter-clockwise). 5 to 8 swap width and height.
-Image oriented(Image image, int orientation) {
-  if (orientation < 2 || orientation > 8) return image;
-  const std::int64_t W = image.width, H = image.height;
-  const bool swap = orientation >= 5;
-  Image out(swap ? H : W, swap ? W : H, image.channels, image.type);
-  out.icc_profile = std::move(image.icc_profile);
-  // The stored pixel shown at (u, v) is (x0 + xu u + xv v, y0 + yu u + yv v).
-  struct Map {
-    std::int64_t x0, xu, xv, y0, yu, yv;
-  };
-  const Map maps[9] = {{},
-                       {0, 1, 0, 0, 0, 1},
-                       {W - 1, -1, 0, 0, 0, 1},
-                       {W - 1, -1, 0, H - 1, 0, -1},
-                       {0, 1, 0, H - 1, 0, -1},
-                       {0, 0, 1, 0, 1, 0},
-                       {0, 0, 1, H - 1, -1, 0},
-                       {W - 1, 0, -1, H - 1, -1, 0},
-                       {W - 1, 0, -1, 0, 1, 0}};
-  const Map& m = maps[orientation];
-  const std::size_t px = static_cast<std::size_t>(image.channels) * bytes_per_channel(image.type);
-  const std::int64_t step = m.yu * W + m.xu;  // stored pixels per step along u
-  const std::uint8_t* in = image.data.data();
-  std::uint8_t* dst = out.data.data();
-  for (std::int64_t v = 0; v < out.height; ++v) {
-    std::int64_t at = (m.y0 + m.yv * v) * W + m.x0 + m.xv * v;
-    for (std::int64_t u = 0; u < out.width; ++u, at += step, dst += px) {
-      std::memcpy(dst, in + static_cast<std::size_t>(at) * px, px);
-    }
-  }
-  return out;
-}
-
-/// True if an ICC profile's colour space (header bytes 16-19) fits the channels: 'GRAY' for
-/// grey (+ alpha), 'RGB ' for RGB (+ alpha). A mismatched profile (a grey photo's profile on
-/// an RGB picture drawn from it) is dropped rather than written.
-bool profile_fits(const std::vector<std::uint8_t>& icc, int channels) {
-  if (icc.size() < 132) return false;
-  const std::string space(icc.begin() + 16, icc.begin() + 20);
-  return channels <= 2 ? space == "GRAY" : space == "RGB ";
-}
-
 /// OpenImageIO's messages, on one line.
 std::string one_line(std::string message) {
   while (!message.empty() && (message.back() == '\n' || message.back() == ' ')) message.pop_back();
   for (char& c : message)
     if (c == '\n') c = ';';
   return message;
-}
-
-/// Colour composited over black (alpha dropped), same type: for formats without alpha.
-Image composite_over_black(const Image& image) {
-  const int K = image.channels - 1;
-  Image out(image.width, image.height, K, image.type);
-  const std::size_t n = image.pixel_count();
-  auto run = [&](auto tag) {
-    using T = decltype(tag);
-    const T* in = image.pixels<T>();
-    T* o = out.pixels<T>();
-    for (std::size_t p = 0; p < n; ++p, in += image.channels, o += K) {
-      if constexpr (std::is_same_v<T, float>) {
-        for (int c = 0; c < K; ++c) o[c] = in[c] * in[K];
-      } else {
-        constexpr std::uint32_t max = std::numeric_limits<T>::max();
-        for (int c = 0; c < K; ++c) {
-          o[c] = static_cast<T>((std::uint32_t(in[c]) * in[K] + max / 2) / max);
-        }
-      }
-    }
-  };
-  visit_pixel_type(image.type, run);
-  return out;
 }
 
 /// Straight colour from premultiplied colour, in place (alpha 0 keeps colour 0).
@@ -265,7 +197,7 @@ Image oiio_read_image(const std::string& path, const ImageReadOptions& options) 
                           image.has_alpha() && spec.alpha_channel == image.channels - 1;
   in->close();
   if (associated) unpremultiply(image);
-  return oriented(std::move(image), orientation);
+  return detail::oriented(std::move(image), orientation);
 }
 
 void oiio_check_image_format(const std::string& path) {
@@ -287,7 +219,7 @@ void oiio_write_image(const std::string& path, const Image& image) {
   const Image* pixels = &image;
   Image flattened;
   if (image.has_alpha() && !out->supports("alpha")) {
-    flattened = composite_over_black(image);
+    flattened = detail::composite_over_black(image);
     pixels = &flattened;
   }
   OIIO::TypeDesc file_type = type_desc(image.type);
@@ -326,7 +258,7 @@ void oiio_write_image(const std::string& path, const Image& image) {
   }
   // The source's colour profile travels with the pixels (PNG iCCP, JPEG APP2, TIFF tag). Not
   // into OpenEXR, whose values are linear: a profile of display-encoded data would lie there.
-  if (format != "openexr" && profile_fits(image.icc_profile, pixels->channels)) {
+  if (format != "openexr" && detail::profile_fits(image.icc_profile, pixels->channels)) {
     spec.attribute(
         "ICCProfile",
         OIIO::TypeDesc(OIIO::TypeDesc::UINT8, static_cast<int>(image.icc_profile.size())),
