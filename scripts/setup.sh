@@ -15,6 +15,7 @@ packages=(
   libsuitesparse-dev
   libcli11-dev nlohmann-json3-dev
   libgtest-dev
+  parallel
 )
 packages+=("$@")
 

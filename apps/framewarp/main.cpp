@@ -8,10 +8,18 @@
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
+#include <future>
 #include <map>
+#include <memory>
+#include <mutex>
 #include <string>
+#include <thread>
+#include <tuple>
+#include <vector>
 
 #include "app_main.h"
+#include "batch.h"
 #include "framefield/core/error.h"
 #include "framefield/deform/frame_deformer.h"
 #include "framefield/warp2d/frame_warp.h"
@@ -24,11 +32,110 @@ namespace ff = framefield;
 namespace {
 
 struct Args {
-  std::string input, constraints, output, mesh_out, stats, hatch, map_out, map_in;
+  std::vector<std::string> inputs;
+  std::string list, constraints, output, mesh_out, stats, hatch, map_out, map_in;
   ff::WarpOptions options;
   std::int64_t max_pixels = ff::kDefaultMaxPixels;
   bool quiet = false, verbose = false;
+  int jobs = 0;
+  bool keep_going = false, skip_existing = false;
 };
+
+/// One image's job: its input and its outputs, fields ({stem}, ...) filled in.
+struct Paths {
+  std::string input, constraints, output, mesh_out, stats, hatch, map_out, map_in;
+};
+
+/// The outputs of `p` with the flags that name them (the derived .mtl and _warped files too).
+std::vector<std::pair<std::string, std::string>> outputs_of(const Paths& p) {
+  std::vector<std::pair<std::string, std::string>> out = {{"-o", p.output}};
+  if (!p.mesh_out.empty()) {
+    out.emplace_back("--mesh-out", p.mesh_out);
+    out.emplace_back("the .mtl of --mesh-out", ff::app::with_extension(p.mesh_out, ".mtl"));
+  }
+  if (!p.map_out.empty()) out.emplace_back("--map-out", p.map_out);
+  if (!p.hatch.empty()) {
+    out.emplace_back("--hatch", p.hatch);
+    out.emplace_back("the deformed hatching of --hatch", ff::app::with_suffix(p.hatch, "_warped"));
+  }
+  if (!p.stats.empty()) out.emplace_back("--stats", p.stats);
+  return out;
+}
+
+/// The job of the `index`-th input.
+Paths paths_of(const Args& a, const std::string& input, std::size_t index) {
+  const auto fill = [&](const std::string& pattern, const char* flag) {
+    return pattern.empty() ? pattern : ff::app::expand_fields(pattern, input, index, flag);
+  };
+  Paths p;
+  p.input = input;
+  p.constraints = fill(a.constraints, "-c");
+  p.output = fill(a.output, "-o");
+  p.mesh_out = fill(a.mesh_out, "--mesh-out");
+  p.stats = fill(a.stats, "--stats");
+  p.hatch = fill(a.hatch, "--hatch");
+  p.map_out = fill(a.map_out, "--map-out");
+  p.map_in = fill(a.map_in, "--map-in");
+  return p;
+}
+
+/// Warps solved once for the images of one size with one constraints file (a clip, a data
+/// set): the first job of a key solves, the jobs that ask meanwhile wait for it, later ones
+/// take it. At most `capacity` solutions are kept (the least recently used is dropped; a key
+/// asked for again is solved again, to the same result), so memory follows the jobs.
+class SolutionCache {
+ public:
+  using Key = std::tuple<std::string, std::int64_t, std::int64_t>;
+  using Solution = std::shared_ptr<const ff::WarpSolution>;
+
+  explicit SolutionCache(std::size_t capacity) : capacity_(capacity) {}
+
+  template <class Solve>
+  Solution get(const Key& key, Solve&& solve) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (auto it = entries_.find(key); it != entries_.end()) {
+      it->second.last_use = ++clock_;
+      std::shared_future<Solution> f = it->second.future;
+      lock.unlock();
+      return f.get();
+    }
+    std::promise<Solution> promise;
+    std::shared_future<Solution> f = promise.get_future().share();
+    entries_[key] = {f, ++clock_};
+    while (entries_.size() > capacity_) {
+      auto oldest = entries_.end();
+      for (auto it = entries_.begin(); it != entries_.end(); ++it)
+        if (it->first != key && (oldest == entries_.end() ||
+                                 it->second.last_use < oldest->second.last_use))
+          oldest = it;
+      if (oldest == entries_.end()) break;
+      entries_.erase(oldest);  // a job waiting on it holds its own copy of the future
+    }
+    lock.unlock();
+    try {
+      promise.set_value(std::make_shared<const ff::WarpSolution>(solve()));
+    } catch (...) {
+      promise.set_exception(std::current_exception());
+    }
+    return f.get();
+  }
+
+ private:
+  struct Entry {
+    std::shared_future<Solution> future;
+    std::uint64_t last_use = 0;
+  };
+  std::mutex mutex_;
+  std::map<Key, Entry> entries_;
+  std::size_t capacity_;
+  std::uint64_t clock_ = 0;
+};
+
+std::string file_key(const std::string& path) {
+  std::error_code ec;
+  const auto key = std::filesystem::weakly_canonical(std::filesystem::absolute(path), ec);
+  return ec ? path : key.string();
+}
 
 /// The flags that only the solve reads: given with --map-in they would be ignored.
 const char* const kSolveOnlyFlags[] = {"--constraints", "--mesh-out",  "--stats",        "--hatch",
@@ -82,10 +189,23 @@ struct StageLog {
 
 void add_flags(CLI::App& app, Args& a) {
   ff::WarpOptions& o = a.options;
-  app.add_option("image", a.input, "Source image (PNG, JPEG, TIFF, EXR, PPM, ...)")->required();
-  app.add_option("-c,--constraints", a.constraints, "Constraints file (JSON, version 1)");
-  app.add_option("-o,--output", a.output, "Warped image to write (alpha outside the warp)")
+  app.add_option("images", a.inputs,
+                 "Source images (PNG, JPEG, TIFF, EXR, PPM, ...); with several, the output "
+                 "names need {stem}, {name}, {dir} or {index}");
+  app.add_option("--list", a.list, "Read the source images from this file, one path a line");
+  app.add_option("-c,--constraints", a.constraints,
+                 "Constraints file (JSON, version 1); may hold {stem} etc. (one per image)");
+  app.add_option("-o,--output", a.output,
+                 "Warped image to write (alpha outside the warp); fields {stem}, {name}, {dir}, "
+                 "{index} are filled in per image, as in every output name")
       ->required();
+  app.add_option("-j,--jobs", a.jobs, "Images warped at once (0: one per core)")
+      ->check(CLI::Range(0, 1024));
+  app.add_flag("--keep-going", a.keep_going,
+               "Go on after an image fails (reported by name, exit code 2 at the end)");
+  app.add_flag("--skip-existing", a.skip_existing,
+               "Skip the images whose outputs all exist (outputs are written whole or not at "
+               "all, so an existing one is complete): resumes a batch");
   app.add_option("--mesh-out", a.mesh_out,
                  "Write the deformed mesh as OBJ (+ .mtl naming the image)");
   app.add_option("--stats", a.stats, "Write sizes, errors and timings as JSON");
@@ -133,18 +253,19 @@ void add_flags(CLI::App& app, Args& a) {
   app.add_flag("-v,--verbose", a.verbose, "Print every stage and every constraint's error");
 }
 
-void print_report(const Args& a, const ff::WarpSolution& s, const ff::Canvas& canvas,
-                  double io_seconds) {
+void print_report(const Args& a, const Paths& p, const ff::WarpSolution& s,
+                  const ff::Canvas& canvas, double io_seconds, bool summary_line) {
   if (a.quiet) return;
   double worst = 0.0, worst_direction = 0.0;
   for (const auto& r : s.reports) {
     worst = std::max(worst, r.error);
     worst_direction = std::max(worst_direction, r.direction_error);
   }
+  if (summary_line)
   std::fprintf(stderr,
                "%s: %lld x %lld, %d triangles, E_d %.4f, %d flipped, worst constraint error "
                "%.1f%% (%.1f%% in the worst direction)\n",
-               a.output.c_str(), static_cast<long long>(canvas.width),
+               p.output.c_str(), static_cast<long long>(canvas.width),
                static_cast<long long>(canvas.height), s.mesh.num_faces(), s.deformation.E_d,
                s.deformation.flipped_triangles, 100.0 * worst, 100.0 * worst_direction);
   // The first few warnings; --stats lists them all.
@@ -174,7 +295,7 @@ void print_report(const Args& a, const ff::WarpSolution& s, const ff::Canvas& ca
 
 /// Declares every output with the checks of its name and format, before any work: a run
 /// that cannot write one of them fails before solving and writes none.
-void plan_outputs(const Args& a, ff::app::OutputFiles& files) {
+void plan_outputs(const Paths& a, ff::app::OutputFiles& files) {
   files.add_input("the input image", a.input);
   if (!a.constraints.empty()) files.add_input("-c", a.constraints);
   if (!a.map_in.empty()) files.add_input("--map-in", a.map_in);
@@ -207,16 +328,19 @@ void check_canvas_size(const ff::Canvas& canvas, std::int64_t max_pixels) {
   }
 }
 
-int run(Args& a) {
+/// Warps one image. `batch`: one of several jobs (no stage lines or bars, the summary line
+/// only with -v); `cache` shares solves between images (may be null).
+int run_one(const Args& args, const Paths& a, bool batch, SolutionCache* cache) {
   StageLog log;
-  log.verbose = a.verbose;
-  log.bar = !a.quiet && isatty(STDERR_FILENO);
-  a.options.progress = &StageLog::callback;
-  a.options.progress_user = &log;
+  log.verbose = args.verbose && !batch;
+  log.bar = !args.quiet && !batch && isatty(STDERR_FILENO);
+  ff::WarpOptions options = args.options;
+  options.progress = &StageLog::callback;
+  options.progress_user = &log;
   ff::app::OutputFiles files("framewarp");
   plan_outputs(a, files);
   ff::ImageReadOptions limits;
-  limits.max_pixels = a.max_pixels;
+  limits.max_pixels = args.max_pixels;
   limits.max_pixels_hint = "--max-pixels";
 
   double io = 0.0;
@@ -227,11 +351,11 @@ int run(Args& a) {
   if (!a.map_in.empty()) {
     const ff::WarpMap map =
         ff::app::naming_flag("--map-in", [&] { return ff::read_warp_map(a.map_in, limits); });
-    ff::Image out = ff::apply_warp_map(source, map, a.options.resample);
+    ff::Image out = ff::apply_warp_map(source, map, options.resample);
     out.icc_profile = source.icc_profile;
     files.write(a.output, [&](const std::string& p) { ff::write_image(p, out); });
     files.commit();
-    if (!a.quiet)
+    if (!args.quiet && (!batch || args.verbose))
       std::fprintf(stderr, "%s: %lld x %lld, applied %s\n", a.output.c_str(),
                    static_cast<long long>(out.width), static_cast<long long>(out.height),
                    a.map_in.c_str());
@@ -239,12 +363,17 @@ int run(Args& a) {
   }
 
   const double w = static_cast<double>(source.width), h = static_cast<double>(source.height);
-  const ff::ConstraintSet constraints = ff::read_constraints(a.constraints, w, h);
-  ff::WarpSolution solution = ff::solve_warp(w, h, constraints, a.options);
-  const ff::Canvas canvas = ff::warp_canvas(solution, a.options.canvas);
-  check_canvas_size(canvas, a.max_pixels);
-  ff::Image warped = ff::render_warp(source, solution, canvas, a.options.resample,
-                                     a.options.progress, a.options.progress_user);
+  const auto solve = [&] {
+    const ff::ConstraintSet constraints = ff::read_constraints(a.constraints, w, h);
+    return ff::solve_warp(w, h, constraints, options);
+  };
+  ff::WarpSolution solution =
+      cache ? *cache->get({file_key(a.constraints), source.width, source.height}, solve)
+            : solve();
+  const ff::Canvas canvas = ff::warp_canvas(solution, options.canvas);
+  check_canvas_size(canvas, args.max_pixels);
+  ff::Image warped = ff::render_warp(source, solution, canvas, options.resample,
+                                     options.progress, options.progress_user);
   warped.icc_profile = source.icc_profile;
 
   log.update("write", 0.0);
@@ -265,7 +394,7 @@ int run(Args& a) {
     t = now_seconds();
     // Both pictures at the source's scale, so the warped cells compare with the source's.
     ff::HatchOptions ho = ff::picture_hatch_options(source.width, source.height);
-    ho.threads = a.options.resample.threads;
+    ho.threads = options.resample.threads;
     ff::Image hatch = ff::hatch_image(source, solution.mesh, solution.field, ho);
     hatch.icc_profile = source.icc_profile;
     ff::TriMesh deformed = solution.mesh;
@@ -292,8 +421,61 @@ int run(Args& a) {
   files.commit();
   log.clear();
   io += now_seconds() - t;
-  print_report(a, solution, canvas, io);
+  print_report(args, a, solution, canvas, io, !batch || args.verbose);
   return 0;
+}
+
+/// True if every output of `p` exists as a file.
+bool outputs_exist(const Paths& p) {
+  for (const auto& [flag, path] : outputs_of(p)) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) return false;
+  }
+  return true;
+}
+
+int run(Args& a) {
+  std::vector<std::string> inputs = a.inputs;
+  if (!a.list.empty()) {
+    const std::vector<std::string> listed = ff::app::read_list(a.list);
+    inputs.insert(inputs.end(), listed.begin(), listed.end());
+  }
+  std::vector<Paths> jobs;
+  std::vector<ff::app::BatchItem> items;
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    jobs.push_back(paths_of(a, inputs[i], i));
+    items.push_back({inputs[i], outputs_of(jobs.back())});
+  }
+  const bool batch = inputs.size() > 1 || !a.list.empty();
+  if (!batch) {
+    if (a.skip_existing && outputs_exist(jobs[0])) {
+      if (!a.quiet) std::fprintf(stderr, "%s: skipped, its outputs exist\n", jobs[0].output.c_str());
+      return 0;
+    }
+    return run_one(a, jobs[0], false, nullptr);
+  }
+  ff::app::check_plan(items);
+
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  ff::app::BatchOptions bo;
+  bo.jobs = a.jobs > 0 ? a.jobs : cores;
+  bo.keep_going = a.keep_going;
+  bo.quiet = a.quiet;
+  bo.progress = !a.quiet && isatty(STDERR_FILENO);
+  // The cores left to each image's resampling (its result does not depend on the count).
+  if (a.options.resample.threads == 0)
+    a.options.resample.threads = std::max(1, cores / std::min<int>(bo.jobs, inputs.size()));
+  // Images of one size with one constraints file share a solve.
+  SolutionCache cache(2 * static_cast<std::size_t>(bo.jobs));
+  return ff::app::run_batch(
+             items,
+             [&](std::size_t i) {
+               const Paths& p = jobs[i];
+               if (a.skip_existing && outputs_exist(p)) return -1;
+               return run_one(a, p, true, &cache);
+             },
+             bo)
+      .exit_code;
 }
 
 }  // namespace
@@ -318,6 +500,8 @@ int main(int argc, char** argv) {
   return ff::app::main_guarded(
       app, argc, argv, "framewarp",
       [&] {
+        if (args.inputs.empty() && args.list.empty())
+          throw CLI::ValidationError("images", "give a source image, several, or --list FILE");
         if (args.constraints.empty() && args.map_in.empty())
           throw CLI::ValidationError("--constraints",
                                      "one of --constraints or --map-in is required");

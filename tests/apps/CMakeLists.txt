@@ -18,6 +18,13 @@ if(TARGET framewarp)
     LIBS framefield::warp2d framefield::imageio nlohmann_json::nlohmann_json
     TIMEOUT 120)
   add_dependencies(framewarp_border_test framewarp)
+
+  # Many images at once, and the cluster scripts of scripts/.
+  framefield_add_test(framewarp_batch_test
+    SOURCES framewarp_batch_test.cpp
+    LIBS framefield::imageio
+    TIMEOUT 300)
+  add_dependencies(framewarp_batch_test framewarp)
 endif()
 
 if(TARGET framequad)
