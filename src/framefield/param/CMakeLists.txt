@@ -1,0 +1,7 @@
+framefield_add_module(param
+  SOURCES
+    cut_graph.cpp
+    seamless_system.cpp
+    integer_rounding.cpp
+    integer_grid_map.cpp
+  PUBLIC_DEPS framefield::core)

@@ -1,0 +1,304 @@
+#include "framefield/param/cut_graph.h"
+
+#include <cmath>
+#include <deque>
+#include <numeric>
+#include <string>
+
+#include "framefield/core/error.h"
+#include "framefield/core/frame.h"
+
+namespace framefield {
+namespace {
+
+int mod4(int k) { return ((k % 4) + 4) % 4; }
+
+int find_root(std::vector<int>& parent, int a) {
+  while (parent[a] != a) {
+    parent[a] = parent[parent[a]];
+    a = parent[a];
+  }
+  return a;
+}
+
+void unite(std::vector<int>& parent, int a, int b) {
+  a = find_root(parent, a);
+  b = find_root(parent, b);
+  if (a != b) parent[std::max(a, b)] = std::min(a, b);
+}
+
+int corner_of(const TriMesh& mesh, int f, int v) {
+  for (int k = 0; k < 3; ++k)
+    if (mesh.F(f, k) == v) return k;
+  return -1;
+}
+
+// Angle in f = angle in g + transport_to(f) when g is unfolded onto f across e.
+double transport_into(const TriMesh& mesh, int e, int f) {
+  return mesh.EF(e, 0) == f ? mesh.transport(e) : -mesh.transport(e);
+}
+
+// Vertex -> incident edges, compressed rows.
+struct VertexEdges {
+  std::vector<int> start, edges;
+  VertexEdges(const TriMesh& mesh) : start(mesh.num_vertices() + 1, 0) {
+    for (int e = 0; e < mesh.num_edges(); ++e) {
+      ++start[mesh.EV(e, 0) + 1];
+      ++start[mesh.EV(e, 1) + 1];
+    }
+    std::partial_sum(start.begin(), start.end(), start.begin());
+    edges.resize(start.back());
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (int e = 0; e < mesh.num_edges(); ++e) {
+      edges[fill[mesh.EV(e, 0)]++] = e;
+      edges[fill[mesh.EV(e, 1)]++] = e;
+    }
+  }
+};
+
+// Breadth-first spanning forest of the faces across edges for which `crossable` holds;
+// combs theta along it (so that the chart rotation is 0 on tree edges).
+void comb_forest(const TriMesh& mesh, const VecXd& theta, CombedCut& out,
+                 std::vector<char>& tree_edge) {
+  const int nf = mesh.num_faces();
+  out.theta = theta;
+  out.component = VecXi::Constant(nf, -1);
+  tree_edge.assign(mesh.num_edges(), 0);
+  std::deque<int> queue;
+  for (int seed = 0; seed < nf; ++seed) {
+    if (out.component(seed) >= 0) continue;
+    const int c = out.num_components++;
+    out.component(seed) = c;
+    queue.push_back(seed);
+    while (!queue.empty()) {
+      const int f = queue.front();
+      queue.pop_front();
+      for (int i = 0; i < 3; ++i) {
+        const int g = mesh.TT(f, i);
+        if (g < 0 || out.component(g) >= 0) continue;
+        const int e = mesh.FE(f, i);
+        const double a = theta(g) + transport_into(mesh, e, f);  // g's cross seen in f
+        const double m = std::round((a - out.theta(f)) / (0.5 * kPi));
+        out.theta(g) = theta(g) - m * 0.5 * kPi;
+        out.component(g) = c;
+        tree_edge[e] = 1;
+        queue.push_back(g);
+      }
+    }
+  }
+}
+
+void compute_rotations(const TriMesh& mesh, CombedCut& out) {
+  out.edge_rotation = VecXi::Zero(mesh.num_edges());
+  for (int e = 0; e < mesh.num_edges(); ++e) {
+    if (mesh.is_boundary_edge(e)) continue;
+    const int f0 = mesh.EF(e, 0), f1 = mesh.EF(e, 1);
+    const double q =
+        std::round((out.theta(f1) + mesh.transport(e) - out.theta(f0)) / (0.5 * kPi));
+    out.edge_rotation(e) = mod4(-static_cast<int>(q));
+  }
+}
+
+// Index of every interior vertex (as field/singularities.h, computed here so that this
+// module depends on core only) and the consistency of the chart rotations with it.
+void compute_indices(const TriMesh& mesh, const VecXd& theta, CombedCut& out) {
+  const int nf = mesh.num_faces(), nv = mesh.num_vertices();
+  std::vector<int> corner_face(nv, -1), corner_index(nv, -1);
+  VecXd angle_sum = VecXd::Zero(nv);
+  for (int f = 0; f < nf; ++f)
+    for (int i = 0; i < 3; ++i) {
+      const int v = mesh.F(f, i);
+      const Vec3 p = mesh.V.row(v);
+      const Vec3 a = mesh.V.row(mesh.F(f, (i + 1) % 3)).transpose() - p;
+      const Vec3 b = mesh.V.row(mesh.F(f, (i + 2) % 3)).transpose() - p;
+      angle_sum(v) += std::atan2(a.cross(b).norm(), a.dot(b));
+      if (corner_face[v] < 0) {
+        corner_face[v] = f;
+        corner_index[v] = i;
+      }
+    }
+  out.index = VecXd::Zero(nv);
+  out.singular = VecXi::Zero(nv);
+  for (int v = 0; v < nv; ++v) {
+    if (corner_face[v] < 0 || mesh.boundary_vertex(v)) continue;
+    double turning = 0.0;
+    int rotation_sum = 0;
+    int f = corner_face[v], i = corner_index[v];
+    const int start = f;
+    do {
+      const int j = (i + 2) % 3;
+      const int e = mesh.FE(f, j);
+      const int g = mesh.TT(f, j);
+      turning += wrap_centered(theta(g) - theta(f) - transport_into(mesh, e, g), 0.5 * kPi);
+      rotation_sum += mesh.EF(e, 0) == f ? out.edge_rotation(e) : -out.edge_rotation(e);
+      f = g;
+      i = corner_of(mesh, g, v);
+    } while (f != start);
+    const double raw = (2.0 * kPi - angle_sum(v) + turning) / (2.0 * kPi);
+    out.index(v) = std::round(4.0 * raw) / 4.0;
+    const int quarter = static_cast<int>(std::lround(4.0 * out.index(v)));
+    if (mod4(rotation_sum - quarter) != 0)
+      throw SolverError("comb_and_cut: the chart rotations around vertex " + std::to_string(v) +
+                        " disagree with its index " + std::to_string(out.index(v)) +
+                        " (inconsistent transport)");
+    out.singular(v) = quarter != 0 ? 1 : 0;
+  }
+}
+
+void check_euler(const TriMesh& mesh, const CombedCut& out) {
+  const int nc = out.num_components;
+  std::vector<long> chi(nc, 0);
+  std::vector<double> sum(nc, 0.0);
+  std::vector<char> closed(nc, 1);
+  for (int f = 0; f < mesh.num_faces(); ++f) ++chi[out.component(f)];
+  for (int e = 0; e < mesh.num_edges(); ++e) {
+    const int c = out.component(mesh.EF(e, 0));
+    --chi[c];
+    if (mesh.is_boundary_edge(e)) closed[c] = 0;
+  }
+  std::vector<int> vertex_component(mesh.num_vertices(), -1);
+  for (int f = 0; f < mesh.num_faces(); ++f)
+    for (int k = 0; k < 3; ++k) vertex_component[mesh.F(f, k)] = out.component(f);
+  for (int v = 0; v < mesh.num_vertices(); ++v) {
+    if (vertex_component[v] < 0) continue;
+    ++chi[vertex_component[v]];
+    sum[vertex_component[v]] += out.index(v);
+  }
+  for (int c = 0; c < nc; ++c)
+    if (closed[c] && std::abs(sum[c] - static_cast<double>(chi[c])) > 1e-9)
+      throw SolverError("comb_and_cut: the singularity indices of component " +
+                        std::to_string(c) + " sum to " + std::to_string(sum[c]) +
+                        ", not to its Euler characteristic " + std::to_string(chi[c]));
+}
+
+// Cut graph: the edges off the spanning tree, pruned of dangling chains that end at a
+// regular vertex. What remains passes through every singularity and around every handle.
+void cut_mesh(const TriMesh& mesh, const std::vector<char>& tree_edge, CombedCut& out) {
+  const int ne = mesh.num_edges(), nv = mesh.num_vertices();
+  const VertexEdges ve(mesh);
+  out.cut_edge = VecXi::Zero(ne);
+  std::vector<int> degree(nv, 0);
+  for (int e = 0; e < ne; ++e) {
+    const bool boundary = mesh.is_boundary_edge(e);
+    if (!boundary && !tree_edge[e]) out.cut_edge(e) = 1;
+    if (boundary || !tree_edge[e]) {
+      ++degree[mesh.EV(e, 0)];
+      ++degree[mesh.EV(e, 1)];
+    }
+  }
+  std::vector<int> stack;
+  for (int v = 0; v < nv; ++v)
+    if (degree[v] == 1 && !out.singular(v)) stack.push_back(v);
+  while (!stack.empty()) {
+    const int v = stack.back();
+    stack.pop_back();
+    if (degree[v] != 1 || out.singular(v)) continue;
+    for (int j = ve.start[v]; j < ve.start[v + 1]; ++j) {
+      const int e = ve.edges[j];
+      if (!out.cut_edge(e)) continue;
+      out.cut_edge(e) = 0;
+      const int w = mesh.EV(e, 0) == v ? mesh.EV(e, 1) : mesh.EV(e, 0);
+      --degree[v];
+      if (--degree[w] == 1 && !out.singular(w)) stack.push_back(w);
+      break;
+    }
+  }
+  for (int e = 0; e < ne; ++e)
+    if (!out.cut_edge(e) && out.edge_rotation(e) != 0)
+      throw SolverError("comb_and_cut: edge " + std::to_string(e) +
+                        " off the cut graph has a period jump (inconsistent combing)");
+
+  // Vertex copies: corners joined across every interior edge off the cut.
+  const int nf = mesh.num_faces();
+  std::vector<int> parent(3 * nf);
+  std::iota(parent.begin(), parent.end(), 0);
+  for (int e = 0; e < ne; ++e) {
+    if (mesh.is_boundary_edge(e) || out.cut_edge(e)) continue;
+    const int f0 = mesh.EF(e, 0), f1 = mesh.EF(e, 1);
+    for (int s = 0; s < 2; ++s) {
+      const int v = mesh.EV(e, s);
+      unite(parent, 3 * f0 + corner_of(mesh, f0, v), 3 * f1 + corner_of(mesh, f1, v));
+    }
+  }
+  out.corner_copy = VecXi::Constant(3 * nf, -1);
+  std::vector<int> copy_of_root(3 * nf, -1), copy_vertex;
+  for (int c = 0; c < 3 * nf; ++c) {
+    const int r = find_root(parent, c);
+    if (copy_of_root[r] < 0) {
+      copy_of_root[r] = static_cast<int>(copy_vertex.size());
+      copy_vertex.push_back(mesh.F(c / 3, c % 3));
+    }
+    out.corner_copy(c) = copy_of_root[r];
+  }
+  out.copy_vertex = Eigen::Map<VecXi>(copy_vertex.data(), copy_vertex.size());
+
+  // Branches: cut edges chained through regular vertices of cut degree 2.
+  std::vector<int> cut_degree(nv, 0);
+  for (int e = 0; e < ne; ++e)
+    if (out.cut_edge(e)) {
+      ++cut_degree[mesh.EV(e, 0)];
+      ++cut_degree[mesh.EV(e, 1)];
+    }
+  auto is_node = [&](int v) {
+    return out.singular(v) || mesh.boundary_vertex(v) || cut_degree[v] != 2;
+  };
+  auto copies_at = [&](int e, int v) {
+    const int f0 = mesh.EF(e, 0), f1 = mesh.EF(e, 1);
+    return std::pair<int, int>(out.corner_copy(3 * f0 + corner_of(mesh, f0, v)),
+                               out.corner_copy(3 * f1 + corner_of(mesh, f1, v)));
+  };
+  out.edge_branch = VecXi::Constant(ne, -1);
+  out.edge_branch_reversed = VecXi::Zero(ne);
+  for (int seed = 0; seed < ne; ++seed) {
+    if (!out.cut_edge(seed) || out.edge_branch(seed) >= 0) continue;
+    const int b = out.num_branches++;
+    out.edge_branch(seed) = b;
+    stack.assign(1, seed);
+    while (!stack.empty()) {
+      const int e = stack.back();
+      stack.pop_back();
+      for (int s = 0; s < 2; ++s) {
+        const int v = mesh.EV(e, s);
+        if (is_node(v)) continue;
+        for (int j = ve.start[v]; j < ve.start[v + 1]; ++j) {
+          const int e2 = ve.edges[j];
+          if (e2 == e || !out.cut_edge(e2) || out.edge_branch(e2) >= 0) continue;
+          const auto [a, bcopy] = copies_at(e, v);
+          const auto [a2, b2] = copies_at(e2, v);
+          const bool same = a2 == a && b2 == bcopy;
+          const bool swapped = a2 == bcopy && b2 == a;
+          const int k = out.edge_rotation(e), k2 = out.edge_rotation(e2);
+          if ((!same && !swapped) || (same && k2 != k) || (swapped && k2 != mod4(-k)))
+            throw SolverError("comb_and_cut: cut edges " + std::to_string(e) + " and " +
+                              std::to_string(e2) + " disagree at vertex " + std::to_string(v) +
+                              " (inconsistent cut)");
+          out.edge_branch(e2) = b;
+          out.edge_branch_reversed(e2) = out.edge_branch_reversed(e) ^ (swapped ? 1 : 0);
+          stack.push_back(e2);
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
+CombedCut comb_and_cut(const TriMesh& mesh, const VecXd& theta) {
+  const int nf = mesh.num_faces();
+  if (theta.size() != nf)
+    throw InvalidInput("comb_and_cut: theta must have #F = " + std::to_string(nf) +
+                       " entries, got " + std::to_string(theta.size()));
+  for (int f = 0; f < nf; ++f)
+    if (!std::isfinite(theta(f)))
+      throw InvalidInput("comb_and_cut: theta(" + std::to_string(f) + ") is not finite");
+  CombedCut out;
+  std::vector<char> tree_edge;
+  comb_forest(mesh, theta, out, tree_edge);
+  compute_rotations(mesh, out);
+  compute_indices(mesh, theta, out);
+  check_euler(mesh, out);
+  cut_mesh(mesh, tree_edge, out);
+  return out;
+}
+
+}  // namespace framefield

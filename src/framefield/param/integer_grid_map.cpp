@@ -1,0 +1,288 @@
+#include "framefield/param/integer_grid_map.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "framefield/core/error.h"
+#include "framefield/core/sparse_solver.h"
+#include "framefield/param/cut_graph.h"
+#include "framefield/param/integer_rounding.h"
+#include "framefield/param/seamless_system.h"
+
+namespace framefield {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Continuous unknowns are snapped to multiples of 2^-20 of a cell, so a corner UV (a signed
+// permutation of them plus integers) and R^k uv + t are exact while |uv| < 2^30.
+constexpr double kQuantum = 1.0 / 1048576.0;
+constexpr double kMaxCells = 1073741824.0;
+
+std::string face_list(const std::vector<int>& faces) {
+  std::string s;
+  for (size_t i = 0; i < faces.size() && i < 10; ++i) s += (i ? ", " : "") + std::to_string(faces[i]);
+  if (faces.size() > 10) s += ", ... (" + std::to_string(faces.size()) + " in all)";
+  return s;
+}
+
+void validate(const TriMesh& mesh, const MatXd& dir, double h, const IntegerGridOptions& o) {
+  const std::string fn = "integer_grid_map: ";
+  const int nf = mesh.num_faces();
+  if (nf == 0) throw InvalidInput(fn + "the mesh has no face");
+  if (dir.rows() != nf || dir.cols() != 3)
+    throw InvalidInput(fn + "cross_dir must be #F x 3 = " + std::to_string(nf) + " x 3, got " +
+                       std::to_string(dir.rows()) + " x " + std::to_string(dir.cols()));
+  for (int f = 0; f < nf; ++f) {
+    const Vec3 d = dir.row(f).transpose();
+    if (!d.allFinite())
+      throw InvalidInput(fn + "cross_dir row " + std::to_string(f) + " (face " +
+                         std::to_string(f) + ") is not finite");
+    if (std::abs(d.norm() - 1.0) > 1e-6)
+      throw InvalidInput(fn + "cross_dir row " + std::to_string(f) + " (face " +
+                         std::to_string(f) + ") is not a unit vector (length " +
+                         std::to_string(d.norm()) + ")");
+    if (std::abs(d.dot(mesh.N.row(f).transpose())) > 1e-6)
+      throw InvalidInput(fn + "cross_dir row " + std::to_string(f) + " (face " +
+                         std::to_string(f) + ") is not tangent to its face");
+  }
+  if (!std::isfinite(h) || !(h > 0.0))
+    throw InvalidInput(fn + "the edge length h must be finite and > 0, got " + std::to_string(h));
+  if (mesh.bbox_diagonal() / h > 0.25 * kMaxCells)
+    throw InvalidInput(fn + "the edge length h = " + std::to_string(h) +
+                       " is too small for the mesh (more than 2^28 cells across it)");
+  if (o.stiffening_rounds < 0 || o.stiffening_rounds > 100)
+    throw InvalidInput(fn + "options.stiffening_rounds must be in [0, 100], got " +
+                       std::to_string(o.stiffening_rounds));
+  if (!std::isfinite(o.stiffening_threshold) || !(o.stiffening_threshold > 0.0) ||
+      o.stiffening_threshold > 1e6)
+    throw InvalidInput(fn + "options.stiffening_threshold must be in (0, 1e6], got " +
+                       std::to_string(o.stiffening_threshold));
+}
+
+// One solve: the sparse system factored (or refactored) once, the response of the continuous
+// unknowns to every integer unknown by back-substitution, greedy rounding on the reduced
+// dense system, then the continuous unknowns. Returns xc (snapped) and xi (integers).
+struct Solution {
+  VecXd xc, xi;
+};
+
+Solution solve_round(const SeamlessLayout& layout, const SeamlessSystem& sys, SpdSolver& solver,
+                     bool first, IntegerGridMap::Timings& timings) {
+  const auto t0 = Clock::now();
+  const int nc = layout.num_continuous, ni = layout.num_integer;
+  const SpMat AcT = sys.Ac.transpose();
+  const SpMat Kcc = AcT * sys.Ac;
+  const SpMat Kci = AcT * sys.Ai;
+  const VecXd bc = AcT * sys.b;
+  if (nc > 0) {
+    if (first)
+      solver.factor(Kcc, "integer_grid_map: seamless system");
+    else
+      solver.refactor(Kcc);
+  }
+  timings.factor += since(t0);
+
+  const auto t1 = Clock::now();
+  Solution s;
+  MatXd S = MatXd(sys.Ai.transpose() * sys.Ai);
+  VecXd g = sys.Ai.transpose() * sys.b;
+  VecXd y0 = VecXd::Zero(nc);
+  if (nc > 0) {
+    y0 = solver.solve(bc).col(0);
+    g -= Kci.transpose() * y0;
+    constexpr int kBlock = 64;  // columns per back-substitution batch (bounds the memory)
+    for (int j0 = 0; j0 < ni; j0 += kBlock) {
+      const int nb = std::min(kBlock, ni - j0);
+      const MatXd X = solver.solve(MatXd(Kci.middleCols(j0, nb)));
+      S.middleCols(j0, nb) -= Kci.transpose() * X;
+    }
+    S = 0.5 * (S + S.transpose()).eval();
+  }
+  s.xi = round_integers_greedily(S, g, layout.constraints, "integer_grid_map");
+  if (nc > 0) {
+    s.xc = ni > 0 ? VecXd(solver.solve(bc - Kci * s.xi).col(0)) : y0;
+    for (int i = 0; i < nc; ++i) s.xc(i) = std::round(s.xc(i) / kQuantum) * kQuantum;
+  } else {
+    s.xc = VecXd();
+  }
+  timings.rounding += since(t1);
+  return s;
+}
+
+// Exact corner UVs from the snapped solution.
+MatXd corner_uvs(const TriMesh& mesh, const CombedCut& cut, const SeamlessLayout& layout,
+                 const Solution& s) {
+  const int ncopies = static_cast<int>(layout.copy_expr.size());
+  MatXd copy_uv(ncopies, 2);
+  for (int c = 0; c < ncopies; ++c) {
+    double real[2] = {0.0, 0.0};
+    long long whole[2] = {0, 0};
+    for (const auto& t : layout.copy_expr[c])
+      for (int comp = 0; comp < 2; ++comp) {
+        const int x = 2 * t.block + comp;
+        for (int a = 0; a < 2; ++a) {
+          if (t.M(a, comp) == 0) continue;
+          if (layout.continuous_index(x) >= 0)
+            real[a] += t.M(a, comp) * s.xc(layout.continuous_index(x));
+          else if (layout.integer_index(x) >= 0)
+            whole[a] += t.M(a, comp) * static_cast<long long>(s.xi(layout.integer_index(x)));
+        }
+      }
+    for (int a = 0; a < 2; ++a) copy_uv(c, a) = real[a] + static_cast<double>(whole[a]);
+  }
+  MatXd uv(3 * mesh.num_faces(), 2);
+  for (int r = 0; r < uv.rows(); ++r) uv.row(r) = copy_uv.row(cut.corner_copy(r));
+  return uv;
+}
+
+double signed_uv_area(const MatXd& uv, int f) {
+  const Vec2 a = uv.row(3 * f + 1) - uv.row(3 * f), b = uv.row(3 * f + 2) - uv.row(3 * f);
+  return a.x() * b.y() - a.y() * b.x();
+}
+
+// |h J_f - target|_F per face (J in cells per mesh unit, so h J = [d; N x d] is isometric).
+VecXd distortion(const TriMesh& mesh, const CombedCut& cut, const MatXd& uv, double h) {
+  VecXd d(mesh.num_faces());
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    Mat2 D;
+    D.col(0) = (uv.row(3 * f + 1) - uv.row(3 * f)).transpose();
+    D.col(1) = (uv.row(3 * f + 2) - uv.row(3 * f)).transpose();
+    const double c = std::cos(cut.theta(f)), s = std::sin(cut.theta(f));
+    Mat2 T;
+    T << c, s, -s, c;
+    d(f) = (h * D * mesh.local_edges(f).inverse() - T).norm();  // D E^-1 = J
+  }
+  return d;
+}
+
+void fill_transitions(const TriMesh& mesh, const CombedCut& cut, const SeamlessLayout& layout,
+                      const Solution& s, IntegerGridMap& out) {
+  const int nf = mesh.num_faces(), nv = mesh.num_vertices();
+  out.transition_rotation = MatXi::Zero(nf, 3);
+  out.transition_translation = MatXi::Zero(nf, 6);
+  for (int e = 0; e < mesh.num_edges(); ++e) {
+    if (!cut.cut_edge(e)) continue;
+    const int k = cut.edge_rotation(e), b = cut.edge_branch(e);
+    Eigen::Vector2i tau;
+    for (int a = 0; a < 2; ++a)
+      tau(a) = static_cast<int>(s.xi(layout.integer_index(2 * (nv + b) + a)));
+    const Vec2 taud = tau.cast<double>();
+    const Vec2 t = cut.edge_branch_reversed(e) ? Vec2(-rotate_quarter(taud, k)) : taud;
+    const Vec2 back = -rotate_quarter(t, -k);  // the inverse transition's translation
+    const int f0 = mesh.EF(e, 0), f1 = mesh.EF(e, 1);
+    const int i0 = mesh.edge_index_in_face(f0, e), i1 = mesh.edge_index_in_face(f1, e);
+    out.transition_rotation(f0, i0) = k;
+    out.transition_rotation(f1, i1) = (4 - k) % 4;
+    for (int a = 0; a < 2; ++a) {
+      out.transition_translation(f0, 2 * i0 + a) = static_cast<int>(t(a));
+      out.transition_translation(f1, 2 * i1 + a) = static_cast<int>(back(a));
+    }
+  }
+  // The transitions hold exactly on every interior edge (a check of the whole construction).
+  for (int f = 0; f < nf; ++f)
+    for (int i = 0; i < 3; ++i) {
+      const int g = mesh.TT(f, i);
+      if (g < 0) continue;
+      const Vec2 t(out.transition_translation(f, 2 * i), out.transition_translation(f, 2 * i + 1));
+      for (int s2 = 0; s2 < 2; ++s2) {
+        const int v = mesh.F(f, (i + s2) % 3);
+        int kg = 0;
+        while (mesh.F(g, kg) != v) ++kg;
+        const Vec2 mine = out.corner_uv.row(3 * f + (i + s2) % 3).transpose();
+        const Vec2 theirs = out.corner_uv.row(3 * g + kg).transpose();
+        if (theirs != rotate_quarter(mine, out.transition_rotation(f, i)) + t)
+          throw SolverError("integer_grid_map: the transition across edge " +
+                            std::to_string(mesh.FE(f, i)) + " (faces " + std::to_string(f) +
+                            ", " + std::to_string(g) + ") is not exact");
+      }
+    }
+}
+
+}  // namespace
+
+double edge_length_for_quad_count(const TriMesh& mesh, double quads) {
+  if (!std::isfinite(quads) || quads < 1.0)
+    throw InvalidInput("edge_length_for_quad_count: the quad count must be finite and >= 1, got " +
+                       std::to_string(quads));
+  return std::sqrt(mesh.total_area() / quads);
+}
+
+IntegerGridMap integer_grid_map(const TriMesh& mesh, const MatXd& cross_dir, double h,
+                                const IntegerGridOptions& options) {
+  const auto t_start = Clock::now();
+  validate(mesh, cross_dir, h, options);
+  auto progress = [&](double x) {
+    if (options.progress) options.progress("parametrize", x, options.progress_user);
+  };
+  const int nf = mesh.num_faces();
+  VecXd theta(nf);
+  for (int f = 0; f < nf; ++f) {
+    const Vec3 d = cross_dir.row(f).transpose();
+    theta(f) = std::atan2(d.dot(mesh.B2.row(f).transpose()), d.dot(mesh.B1.row(f).transpose()));
+  }
+  IntegerGridMap out;
+  const CombedCut cut = comb_and_cut(mesh, theta);
+  const SeamlessLayout layout = build_seamless_layout(mesh, cut);
+  out.timings.cut = since(t_start);
+  out.num_integer_variables = layout.num_integer;
+  out.num_continuous_variables = layout.num_continuous;
+  progress(0.1);
+
+  VecXd weights = VecXd::Ones(nf);
+  SpdSolver solver;
+  Solution sol;
+  VecXd dist;
+  std::vector<int> flipped;
+  for (int round = 0;; ++round) {
+    const SeamlessSystem sys = assemble_seamless_system(mesh, cut, layout, h, weights);
+    sol = solve_round(layout, sys, solver, round == 0, out.timings);
+    out.corner_uv = corner_uvs(mesh, cut, layout, sol);
+    if (out.corner_uv.cwiseAbs().maxCoeff() >= kMaxCells)
+      throw InvalidInput("integer_grid_map: the map spans more than 2^30 cells; h = " +
+                         std::to_string(h) + " is too small");
+    dist = distortion(mesh, cut, out.corner_uv, h);
+    flipped.clear();
+    for (int f = 0; f < nf; ++f)
+      if (!(signed_uv_area(out.corner_uv, f) > 0.0)) flipped.push_back(f);
+    out.stiffening_rounds = round;
+    progress(0.1 + 0.9 * (round + 1) / (options.stiffening_rounds + 1));
+    const bool distorted = dist.maxCoeff() > options.stiffening_threshold;
+    if ((flipped.empty() && !distorted) || round >= options.stiffening_rounds) break;
+    // Stiffening: raise the weight where the distortion is high, most on flipped faces and
+    // their neighbours, and solve again (same pattern: numeric refactorisation only).
+    for (int f = 0; f < nf; ++f)
+      if (dist(f) > options.stiffening_threshold) weights(f) += std::min(dist(f), 10.0);
+    for (int f : flipped) {
+      weights(f) *= 4.0;
+      for (int i = 0; i < 3; ++i)
+        if (mesh.TT(f, i) >= 0) weights(mesh.TT(f, i)) *= 2.0;
+    }
+  }
+
+  out.cut_edge = cut.cut_edge;
+  out.vertex_index = cut.index;
+  for (int v = 0; v < mesh.num_vertices(); ++v)
+    if (cut.singular(v)) out.singular_vertices.push_back(v);
+  fill_transitions(mesh, cut, layout, sol, out);
+  double e = 0.0;
+  for (int f = 0; f < nf; ++f) e += mesh.area(f) * dist(f) * dist(f);
+  out.energy = e / mesh.total_area();
+  out.max_distortion = dist.maxCoeff();
+  out.flipped_faces = flipped;
+  out.status = flipped.empty() ? "ok" : "flipped";
+  out.timings.total = since(t_start);
+  if (!flipped.empty() && !options.allow_flips)
+    throw SolverError("integer_grid_map: " + std::to_string(flipped.size()) +
+                      " UV triangles remain flipped after " +
+                      std::to_string(out.stiffening_rounds) + " stiffening rounds: faces " +
+                      face_list(flipped));
+  return out;
+}
+
+}  // namespace framefield
