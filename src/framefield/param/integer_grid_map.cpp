@@ -56,6 +56,10 @@ void validate(const TriMesh& mesh, const MatXd& dir, double h, const IntegerGrid
   if (mesh.bbox_diagonal() / h > 0.25 * kMaxCells)
     throw InvalidInput(fn + "the edge length h = " + std::to_string(h) +
                        " is too small for the mesh (more than 2^28 cells across it)");
+  if (!std::isfinite(o.singular_fan_weight) || o.singular_fan_weight < 1.0 ||
+      o.singular_fan_weight > 1e6)
+    throw InvalidInput(fn + "options.singular_fan_weight must be in [1, 1e6], got " +
+                       std::to_string(o.singular_fan_weight));
   if (o.stiffening_rounds < 0 || o.stiffening_rounds > 100)
     throw InvalidInput(fn + "options.stiffening_rounds must be in [0, 100], got " +
                        std::to_string(o.stiffening_rounds));
@@ -65,54 +69,62 @@ void validate(const TriMesh& mesh, const MatXd& dir, double h, const IntegerGrid
                        std::to_string(o.stiffening_threshold));
 }
 
-// One solve: the sparse system factored (or refactored) once, the response of the continuous
-// unknowns to every integer unknown by back-substitution, greedy rounding on the reduced
-// dense system, then the continuous unknowns. Returns xc (snapped) and xi (integers).
 struct Solution {
-  VecXd xc, xi;
+  VecXd xc, xi;  ///< continuous unknowns (snapped to the quantum) and integer unknowns
 };
 
-Solution solve_round(const SeamlessLayout& layout, const SeamlessSystem& sys, SpdSolver& solver,
-                     bool first, IntegerGridMap::Timings& timings) {
-  const auto t0 = Clock::now();
-  const int nc = layout.num_continuous, ni = layout.num_integer;
-  const SpMat AcT = sys.Ac.transpose();
-  const SpMat Kcc = AcT * sys.Ac;
-  const SpMat Kci = AcT * sys.Ai;
-  const VecXd bc = AcT * sys.b;
-  if (nc > 0) {
-    if (first)
-      solver.factor(Kcc, "integer_grid_map: seamless system");
-    else
-      solver.refactor(Kcc);
-  }
-  timings.factor += since(t0);
+// The continuous part of the system, factored (first time) or refactored (same pattern).
+struct ContinuousPart {
+  SpMat AcT;
+  SpdSolver solver;
+};
 
-  const auto t1 = Clock::now();
-  Solution s;
-  MatXd S = MatXd(sys.Ai.transpose() * sys.Ai);
-  VecXd g = sys.Ai.transpose() * sys.b;
-  VecXd y0 = VecXd::Zero(nc);
-  if (nc > 0) {
-    y0 = solver.solve(bc).col(0);
-    g -= Kci.transpose() * y0;
+void factor_continuous(const SeamlessLayout& layout, const SeamlessSystem& sys, ContinuousPart& c,
+                       bool first) {
+  c.AcT = sys.Ac.transpose();
+  if (layout.num_continuous == 0) return;
+  const SpMat Kcc = c.AcT * sys.Ac;
+  if (first)
+    c.solver.factor(Kcc, "integer_grid_map: seamless system");
+  else
+    c.solver.refactor(Kcc);
+}
+
+// Greedy rounding on the reduced system: the constraints are eliminated (x_i = P w), the
+// response of the continuous unknowns to each free integer unknown is one back-substitution
+// (a Schur complement on the factor of the continuous part), and w is rounded on that small
+// dense system.
+VecXd round_integers(const SeamlessLayout& layout, const SeamlessSystem& sys, const MatXd& P,
+                     ContinuousPart& c) {
+  if (layout.num_integer == 0) return VecXd();
+  const SpMat Ps = P.sparseView();
+  const SpMat Aw = sys.Ai * Ps;
+  MatXd S = MatXd(SpMat(Aw.transpose() * Aw));
+  VecXd g = Aw.transpose() * sys.b;
+  if (layout.num_continuous > 0) {
+    const SpMat Kcw = c.AcT * Aw;
+    g -= Kcw.transpose() * c.solver.solve(c.AcT * sys.b).col(0);
     constexpr int kBlock = 64;  // columns per back-substitution batch (bounds the memory)
-    for (int j0 = 0; j0 < ni; j0 += kBlock) {
-      const int nb = std::min(kBlock, ni - j0);
-      const MatXd X = solver.solve(MatXd(Kci.middleCols(j0, nb)));
-      S.middleCols(j0, nb) -= Kci.transpose() * X;
+    for (int j0 = 0; j0 < Kcw.cols(); j0 += kBlock) {
+      const int nb = std::min<int>(kBlock, static_cast<int>(Kcw.cols()) - j0);
+      const MatXd X = c.solver.solve(MatXd(Kcw.middleCols(j0, nb)));
+      S.middleCols(j0, nb) -= Kcw.transpose() * X;
     }
     S = 0.5 * (S + S.transpose()).eval();
   }
-  s.xi = round_integers_greedily(S, g, layout.constraints, "integer_grid_map");
-  if (nc > 0) {
-    s.xc = ni > 0 ? VecXd(solver.solve(bc - Kci * s.xi).col(0)) : y0;
-    for (int i = 0; i < nc; ++i) s.xc(i) = std::round(s.xc(i) / kQuantum) * kQuantum;
-  } else {
-    s.xc = VecXd();
-  }
-  timings.rounding += since(t1);
-  return s;
+  const VecXd w = round_integers_greedily(S, g, "integer_grid_map");
+  return integer_values(P, w, "integer_grid_map");
+}
+
+// The continuous unknowns for fixed integers, snapped to the quantum.
+VecXd solve_continuous(const SeamlessLayout& layout, const SeamlessSystem& sys,
+                       const ContinuousPart& c, const VecXd& xi) {
+  if (layout.num_continuous == 0) return VecXd();
+  VecXd rhs = sys.b;
+  if (layout.num_integer > 0) rhs -= sys.Ai * xi;
+  VecXd xc = c.solver.solve(c.AcT * rhs).col(0);
+  for (int i = 0; i < xc.size(); ++i) xc(i) = std::round(xc(i) / kQuantum) * kQuantum;
+  return xc;
 }
 
 // Exact corner UVs from the snapped solution.
@@ -234,14 +246,39 @@ IntegerGridMap integer_grid_map(const TriMesh& mesh, const MatXd& cross_dir, dou
   out.num_continuous_variables = layout.num_continuous;
   progress(0.1);
 
+  // Round 0 factors the continuous part and rounds the integers. Stiffening rounds raise the
+  // weights where the distortion is high (most on flipped faces and their neighbours) and
+  // re-solve the continuous unknowns after a numeric refactorisation; while faces stay
+  // flipped, every second round also rounds the integers again (the repair path).
   VecXd weights = VecXd::Ones(nf);
-  SpdSolver solver;
+  std::vector<int> vf_start(mesh.num_vertices() + 1, 0), vf(3 * nf);
+  for (int f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) ++vf_start[mesh.F(f, k) + 1];
+  for (int v = 0; v < mesh.num_vertices(); ++v) vf_start[v + 1] += vf_start[v];
+  {
+    std::vector<int> fill(vf_start.begin(), vf_start.end() - 1);
+    for (int f = 0; f < nf; ++f)
+      for (int k = 0; k < 3; ++k) vf[fill[mesh.F(f, k)]++] = f;
+  }
+  for (int v = 0; v < mesh.num_vertices(); ++v)
+    if (cut.singular(v))
+      for (int j = vf_start[v]; j < vf_start[v + 1]; ++j)
+        weights(vf[j]) = options.singular_fan_weight;
+  ContinuousPart cont;
+  const MatXd P = integer_constraint_basis(layout.constraints, layout.num_integer);
   Solution sol;
   VecXd dist;
   std::vector<int> flipped;
   for (int round = 0;; ++round) {
+    const auto t0 = Clock::now();
     const SeamlessSystem sys = assemble_seamless_system(mesh, cut, layout, h, weights);
-    sol = solve_round(layout, sys, solver, round == 0, out.timings);
+    factor_continuous(layout, sys, cont, round == 0);
+    out.timings.factor += since(t0);
+    const auto t1 = Clock::now();
+    if (round == 0 || (!flipped.empty() && round % 2 == 0))
+      sol.xi = round_integers(layout, sys, P, cont);
+    sol.xc = solve_continuous(layout, sys, cont, sol.xi);
+    out.timings.rounding += since(t1);
     out.corner_uv = corner_uvs(mesh, cut, layout, sol);
     if (out.corner_uv.cwiseAbs().maxCoeff() >= kMaxCells)
       throw InvalidInput("integer_grid_map: the map spans more than 2^30 cells; h = " +
@@ -251,18 +288,20 @@ IntegerGridMap integer_grid_map(const TriMesh& mesh, const MatXd& cross_dir, dou
     for (int f = 0; f < nf; ++f)
       if (!(signed_uv_area(out.corner_uv, f) > 0.0)) flipped.push_back(f);
     out.stiffening_rounds = round;
-    progress(0.1 + 0.9 * (round + 1) / (options.stiffening_rounds + 1));
     const bool distorted = dist.maxCoeff() > options.stiffening_threshold;
     if ((flipped.empty() && !distorted) || round >= options.stiffening_rounds) break;
-    // Stiffening: raise the weight where the distortion is high, most on flipped faces and
-    // their neighbours, and solve again (same pattern: numeric refactorisation only).
     for (int f = 0; f < nf; ++f)
       if (dist(f) > options.stiffening_threshold) weights(f) += std::min(dist(f), 10.0);
-    for (int f : flipped) {
-      weights(f) *= 4.0;
-      for (int i = 0; i < 3; ++i)
-        if (mesh.TT(f, i) >= 0) weights(mesh.TT(f, i)) *= 2.0;
-    }
+    // Flipped faces and every face sharing a vertex with one: a flip is usually the face of a
+    // fan whose neighbours pull it over, so the whole fan is stiffened.
+    std::vector<char> mark(nf, 0);
+    for (int f : flipped)
+      for (int k = 0; k < 3; ++k) {
+        const int v = mesh.F(f, k);
+        for (int j = vf_start[v]; j < vf_start[v + 1]; ++j) mark[vf[j]] = 1;
+      }
+    for (int f = 0; f < nf; ++f)
+      if (mark[f]) weights(f) *= 4.0;
   }
 
   out.cut_edge = cut.cut_edge;

@@ -63,10 +63,15 @@ struct IntegerGridMap {
 struct IntegerGridOptions {
   /// Maximum number of stiffening rounds (a numeric refactorisation and re-solve each) after
   /// the first solve; a round is done only while some face is flipped or its distortion
-  /// exceeds stiffening_threshold. 0 disables stiffening. Range [0, 100].
+  /// exceeds stiffening_threshold. While faces stay flipped, every second round also rounds
+  /// the integers again on the stiffened system. 0 disables stiffening. Range [0, 100].
   int stiffening_rounds = 6;
   /// Distortion |h J_f - target|_F above which a face is stiffened. Range (0, 1e6].
-  double stiffening_threshold = 0.5;
+  double stiffening_threshold = 1.5;
+  /// Initial weight of the faces around a singular vertex (1 for the others): their targets
+  /// disagree, and without it the least-squares map tends to fold one of them (measured on
+  /// bumpy_cube: 15 flipped faces before stiffening with 1, 4 with 4). Range [1, 1e6].
+  double singular_fan_weight = 4.0;
   /// Return a map with flipped triangles (status "flipped") instead of throwing.
   bool allow_flips = false;
   /// Optional progress report (stage "parametrize").

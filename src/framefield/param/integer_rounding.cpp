@@ -6,11 +6,9 @@
 #include "framefield/core/error.h"
 
 namespace framefield {
-namespace {
 
-// x = P w: Gauss-Jordan elimination of D x = 0, preferring pivots of magnitude 1.
-MatXd constraint_basis(const MatXd& D) {
-  const int n = static_cast<int>(D.cols());
+MatXd integer_constraint_basis(const MatXd& D, int n) {
+  if (D.rows() == 0) return MatXd::Identity(n, n);
   MatXd A = D;
   std::vector<int> pivot_col;
   std::vector<char> is_pivot(n, 0);
@@ -50,18 +48,12 @@ MatXd constraint_basis(const MatXd& D) {
   return P;
 }
 
-}  // namespace
-
-VecXd round_integers_greedily(const MatXd& S, const VecXd& g, const MatXd& D,
-                              const std::string& what) {
-  const int n = static_cast<int>(S.rows());
-  if (n == 0) return VecXd();
-  const MatXd P = D.rows() > 0 ? constraint_basis(D) : MatXd::Identity(n, n);
-  const int m = static_cast<int>(P.cols());
+VecXd round_integers_greedily(const MatXd& S, const VecXd& g, const std::string& what) {
+  const int m = static_cast<int>(S.rows());
   VecXd w = VecXd::Zero(m);
   if (m > 0) {
-    MatXd Sw = P.transpose() * S * P;
-    const VecXd gw = P.transpose() * g;
+    MatXd Sw = S;
+    const VecXd& gw = g;
     // A tiny shift keeps unknowns the energy does not see (none in a well-posed map) at 0.
     const double shift = 1e-12 * std::max(1.0, Sw.diagonal().cwiseAbs().maxCoeff());
     Sw.diagonal().array() += shift;
@@ -89,7 +81,12 @@ VecXd round_integers_greedily(const MatXd& S, const VecXd& g, const MatXd& D,
       fixed[j] = 1;
     }
   }
-  VecXd x = P * w;
+  return w;
+}
+
+VecXd integer_values(const MatXd& P, const VecXd& w, const std::string& what) {
+  const int n = static_cast<int>(P.rows());
+  VecXd x = P.cols() > 0 ? VecXd(P * w) : VecXd(VecXd::Zero(n));
   for (int i = 0; i < n; ++i) {
     const double r = std::round(x(i));
     if (!(std::abs(x(i) - r) <= 1e-6))

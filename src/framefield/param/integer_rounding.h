@@ -9,18 +9,23 @@
 
 namespace framefield {
 
-/// Minimises 1/2 x^T S x - g^T x subject to D x = 0 with x integer, greedily: the relaxed
-/// minimiser is computed once; then, one at a time, the free unknown nearest to an integer is
-/// fixed to it and the others follow (a rank-one update of the inverse, so n unknowns cost
-/// O(n^3) in all). The constraints are eliminated first by Gauss-Jordan with unit pivots,
-/// so that the dependent unknowns stay integer.
-/// \param S n x n symmetric positive semi-definite; \param g n; \param D m x n with integer
-///   entries (m may be 0).
+/// Basis of the integer solutions of D x = 0: x = P w, by Gauss-Jordan elimination that
+/// prefers pivots of magnitude 1, so that P is integer (and the dependent unknowns of an
+/// integer w are integer) whenever D allows it.
+/// \param D m x n with integer entries (m may be 0). \return n x (n - rank D).
+MatXd integer_constraint_basis(const MatXd& D, int n);
+
+/// Minimises 1/2 w^T S w - g^T w over integer w, greedily: the relaxed minimiser is computed
+/// once; then, one at a time, the free unknown nearest to an integer is fixed to it and the
+/// others follow (a rank-one update of the inverse, so n unknowns cost O(n^3) in all).
+/// \param S n x n symmetric positive semi-definite; \param g n.
 /// \param what names the system in error messages.
 /// \return n integers (as doubles, exact).
-/// \throw SolverError if the reduced system is not positive definite or a dependent unknown
-///   does not come out integer.
-VecXd round_integers_greedily(const MatXd& S, const VecXd& g, const MatXd& D,
-                              const std::string& what);
+/// \throw SolverError if S is not positive definite.
+VecXd round_integers_greedily(const MatXd& S, const VecXd& g, const std::string& what);
+
+/// x = P w rounded to the exact integers it must be.
+/// \throw SolverError if an entry is more than 1e-6 away from an integer.
+VecXd integer_values(const MatXd& P, const VecXd& w, const std::string& what);
 
 }  // namespace framefield
