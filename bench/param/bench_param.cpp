@@ -1,10 +1,10 @@
 // Integer-grid parametrisation timings:
 //
-//   bench_param [--no-baseline] [mesh ...]
+//   bench_param [--no-baseline] [--cells N] [mesh ...]
 //
 // Default: meshes/bumpy_cube.off with the cross part of its constraints
 // (bumpy_cube_frame_constraints.txt), at about 2700 cells. Any other mesh gets its smoothest
-// cross field (no constraint) at about #F / 15 cells. Prints faces, singularities, integer
+// cross field (no constraint) at about #F / 15 cells; --cells N sets the count for all. Prints faces, singularities, integer
 // and continuous unknowns, the stage times of integer_grid_map (wall) and its CPU time,
 // stiffening rounds and flips.
 //
@@ -18,6 +18,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <exception>
 #include <filesystem>
@@ -114,7 +115,7 @@ Baseline refactoring_baseline(const TriMesh& m, const MatXd& dir, double h, doub
   return out;
 }
 
-void run(const std::string& path, bool baseline) {
+void run(const std::string& path, bool baseline, double cells_option) {
   const TriMesh m = read_mesh(path);
   const std::string stem = std::filesystem::path(path).stem().string();
   const std::string constraints =
@@ -128,6 +129,7 @@ void run(const std::string& path, bool baseline) {
     for (const Mat2& F : fc.frames) theta.push_back(decompose_frame(F).theta);
     cells = 2700;
   }
+  if (cells_option > 0) cells = cells_option;
   const VecXd field = smooth_cross_field(m, faces, theta);
   MatXd dir(m.num_faces(), 3);
   for (int f = 0; f < m.num_faces(); ++f)
@@ -163,16 +165,19 @@ void run(const std::string& path, bool baseline) {
 int main(int argc, char** argv) {
   std::vector<std::string> meshes;
   bool baseline = true;
+  double cells = 0.0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--no-baseline")
       baseline = false;
+    else if (a == "--cells" && i + 1 < argc)
+      cells = std::atof(argv[++i]);
     else
       meshes.push_back(a);
   }
   if (meshes.empty()) meshes.push_back(std::string(FRAMEFIELD_SOURCE_DIR) + "/meshes/bumpy_cube.off");
   try {
-    for (const auto& p : meshes) run(p, baseline);
+    for (const auto& p : meshes) run(p, baseline, cells);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_param: %s\n", e.what());
     return 1;

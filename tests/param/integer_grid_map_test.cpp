@@ -95,6 +95,18 @@ TEST(IntegerGridMap, BumpyCubeGivesAValidSeamlessMap) {
   EXPECT_GT(map.num_integer_variables, 0);
 }
 
+TEST(IntegerGridMap, GenusThreeMeshIsCutAroundItsHandles) {
+  // 3holes with its smoothest field: 24 singularities, three handles; valid at 2000 cells.
+  const TriMesh m = read_mesh(mesh_path("3holes.off"));
+  const VecXd field = smooth_cross_field(m, {}, {});
+  const IntegerGridMap map =
+      integer_grid_map(m, cross_directions(m, field), edge_length_for_quad_count(m, 2000));
+  EXPECT_EQ(check_integer_grid_map(m, map, "3holes"), 0);
+  EXPECT_NEAR(map.vertex_index.sum(), euler_characteristic(m), 1e-12);
+  EXPECT_EQ(euler_characteristic(m), -4);
+  EXPECT_FALSE(map.singular_vertices.empty());
+}
+
 TEST(IntegerGridMap, AMapThatCannotBeValidNamesTheFlippedFaces) {
   // Cells ten times the size of the sphere: every singularity lands on one grid point.
   const TriMesh m = make_icosphere(2);
