@@ -76,6 +76,47 @@ TEST(IntegerGridMap, TorusWithSmoothFieldHasNoFlipAndExactTransitions) {
   EXPECT_LT(map.max_distortion, 0.6);
 }
 
+TEST(IntegerGridMap, TorusWithAQuarterTurnAroundTheHoleHasNoValidMap) {
+  // The cross turns by 90 degrees once around the hole: no singularity, but the seam across
+  // the tube rotates the chart. Around the node of the cut the transitions compose to
+  // x + (R - I) t, so the translation around the tube must be 0: the tube collapses in UV and
+  // no valid map exists (a quad mesh without irregular vertex has a flat, holonomy-free
+  // metric). The seams are still exact (and no vertex is pinned: the energy fixes the
+  // translation), and the call fails naming the folded faces.
+  const TriMesh m = make_torus(96, 8, 4.0, 0.2);
+  MatXd dir = torus_directions(m);
+  for (int f = 0; f < m.num_faces(); ++f) {
+    const Vec3 c = (m.V.row(m.F(f, 0)) + m.V.row(m.F(f, 1)) + m.V.row(m.F(f, 2))) / 3.0;
+    const double twist = 0.25 * std::atan2(c.y(), c.x());
+    const Vec3 n = m.N.row(f).transpose(), d = dir.row(f).transpose();
+    dir.row(f) = (std::cos(twist) * d + std::sin(twist) * n.cross(d)).normalized().transpose();
+  }
+  const double h = 2.0 * kPi * 0.2 / 6.0;
+  EXPECT_THROW(integer_grid_map(m, dir, h), SolverError);
+  IntegerGridOptions o;
+  o.allow_flips = true;
+  const IntegerGridMap map = integer_grid_map(m, dir, h, o);
+  EXPECT_TRUE(map.singular_vertices.empty());
+  EXPECT_GT(map.transition_rotation.cwiseAbs().sum(), 0);  // some seam rotates the chart
+  EXPECT_EQ(map.status, "flipped");
+  EXPECT_EQ(check_integer_grid_map(m, map, "twisted torus"),
+            static_cast<int>(map.flipped_faces.size()));
+}
+
+TEST(IntegerGridMap, EachComponentGetsItsOwnMap) {
+  const TriMesh a = make_grid(4, 4), b = make_grid(3, 5, 2.0, 1.0);
+  MatXd V(a.num_vertices() + b.num_vertices(), 3);
+  V << a.V, (b.V.rowwise() + Eigen::RowVector3d(3.0, 0.0, 0.0));
+  MatXi F(a.num_faces() + b.num_faces(), 3);
+  F << a.F, (b.F.array() + a.num_vertices()).matrix();
+  const TriMesh m = make_tri_mesh(V, F);
+  const MatXd dir = Vec3(0, 1, 0).transpose().replicate(m.num_faces(), 1);
+  const IntegerGridMap map = integer_grid_map(m, dir, 0.25);
+  EXPECT_EQ(check_integer_grid_map(m, map, "two grids"), 0);
+  EXPECT_LT(map.max_distortion, 1e-4);
+  EXPECT_EQ(map.cut_edge.sum(), 0);
+}
+
 TEST(IntegerGridMap, BumpyCubeGivesAValidSeamlessMap) {
   const TriMesh m = read_mesh(mesh_path("bumpy_cube.off"));
   const FrameConstraints fc =
