@@ -103,20 +103,19 @@ void compute_rotations(const TriMesh& mesh, CombedCut& out) {
 // module depends on core only) and the consistency of the chart rotations with it.
 void compute_indices(const TriMesh& mesh, const VecXd& theta, CombedCut& out) {
   const int nf = mesh.num_faces(), nv = mesh.num_vertices();
-  std::vector<int> corner_face(nv, -1), corner_index(nv, -1);
+  // Corner angles from each face's edges in its own basis (counter-clockwise: det > 0).
   VecXd angle_sum = VecXd::Zero(nv);
-  for (int f = 0; f < nf; ++f)
+  for (int f = 0; f < nf; ++f) {
+    const Mat2 E = mesh.local_edges(f);
+    const Vec2 p[3] = {Vec2::Zero(), E.col(0), E.col(1)};
     for (int i = 0; i < 3; ++i) {
-      const int v = mesh.F(f, i);
-      const Vec3 p = mesh.V.row(v);
-      const Vec3 a = mesh.V.row(mesh.F(f, (i + 1) % 3)).transpose() - p;
-      const Vec3 b = mesh.V.row(mesh.F(f, (i + 2) % 3)).transpose() - p;
-      angle_sum(v) += std::atan2(a.cross(b).norm(), a.dot(b));
-      if (corner_face[v] < 0) {
-        corner_face[v] = f;
-        corner_index[v] = i;
-      }
+      const Vec2 u = p[(i + 1) % 3] - p[i], w = p[(i + 2) % 3] - p[i];
+      angle_sum(mesh.F(f, i)) += std::atan2(u.x() * w.y() - u.y() * w.x(), u.dot(w));
     }
+  }
+  std::vector<int> corner_face(nv, -1), corner_index(nv, -1);
+  for (int f = nf - 1; f >= 0; --f)
+    for (int i = 0; i < 3; ++i) corner_face[mesh.F(f, i)] = f, corner_index[mesh.F(f, i)] = i;
   out.index = VecXd::Zero(nv);
   out.singular = VecXi::Zero(nv);
   for (int v = 0; v < nv; ++v) {

@@ -89,8 +89,8 @@ struct IntegerGridOptions {
 /// per round); w_f = 1, raised by stiffening where the distortion is high.
 ///
 /// \param mesh any TriMesh (open, closed, any genus; several components are allowed).
-/// \param cross_dir #F x 3 unit vectors tangent to their faces (|d| = 1 and |d . N| <= 1e-6
-///   within 1e-6).
+/// \param cross_dir #F x 3 unit vectors tangent to their faces: ||d| - 1| <= 1e-6 and
+///   |d . N_f| <= 1e-6. Any of the four directions of a face's cross will do.
 /// \param h target edge length of a grid cell, in mesh units, > 0 and finite.
 /// \throw InvalidInput naming the argument and the first bad face (sizes, NaN, non-unit or
 ///   non-tangent directions, h, options out of range, a map too large for exact snapping).
