@@ -99,44 +99,45 @@ void compute_rotations(const TriMesh& mesh, CombedCut& out) {
   }
 }
 
-// Index of every interior vertex (as field/singularities.h, computed here so that this
-// module depends on core only) and the consistency of the chart rotations with it.
+// Index of every interior vertex (the convention of field/singularities.h, computed here so
+// that this module depends on core only) and the consistency of the chart rotations with it.
+// Accumulated per edge rather than by walking rings: walking counter-clockwise around v, a
+// face f is left across its edge that ends at v, so an interior edge e is crossed from
+// EF(e, 0) to EF(e, 1) around EV(e, 1) and the other way around EV(e, 0).
 void compute_indices(const TriMesh& mesh, const VecXd& theta, CombedCut& out) {
   const int nf = mesh.num_faces(), nv = mesh.num_vertices();
   // Corner angles from each face's edges in its own basis (counter-clockwise: det > 0).
   VecXd angle_sum = VecXd::Zero(nv);
+  std::vector<char> used(nv, 0);
   for (int f = 0; f < nf; ++f) {
     const Mat2 E = mesh.local_edges(f);
     const Vec2 p[3] = {Vec2::Zero(), E.col(0), E.col(1)};
     for (int i = 0; i < 3; ++i) {
       const Vec2 u = p[(i + 1) % 3] - p[i], w = p[(i + 2) % 3] - p[i];
       angle_sum(mesh.F(f, i)) += std::atan2(u.x() * w.y() - u.y() * w.x(), u.dot(w));
+      used[mesh.F(f, i)] = 1;
     }
   }
-  std::vector<int> corner_face(nv, -1), corner_index(nv, -1);
-  for (int f = nf - 1; f >= 0; --f)
-    for (int i = 0; i < 3; ++i) corner_face[mesh.F(f, i)] = f, corner_index[mesh.F(f, i)] = i;
+  VecXd turning = VecXd::Zero(nv);
+  std::vector<int> rotation_sum(nv, 0);
+  for (int e = 0; e < mesh.num_edges(); ++e) {
+    if (mesh.is_boundary_edge(e)) continue;
+    const int f0 = mesh.EF(e, 0), f1 = mesh.EF(e, 1);
+    // Residual turning from f0 to f1: the angle in f1 is the angle in f0 - transport(e).
+    const double d = wrap_centered(theta(f1) - theta(f0) + mesh.transport(e), 0.5 * kPi);
+    turning(mesh.EV(e, 1)) += d;
+    turning(mesh.EV(e, 0)) -= d;
+    rotation_sum[mesh.EV(e, 1)] += out.edge_rotation(e);
+    rotation_sum[mesh.EV(e, 0)] -= out.edge_rotation(e);
+  }
   out.index = VecXd::Zero(nv);
   out.singular = VecXi::Zero(nv);
   for (int v = 0; v < nv; ++v) {
-    if (corner_face[v] < 0 || mesh.boundary_vertex(v)) continue;
-    double turning = 0.0;
-    int rotation_sum = 0;
-    int f = corner_face[v], i = corner_index[v];
-    const int start = f;
-    do {
-      const int j = (i + 2) % 3;
-      const int e = mesh.FE(f, j);
-      const int g = mesh.TT(f, j);
-      turning += wrap_centered(theta(g) - theta(f) - transport_into(mesh, e, g), 0.5 * kPi);
-      rotation_sum += mesh.EF(e, 0) == f ? out.edge_rotation(e) : -out.edge_rotation(e);
-      f = g;
-      i = corner_of(mesh, g, v);
-    } while (f != start);
-    const double raw = (2.0 * kPi - angle_sum(v) + turning) / (2.0 * kPi);
+    if (!used[v] || mesh.boundary_vertex(v)) continue;
+    const double raw = (2.0 * kPi - angle_sum(v) + turning(v)) / (2.0 * kPi);
     out.index(v) = std::round(4.0 * raw) / 4.0;
     const int quarter = static_cast<int>(std::lround(4.0 * out.index(v)));
-    if (mod4(rotation_sum - quarter) != 0)
+    if (mod4(rotation_sum[v] - quarter) != 0)
       throw SolverError("comb_and_cut: the chart rotations around vertex " + std::to_string(v) +
                         " disagree with its index " + std::to_string(out.index(v)) +
                         " (inconsistent transport)");
