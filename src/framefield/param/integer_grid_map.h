@@ -83,7 +83,8 @@ struct IntegerGridOptions {
 ///
 /// The cross of face f is cross_dir.row(f) and its rotations by 90 degrees about N(f). The
 /// map minimises sum_f A_f w_f |h J_f - [d_f, N_f x d_f]^T|^2 over seamless maps
-/// (J_f the 2x3 Jacobian of the map on face f, d_f the combed cross direction), with one
+/// (J_f the 2x2 Jacobian of the map in the basis of face f, d_f the combed cross direction
+/// in that basis), with one
 /// integer translation per branch of the cut graph and the singular vertices on integer
 /// points, rounded greedily on a reduced dense system (the sparse system is factored once
 /// per round); w_f = 1, raised by stiffening where the distortion is high.
