@@ -4,22 +4,15 @@
 // Exit codes: 0 ok, 1 usage, 2 bad input or I/O error, 3 solver failure.
 
 #include <CLI/CLI.hpp>
-#include <chrono>
 #include <cstdio>
-#include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 
 #include "app_main.h"
 #include "framefield/core/error.h"
-#include "framefield/core/file_io.h"
 #include "framefield/core/mesh_io.h"
-#include "framefield/deform/frame_deformer.h"
 #include "framefield/field/constraint_sources.h"
-#include "framefield/field/frame_field_interpolation.h"
-#include "framefield/field/singularities.h"
 #include "framefield/imageio/image_io.h"
-#include "framefield/render/hatch_render.h"
+#include "framefield/surface/surface_pipeline.h"
 
 namespace ff = framefield;
 
@@ -31,14 +24,8 @@ struct Args {
   bool keep_largest = false, quiet = false, verbose = false;
   double uv_scale = 1.0 / 32.0;
   ff::CurvatureConstraintOptions curvature_options;
-  ff::DeformOptions deform;
-  ff::HatchRenderOptions render;
+  ff::SurfaceOptions options;
 };
-
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 bool ends_with(const std::string& s, const std::string& end) {
   return s.size() >= end.size() && s.compare(s.size() - end.size(), end.size(), end) == 0;
@@ -64,8 +51,8 @@ void add_flags(CLI::App& app, Args& a) {
                  "Write cross-hatching pictures: the input field (FILE) and the deformed mesh "
                  "with its cross field (FILE with _deformed before the extension)");
   app.add_option("--stats", a.stats, "Write sizes, E_d, singularities and timings as JSON");
-  ff::app::add_deform_flags(app, a.deform);
-  app.add_flag("--prevent-flips", a.deform.prevent_flips,
+  ff::app::add_deform_flags(app, a.options.deform);
+  app.add_flag("--prevent-flips", a.options.deform.prevent_flips,
                "Fold-free deformation with the injectivity barrier (experimental on surfaces)");
   app.add_option("--uv-scale", a.uv_scale, "UV length of one cell for --uv-jacobian")
       ->check(ff::app::finite_range(1e-9, 1e9));
@@ -74,11 +61,11 @@ void add_flags(CLI::App& app, Args& a) {
       ->check(ff::app::finite_range(0.0, 1.0));
   app.add_flag("--keep-largest-component", a.keep_largest,
                "Keep only the largest connected component instead of refusing the mesh");
-  app.add_option("--yaw", a.render.yaw_deg, "Camera yaw of the pictures, degrees")
+  app.add_option("--yaw", a.options.render.yaw_deg, "Camera yaw of the pictures, degrees")
       ->check(ff::app::finite_range(-360.0, 360.0));
-  app.add_option("--pitch", a.render.pitch_deg, "Camera pitch of the pictures, degrees")
+  app.add_option("--pitch", a.options.render.pitch_deg, "Camera pitch of the pictures, degrees")
       ->check(ff::app::finite_range(-89.0, 89.0));
-  app.add_option("--size", a.render.width, "Width and height of the pictures, pixels")
+  app.add_option("--size", a.options.render.width, "Width and height of the pictures, pixels")
       ->check(CLI::Range(16, 16384));
   app.add_flag("-q,--quiet", a.quiet, "Print nothing but errors");
   app.add_flag("-v,--verbose", a.verbose, "Print every stage");
@@ -142,17 +129,6 @@ ff::FrameConstraints load_constraints(const Args& a, const ff::TriMesh& mesh,
   return c;
 }
 
-void write_field(const std::string& path, const ff::TriMesh& mesh, const ff::FrameField& field) {
-  ff::MatXd U, V;
-  ff::frame_field_to_vectors(mesh, field, U, V);
-  std::ostringstream out;
-  out.precision(9);
-  for (int f = 0; f < mesh.num_faces(); ++f)
-    out << U(f, 0) << ' ' << U(f, 1) << ' ' << U(f, 2) << ' ' << V(f, 0) << ' ' << V(f, 1) << ' '
-        << V(f, 2) << '\n';
-  ff::write_file_atomically(path, out.str());
-}
-
 int run(const Args& a) {
   if (!a.hatch.empty()) {  // a picture format the name asks for, checked before any work
     ff::app::naming_flag("--hatch", [&] { ff::check_image_format(a.hatch); });
@@ -160,72 +136,29 @@ int run(const Args& a) {
   ff::MeshReport report;
   const ff::TriMesh mesh = load_mesh(a, report);
   const ff::FrameConstraints constraints = load_constraints(a, mesh, report);
+  ff::SurfaceSolution s = ff::solve_surface(mesh, constraints, a.options);
 
-  auto t0 = Clock::now();
-  const ff::FrameField field = ff::interpolate_frame_field(mesh, constraints);
-  const double t_interpolate = since(t0);
-  const ff::Singularities sing = ff::cross_field_singularities(mesh, field.theta);
-
-  t0 = Clock::now();
-  const ff::DeformResult deformed =
-      ff::deform_to_frame_field(mesh, field, constraints.faces, {}, a.deform);
-  const double t_deform = since(t0);
-
-  if (!a.deformed_out.empty()) {
-    if (ends_with(a.deformed_out, ".off"))
-      ff::write_off(a.deformed_out, deformed.V, mesh.F);
-    else if (ends_with(a.deformed_out, ".ply"))
-      ff::write_ply(a.deformed_out, deformed.V, mesh.F);
-    else
-      ff::write_obj(a.deformed_out, deformed.V, mesh.F);
-  }
-  if (!a.field_out.empty()) write_field(a.field_out, mesh, field);
-  double t_hatch = 0.0;
+  if (!a.deformed_out.empty()) ff::write_surface_deformed_mesh(a.deformed_out, s);
+  if (!a.field_out.empty()) ff::write_surface_field(a.field_out, s);
   if (!a.hatch.empty()) {
-    t0 = Clock::now();
-    const ff::Image field_picture = ff::render_hatched_mesh(mesh, field, a.render);
-    ff::TriMesh moved = mesh;
-    moved.V = deformed.V;
-    ff::update_geometry(moved, "deformed mesh");
-    const ff::DeformedField df = ff::deformed_frame_field(mesh, moved, field);
-    const ff::Image deformed_picture = ff::render_hatched_mesh(moved, df.frames, a.render);
-    t_hatch = since(t0);
-    ff::write_image(a.hatch, field_picture);
-    ff::write_image(ff::app::with_suffix(a.hatch, "_deformed"), deformed_picture);
+    const ff::SurfacePictures pictures = ff::render_surface_hatching(s, a.options.render);
+    ff::write_image(a.hatch, pictures.field);
+    ff::write_image(ff::app::with_suffix(a.hatch, "_deformed"), pictures.deformed);
   }
-  if (!a.stats.empty()) {
-    nlohmann::json j;
-    j["faces"] = mesh.num_faces();
-    j["vertices"] = mesh.num_vertices();
-    j["constrained_faces"] = constraints.faces.size();
-    j["E_d"] = deformed.E_d;
-    j["flipped_triangles"] = deformed.flipped_triangles;
-    j["iterations"] = deformed.iterations;
-    j["converged"] = deformed.converged;
-    j["status"] = ff::to_string(deformed.status);
-    j["folded_edges"] = deformed.folded_edges;
-    j["refactorisations"] = deformed.refactorisations;
-    j["singularities"] = {
-        {"positive", sing.positive}, {"negative", sing.negative}, {"index_sum", sing.index_sum}};
-    j["euler_characteristic"] = ff::euler_characteristic(mesh);
-    j["boundary_loops"] = ff::count_boundary_loops(mesh);
-    j["repairs"] = {{"unused_vertices_removed", report.num_unused_vertices_removed},
-                    {"polygons_split", report.num_polygons_split},
-                    {"components_dropped", report.num_components_dropped}};
-    j["timings"] = {{"interpolate", t_interpolate}, {"deform", t_deform}, {"hatch", t_hatch}};
-    ff::write_file_atomically(a.stats, j.dump(2) + "\n");
-  }
+  if (!a.stats.empty()) ff::write_surface_stats(a.stats, s, report);
+
+  const ff::DeformResult& d = s.deformation;
   if (!a.quiet)
     std::fprintf(stderr,
                  "%s: %d faces, %zu constrained, E_d %.4f, %d flipped, %d+%d singularities "
                  "(index sum %g, Euler characteristic %d)\n",
-                 a.mesh.c_str(), mesh.num_faces(), constraints.faces.size(), deformed.E_d,
-                 deformed.flipped_triangles, sing.positive, sing.negative, sing.index_sum,
-                 ff::euler_characteristic(mesh));
+                 a.mesh.c_str(), mesh.num_faces(), constraints.faces.size(), d.E_d,
+                 d.flipped_triangles, s.singularities.positive, s.singularities.negative,
+                 s.singularities.index_sum, s.euler_characteristic);
   if (a.verbose)
     std::fprintf(stderr, "  interpolate %.3f s, deform %.3f s (%d iterations, %s), hatch %.3f s\n",
-                 t_interpolate, t_deform, deformed.iterations, ff::to_string(deformed.status),
-                 t_hatch);
+                 s.timings.interpolate, s.timings.deform, d.iterations, ff::to_string(d.status),
+                 s.timings.hatch);
   return 0;
 }
 
@@ -255,6 +188,11 @@ int main(int argc, char** argv) {
         if (!args.field_only)
           throw CLI::ValidationError(
               "--field-only", "quad extraction is not part of this version; pass --field-only");
+        try {  // the library's own check of what the flags wrote
+          args.options.validate();
+        } catch (const ff::InvalidInput& e) {
+          throw CLI::ValidationError("options", e.what());
+        }
       },
       [&] { return run(args); });
 }

@@ -16,6 +16,7 @@
 #include "framefield/deform/frame_deformer.h"
 #include "framefield/warp2d/frame_warp.h"
 #include "framefield/imageio/image_io.h"
+#include "framefield/render/deformed_hatch.h"
 #include "framefield/render/hatch.h"
 #include "output_files.h"
 
@@ -268,14 +269,9 @@ int run(Args& a) {
     ho.threads = a.options.resample.threads;
     ff::Image hatch = ff::hatch_image(source, solution.mesh, solution.field, ho);
     hatch.icc_profile = source.icc_profile;
-    ff::TriMesh deformed = solution.mesh;
-    deformed.V = solution.deformation.V;
-    deformed.V.col(0).array() -= canvas.origin_x;
-    deformed.V.col(1).array() -= canvas.origin_y;
-    ff::update_geometry(deformed, "deformed mesh");
-    const ff::DeformedField moved =
-        ff::deformed_frame_field(solution.mesh, deformed, solution.field);
-    ff::Image hatch_warped = ff::hatch_image(warped, deformed, moved.frames, ho);
+    ff::Image hatch_warped =
+        ff::hatch_deformed_image(warped, solution.mesh, solution.deformation.V, solution.field,
+                                 ff::Vec2(canvas.origin_x, canvas.origin_y), ho);
     hatch_warped.icc_profile = source.icc_profile;
     solution.timings.hatch = now_seconds() - t;
     t = now_seconds();

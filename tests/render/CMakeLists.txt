@@ -1,6 +1,6 @@
 framefield_add_test(render_test
   SOURCES hatch_uv_test.cpp stroke_texture_test.cpp hatch_shading_test.cpp hatch_test.cpp
-    hatch_render_test.cpp
+    hatch_render_test.cpp deformed_hatch_test.cpp
   LIBS framefield::render)
 if(TARGET framefield_imageio)
   # The tests also write their pictures as PNG for a person to look at.

@@ -104,6 +104,17 @@ HatchOptions default_surface_hatch_options() {
   return o;
 }
 
+void check_render_options(const HatchRenderOptions& o, const char* who) {
+  check_camera_options(o, who);
+  if (o.supersampling < 1 || o.supersampling > 8)
+    bad_option(who, "supersampling", o.supersampling, "in [1, 8]");
+  const Vec3 light(o.light[0], o.light[1], o.light[2]);
+  if (!light.allFinite() || !(light.norm() > 0.0))
+    throw InvalidInput(std::string(who) + ": options.light must be finite and non-zero");
+  if (!(o.ambient >= 0.0 && o.ambient <= 1.0)) bad_option(who, "ambient", o.ambient, "in [0, 1]");
+  check_hatch_options(o.hatch, (std::string(who) + " (options.hatch)").c_str());
+}
+
 Vec2 RenderCamera::project(const Vec3& p, double* depth) const {
   const Vec3 q = p - eye;
   const double z = q.dot(forward);
@@ -168,14 +179,8 @@ double hatch_unit_length(const TriMesh& mesh, const FrameField& field, double sp
 
 Image render_hatched_mesh(const TriMesh& mesh, const FrameField& field,
                           const HatchRenderOptions& o) {
-  check_camera_options(o, kWho);
-  if (o.supersampling < 1 || o.supersampling > 8)
-    bad_option(kWho, "supersampling", o.supersampling, "in [1, 8]");
+  check_render_options(o, kWho);
   const Vec3 light_cam(o.light[0], o.light[1], o.light[2]);
-  if (!light_cam.allFinite() || !(light_cam.norm() > 0.0))
-    throw InvalidInput(std::string(kWho) + ": options.light must be finite and non-zero");
-  if (!(o.ambient >= 0.0 && o.ambient <= 1.0)) bad_option(kWho, "ambient", o.ambient, "in [0, 1]");
-  check_hatch_options(o.hatch, "render_hatched_mesh (options.hatch)");
   check_mesh(mesh, kWho);
   check_hatch_field(mesh, field, kWho);
 

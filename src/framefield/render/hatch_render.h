@@ -52,6 +52,11 @@ struct HatchRenderOptions {
   std::array<std::uint8_t, 3> background{255, 255, 255};  ///< RGB where no face is seen
 };
 
+/// Checks every option against the range documented on it (`hatch` by
+/// check_hatch_options). `who` names the caller in the message.
+/// \throw InvalidInput naming the option ("who: options.width must be ...").
+void check_render_options(const HatchRenderOptions& options, const char* who);
+
 /// The perspective camera of a picture.
 struct RenderCamera {
   Vec3 eye;            ///< position, mesh units

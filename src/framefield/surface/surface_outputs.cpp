@@ -1,0 +1,67 @@
+// The files of the surface pipeline: the deformed mesh, the field as vectors, --stats.
+
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "framefield/core/file_io.h"
+#include "framefield/surface/surface_pipeline.h"
+
+namespace framefield {
+namespace {
+
+bool ends_with(const std::string& s, const std::string& end) {
+  return s.size() >= end.size() && s.compare(s.size() - end.size(), end.size(), end) == 0;
+}
+
+}  // namespace
+
+void write_surface_deformed_mesh(const std::string& path, const SurfaceSolution& s) {
+  if (ends_with(path, ".off"))
+    write_off(path, s.deformation.V, s.mesh.F);
+  else if (ends_with(path, ".ply"))
+    write_ply(path, s.deformation.V, s.mesh.F);
+  else
+    write_obj(path, s.deformation.V, s.mesh.F);
+}
+
+void write_surface_field(const std::string& path, const SurfaceSolution& s) {
+  MatXd U, V;
+  frame_field_to_vectors(s.mesh, s.field, U, V);
+  std::ostringstream out;
+  out.precision(9);
+  for (int f = 0; f < s.mesh.num_faces(); ++f)
+    out << U(f, 0) << ' ' << U(f, 1) << ' ' << U(f, 2) << ' ' << V(f, 0) << ' ' << V(f, 1) << ' '
+        << V(f, 2) << '\n';
+  write_file_atomically(path, out.str());
+}
+
+void write_surface_stats(const std::string& path, const SurfaceSolution& s,
+                         const MeshReport& report) {
+  const DeformResult& d = s.deformation;
+  nlohmann::json j;
+  j["faces"] = s.mesh.num_faces();
+  j["vertices"] = s.mesh.num_vertices();
+  j["constrained_faces"] = s.constraints.faces.size();
+  j["E_d"] = d.E_d;
+  j["flipped_triangles"] = d.flipped_triangles;
+  j["iterations"] = d.iterations;
+  j["converged"] = d.converged;
+  j["status"] = to_string(d.status);
+  j["folded_edges"] = d.folded_edges;
+  j["refactorisations"] = d.refactorisations;
+  j["singularities"] = {{"positive", s.singularities.positive},
+                        {"negative", s.singularities.negative},
+                        {"index_sum", s.singularities.index_sum}};
+  j["euler_characteristic"] = s.euler_characteristic;
+  j["boundary_loops"] = s.boundary_loops;
+  j["repairs"] = {{"unused_vertices_removed", report.num_unused_vertices_removed},
+                  {"polygons_split", report.num_polygons_split},
+                  {"components_dropped", report.num_components_dropped}};
+  j["timings"] = {{"interpolate", s.timings.interpolate},
+                  {"deform", s.timings.deform},
+                  {"hatch", s.timings.hatch}};
+  write_file_atomically(path, j.dump(2) + "\n");
+}
+
+}  // namespace framefield

@@ -1,0 +1,76 @@
+#include "framefield/surface/surface_pipeline.h"
+
+#include <chrono>
+#include <string>
+
+#include "framefield/core/error.h"
+#include "framefield/core/laplacian.h"
+#include "framefield/render/deformed_hatch.h"
+
+namespace framefield {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+void report(ProgressCallback progress, void* user, const char* stage, double fraction) {
+  if (progress) progress(stage, fraction, user);
+}
+
+}  // namespace
+
+void SurfaceOptions::validate() const {
+  if (interpolation.weights != FaceWeights::uniform &&
+      interpolation.weights != FaceWeights::geometric)
+    throw InvalidInput("SurfaceOptions: options.interpolation.weights is not a FaceWeights value");
+  check_render_options(render, "SurfaceOptions (options.render)");
+}
+
+SurfaceSolution solve_surface(const TriMesh& mesh, const FrameConstraints& constraints,
+                              const SurfaceOptions& options) {
+  options.validate();
+  if (constraints.faces.empty() && constraints.frames.empty())
+    throw InvalidInput("solve_surface: no constrained face (constraints.faces is empty)");
+  SurfaceSolution s;
+  s.mesh = mesh;
+  s.constraints = constraints;
+
+  report(options.progress, options.progress_user, "interpolate", 0.0);
+  auto t0 = Clock::now();
+  s.field = interpolate_frame_field(mesh, constraints, options.interpolation);
+  s.timings.interpolate = seconds_since(t0);
+  s.singularities = cross_field_singularities(mesh, s.field.theta);
+  s.euler_characteristic = euler_characteristic(mesh);
+  s.boundary_loops = count_boundary_loops(mesh);
+  report(options.progress, options.progress_user, "interpolate", 1.0);
+
+  report(options.progress, options.progress_user, "deform", 0.0);
+  DeformOptions deform = options.deform;
+  if (!deform.progress && options.progress) {
+    deform.progress = options.progress;
+    deform.progress_user = options.progress_user;
+  }
+  t0 = Clock::now();
+  s.deformation = deform_to_frame_field(mesh, s.field, constraints.faces, {}, deform);
+  s.timings.deform = seconds_since(t0);
+  report(options.progress, options.progress_user, "deform", 1.0);
+  return s;
+}
+
+SurfacePictures render_surface_hatching(SurfaceSolution& s, const HatchRenderOptions& options,
+                                        ProgressCallback progress, void* progress_user) {
+  check_render_options(options, "render_surface_hatching");
+  report(progress, progress_user, "hatch", 0.0);
+  const auto t0 = Clock::now();
+  SurfacePictures pictures;
+  pictures.field = render_hatched_mesh(s.mesh, s.field, options);
+  pictures.deformed = render_hatched_deformation(s.mesh, s.deformation.V, s.field, options);
+  s.timings.hatch += seconds_since(t0);
+  report(progress, progress_user, "hatch", 1.0);
+  return pictures;
+}
+
+}  // namespace framefield

@@ -1,0 +1,118 @@
+#pragma once
+/// \file surface_pipeline.h
+/// The surface pipeline of framequad (paper §5, §6, §7), shared by the command line and
+/// any other front end: interpolate a frame field on a triangle mesh from sparse per-face
+/// constraints, find the singularities of its cross part, deform the mesh so that the
+/// field becomes (nearly) a cross field, and draw cross-hatching pictures of both. It has
+/// the shape of the 2D pipeline (warp2d/frame_warp.h): options with validate(), one solve
+/// function returning a solution, the pictures and the --stats writer on the solution,
+/// stages reported through an optional callback. The quad remesher adds its stages
+/// (parametrise, extract, map back) after "deform".
+///
+/// Where the constraints come from (a file, principal curvature, a UV map) is chosen
+/// before: field/constraint_sources.h.
+
+#include <string>
+
+#include "framefield/core/frame_field.h"
+#include "framefield/core/image.h"
+#include "framefield/core/mesh_io.h"
+#include "framefield/core/tri_mesh.h"
+#include "framefield/core/types.h"
+#include "framefield/deform/frame_deformer.h"
+#include "framefield/field/frame_field_interpolation.h"
+#include "framefield/field/singularities.h"
+#include "framefield/render/hatch_render.h"
+
+namespace framefield {
+
+/// Options of every stage; the defaults are those of framequad (the paper's energy:
+/// fidelity 1, flips not prevented).
+struct SurfaceOptions {
+  InterpolationOptions interpolation;
+  DeformOptions deform;
+  /// Camera, size and hatching of the pictures (render_surface_hatching).
+  HatchRenderOptions render;
+  /// Optional stage report (the library never prints): called with (stage, 0) as each
+  /// stage starts, with fractions in between where the stage measures them (the
+  /// deformation, once per iteration, as a fraction of the iteration cap), and with
+  /// (stage, 1) as it ends. Stages, in order: "interpolate", "deform" (solve_surface),
+  /// "hatch" (render_surface_hatching). Unless `deform.progress` is set, the deformation
+  /// reports through this callback.
+  ProgressCallback progress = nullptr;
+  void* progress_user = nullptr;  ///< passed to `progress`
+
+  /// Checks the options of the stages: `interpolation.weights` a FaceWeights value,
+  /// `render` by check_render_options. solve_surface calls it first. (The deformation's
+  /// options are checked by the FrameDeformer constructor as the "deform" stage starts.)
+  /// \throw InvalidInput naming the option ("SurfaceOptions: options.render...: ...").
+  void validate() const;
+};
+
+/// Seconds spent in each stage.
+struct SurfaceTimings {
+  double interpolate = 0.0;
+  double deform = 0.0;
+  double hatch = 0.0;  ///< render_surface_hatching, when called
+};
+
+/// Everything the surface pipeline computed on one mesh.
+struct SurfaceSolution {
+  TriMesh mesh;                  ///< the input mesh (a copy)
+  FrameConstraints constraints;  ///< the constraints the field interpolates (face bases)
+  FrameField field;              ///< #F interpolated frames on `mesh` (face bases)
+  /// Of the field's cross part: the index of every vertex, the counts and the sum
+  /// over interior vertices.
+  Singularities singularities;
+  int euler_characteristic = 0;  ///< of `mesh` (the index sum on a closed mesh)
+  int boundary_loops = 0;        ///< of `mesh`
+  /// The deformation: `V` the #V x 3 deformed positions (the faces are mesh.F), E_d,
+  /// flipped triangles, folded edges, iterations and why it stopped (`status`).
+  DeformResult deformation;
+  SurfaceTimings timings;
+};
+
+/// Interpolates the frame field of `constraints` on `mesh` (paper §5), finds its
+/// singularities and deforms the mesh towards it (paper §6) with the constrained faces
+/// weighted by options.deform.fidelity and no pin.
+/// \param mesh a validated mesh (core/mesh_io.h, make_tri_mesh), any number of components.
+/// \param constraints at least one constrained face; frames in face bases, det > 0.
+/// \throw InvalidInput on bad options (validate()), no constraint, or constraints the
+///   interpolation refuses (sizes, face ids, repeated faces, non-finite frames, det <= 0;
+///   the message names the constraint); SolverError if a stage's solver fails.
+SurfaceSolution solve_surface(const TriMesh& mesh, const FrameConstraints& constraints,
+                              const SurfaceOptions& options = {});
+
+/// The two pictures of framequad --hatch (paper §4), RGB u8, options.width square.
+struct SurfacePictures {
+  Image field;     ///< the input field hatched on the input mesh
+  Image deformed;  ///< the deformed mesh with the carried field (render_hatched_deformation)
+};
+
+/// Draws both pictures of a solution; adds the time to solution.timings.hatch and
+/// reports the stage "hatch" (0, then 1) through `progress` if given.
+/// \throw InvalidInput on bad options (check_render_options) or if the deformed mesh
+///   has a degenerate face (named "deformed mesh: face f").
+SurfacePictures render_surface_hatching(SurfaceSolution& solution,
+                                        const HatchRenderOptions& options = {},
+                                        ProgressCallback progress = nullptr,
+                                        void* progress_user = nullptr);
+
+/// Writes the deformed mesh (solution.deformation.V with mesh.F): OFF if the name ends
+/// in ".off", PLY if in ".ply", OBJ otherwise. \throw IoError
+void write_surface_deformed_mesh(const std::string& path, const SurfaceSolution& solution);
+
+/// Writes the interpolated field, one line per face: `v1x v1y v1z v2x v2y v2z`, the two
+/// frame vectors in world coordinates (9 significant digits). \throw IoError
+void write_surface_field(const std::string& path, const SurfaceSolution& solution);
+
+/// Writes the --stats JSON: `faces`, `vertices`, `constrained_faces`, `E_d`,
+/// `flipped_triangles`, `iterations`, `converged`, `status` (to_string(DeformStatus)),
+/// `folded_edges`, `refactorisations`, `singularities` {`positive`, `negative`,
+/// `index_sum`}, `euler_characteristic`, `boundary_loops`, `repairs` (from the reader's
+/// `report`: `unused_vertices_removed`, `polygons_split`, `components_dropped`) and
+/// `timings` (seconds: `interpolate`, `deform`, `hatch`). \throw IoError
+void write_surface_stats(const std::string& path, const SurfaceSolution& solution,
+                         const MeshReport& report);
+
+}  // namespace framefield
