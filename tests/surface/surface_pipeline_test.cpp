@@ -274,8 +274,11 @@ TEST(SolveSurface, RefusesBadConstraints) {
   c.frames[2](0, 1) = std::nan("");
   expect_invalid([&] { solve_surface(m, c, o); }, "constraint 2");
   c = test_constraints(m);
-  c.frames[3].col(1) = -c.frames[3].col(1);  // det < 0
+  c.frames[3].col(1) = 2.0 * c.frames[3].col(0);  // parallel vectors
   expect_invalid([&] { solve_surface(m, c, o); }, "constraint 3");
+  c = test_constraints(m);
+  c.faces[3] = c.faces[0];
+  expect_invalid([&] { solve_surface(m, c, o); }, std::to_string(c.faces[0]));
 }
 
 TEST(SolveSurface, RefusesBadOptionsBeforeAnyWork) {

@@ -76,10 +76,11 @@ struct SurfaceSolution {
 /// singularities and deforms the mesh towards it (paper §6) with the constrained faces
 /// weighted by options.deform.fidelity and no pin.
 /// \param mesh a validated mesh (core/mesh_io.h, make_tri_mesh), any number of components.
-/// \param constraints at least one constrained face; frames in face bases, det > 0.
+/// \param constraints at least one constrained face; frames in face bases (a frame with
+///   det < 0 has its second vector negated, Lemma 3.1).
 /// \throw InvalidInput on bad options (validate()), no constraint, or constraints the
-///   interpolation refuses (sizes, face ids, repeated faces, non-finite frames, det <= 0;
-///   the message names the constraint); SolverError if a stage's solver fails.
+///   interpolation refuses (sizes, face ids, repeated faces, non-finite frames, parallel
+///   vectors; the message names the constraint); SolverError if a stage's solver fails.
 SurfaceSolution solve_surface(const TriMesh& mesh, const FrameConstraints& constraints,
                               const SurfaceOptions& options = {});
 
