@@ -1,6 +1,8 @@
 // framequad: frame fields on triangle meshes. This version computes the field,
 // its frame-driven deformation and the pictures (--field-only); quad extraction
-// builds on it. Flags -> library options -> run -> report.
+// builds on it. Flags -> library options (SurfaceOptions) -> run (solve_surface,
+// surface/surface_pipeline.h) -> report. Reading the mesh and choosing the constraint
+// source stay here: their messages name this program's flags.
 // Exit codes: 0 ok, 1 usage, 2 bad input or I/O error, 3 solver failure.
 
 #include <CLI/CLI.hpp>
