@@ -13,8 +13,10 @@
 #ifdef FRAMEFIELD_HAVE_IMAGEIO
 #include "framefield/imageio/png_io.h"
 #endif
+#include "test_checks.h"
 
 using namespace framefield;
+using test::expect_invalid;
 
 namespace {
 
@@ -49,16 +51,6 @@ TriMesh off_centre_box() {
   }
   update_geometry(m);
   return m;
-}
-
-template <class Call>
-void expect_invalid(Call&& call, const std::string& word) {
-  try {
-    call();
-    ADD_FAILURE() << "no exception, expected one naming " << word;
-  } catch (const InvalidInput& e) {
-    EXPECT_NE(std::string(e.what()).find(word), std::string::npos) << e.what();
-  }
 }
 
 }  // namespace

@@ -12,16 +12,18 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "framefield/core/error.h"
 #include "framefield/core/primitives.h"
 #include "framefield/field/constraint_sources.h"
 #include "framefield/render/deformed_hatch.h"
+#include "test_checks.h"
 #include "test_files.h"
 
 using namespace framefield;
+using test::expect_invalid;
+using StageRecord = test::StageRecorder;
 
 namespace {
 
@@ -62,23 +64,6 @@ nlohmann::json read_json(const std::string& path) {
   std::ifstream in(path);
   return nlohmann::json::parse(in);
 }
-
-template <class Call>
-void expect_invalid(Call&& call, const std::string& words) {
-  try {
-    call();
-    ADD_FAILURE() << "no exception, expected InvalidInput naming " << words;
-  } catch (const InvalidInput& e) {
-    EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
-  }
-}
-
-struct StageRecord {
-  std::vector<std::pair<std::string, double>> calls;
-  static void callback(const char* stage, double fraction, void* user) {
-    static_cast<StageRecord*>(user)->calls.emplace_back(stage, fraction);
-  }
-};
 
 }  // namespace
 
