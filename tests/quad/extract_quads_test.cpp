@@ -1,0 +1,247 @@
+#include "framefield/quad/extract_quads.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+#include <utility>
+
+#include "quad_test_util.h"
+
+using namespace framefield;
+using namespace framefield::test;
+
+namespace {
+
+// Every vertex is B (i, j) for integers 0 <= i <= nu, 0 <= j <= nv, each found once, and
+// every quad is a unit cell of that grid, counter-clockwise.
+void expect_affine_grid(const QuadExtraction& r, const Mat2& B, int nu, int nv,
+                        const std::string& what) {
+  const QuadMesh& q = r.mesh;
+  EXPECT_EQ(r.stats.quads, nu * nv) << what;
+  EXPECT_EQ(r.stats.non_quads, 0) << what;
+  ASSERT_EQ(q.num_vertices(), (nu + 1) * (nv + 1)) << what;
+  const Mat2 Binv = B.inverse();
+  std::set<std::pair<int, int>> seen;
+  std::vector<std::pair<int, int>> ij(q.num_vertices());
+  for (int i = 0; i < q.num_vertices(); ++i) {
+    const Vec2 x = q.V.row(i).head<2>().transpose();
+    const Vec2 uv = Binv * x;
+    const Vec2 r0 = uv.array().round().matrix();
+    EXPECT_LT((B * r0 - x).norm(), 1e-12 * (1 + B.norm())) << what << " vertex " << i;
+    EXPECT_EQ(q.V(i, 2), 0.0);
+    ij[i] = {int(r0.x()), int(r0.y())};
+    EXPECT_TRUE(seen.insert(ij[i]).second) << what << ": grid point found twice";
+    EXPECT_GE(ij[i].first, 0);
+    EXPECT_LE(ij[i].first, nu);
+    EXPECT_GE(ij[i].second, 0);
+    EXPECT_LE(ij[i].second, nv);
+  }
+  for (const auto& f : q.quads) {
+    const auto [i0, j0] = ij[f[0]];
+    // Corners (i, j), (i+1, j), (i+1, j+1), (i, j+1) up to a cyclic shift.
+    int start = -1;
+    for (int s = 0; s < 4; ++s) {
+      const auto [a, b] = ij[f[s]];
+      bool ok = true;
+      const int di[4] = {0, 1, 1, 0}, dj[4] = {0, 0, 1, 1};
+      for (int k = 0; k < 4; ++k)
+        ok = ok && ij[f[(s + k) % 4]] == std::make_pair(a + di[k], b + dj[k]);
+      if (ok) start = s;
+    }
+    EXPECT_GE(start, 0) << what << ": quad at (" << i0 << ", " << j0 << ") is not a unit cell";
+  }
+  const QuadMeshCheck check = check_quad_mesh(q);
+  EXPECT_TRUE(check.valid()) << what << ": " << check.first_problem;
+  EXPECT_EQ(check.boundary_edges, 2 * (nu + nv)) << what;
+  EXPECT_EQ(r.stats.irregular_vertices, 0) << what;
+  EXPECT_NEAR(xy_area(q), nu * nv * B.determinant(), 1e-9 * nu * nv) << what;
+}
+
+Vec2 rot90(const Vec2& p, int k) {
+  Vec2 x = p;
+  for (int i = 0; i < k; ++i) x = Vec2(-x.y(), x.x());
+  return x;
+}
+
+}  // namespace
+
+TEST(ExtractQuads, AffineMapsOfASquareGiveExactlyTheGridCells) {
+  struct Case {
+    const char* name;
+    Mat2 B;
+    int nx, ny, nu, nv;
+  };
+  Mat2 uniform, aniso, skew, rotated;
+  uniform << 0.5, 0, 0, 0.5;
+  aniso << 3.0, 0, 0, 0.25;
+  skew << 1.0, 0.7, 0.0, 0.8;
+  rotated << std::cos(0.3), -std::sin(0.3), std::sin(0.3), std::cos(0.3);
+  const Case cases[] = {
+      {"uniform, mesh vertices on the grid", uniform, 8, 8, 4, 4},
+      {"uniform, mesh off the grid", uniform, 7, 5, 4, 4},
+      {"anisotropic", aniso, 9, 4, 6, 3},
+      {"skewed", skew, 6, 11, 5, 7},
+      {"rotated and skewed, coarse mesh", rotated * skew, 2, 3, 6, 5},
+      {"grid points on edge midpoints", uniform, 4, 4, 8, 8},
+  };
+  for (const Case& c : cases) {
+    const MappedMesh m = mapped_grid(c.nx, c.ny, c.nu, c.nv, c.B);
+    const QuadExtraction r = extract_quads(m.mesh, m.corner_uv);
+    expect_affine_grid(r, c.B, c.nu, c.nv, c.name);
+    EXPECT_EQ(r.stats.flipped_uv_triangles, 0);
+    EXPECT_EQ(r.stats.broken_edge_traces, 0);
+    EXPECT_EQ(r.stats.cone_vertices, 0);
+  }
+}
+
+TEST(ExtractQuads, VertexLocationsReproduceThePositions) {
+  Mat2 B;
+  B << 1.0, 0.4, -0.2, 0.9;
+  const MappedMesh m = mapped_grid(5, 6, 4, 3, B);
+  const QuadExtraction r = extract_quads(m.mesh, m.corner_uv);
+  const QuadMesh& q = r.mesh;
+  ASSERT_EQ(q.location.size(), size_t(q.num_vertices()));
+  for (int i = 0; i < q.num_vertices(); ++i) {
+    const SurfacePoint& p = q.location[i];
+    ASSERT_GE(p.face, 0);
+    EXPECT_NEAR(p.bary.sum(), 1.0, 1e-14);
+    EXPECT_GE(p.bary.minCoeff(), -1e-14);
+    // The UV of the vertex in its face's chart is an integer point.
+    EXPECT_NEAR(q.uv(i, 0), std::round(q.uv(i, 0)), 1e-12);
+    EXPECT_NEAR(q.uv(i, 1), std::round(q.uv(i, 1)), 1e-12);
+  }
+  // Mapped onto a copy of the mesh moved and scaled, the vertices move the same way.
+  const MatXd V2 = (2.0 * m.mesh.V).rowwise() + Eigen::RowVector3d(1, 2, 3);
+  const MatXd X = map_to_mesh(q, V2, m.mesh.F);
+  const MatXd expected = (2.0 * q.V).rowwise() + Eigen::RowVector3d(1, 2, 3);
+  EXPECT_LT((X - expected).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST(ExtractQuads, TransitionsAcrossACutInsideAPlanarMesh) {
+  // The square [0, 4]^2 with the identity map, but the faces right of x = 2 carry their
+  // UVs rotated by k * 90 degrees and translated: the same grid seen through a cut.
+  for (int k = 1; k < 4; ++k) {
+    for (const auto& t : {Vec2(10, -3), Vec2(-5, 7)}) {
+      const MappedMesh m = mapped_grid(6, 5, 4, 4, Mat2::Identity());
+      MatXd uv = m.corner_uv;
+      for (int f = 0; f < m.mesh.num_faces(); ++f) {
+        const double cx = (m.mesh.V(m.mesh.F(f, 0), 0) + m.mesh.V(m.mesh.F(f, 1), 0) +
+                           m.mesh.V(m.mesh.F(f, 2), 0)) / 3.0;
+        if (cx > 2.0)
+          for (int c = 0; c < 3; ++c) uv.row(3 * f + c) = (rot90(uv.row(3 * f + c), k) + t).transpose();
+      }
+      const QuadExtraction r = extract_quads(m.mesh, uv);
+      const std::string what = "k = " + std::to_string(k);
+      expect_affine_grid(r, Mat2::Identity(), 4, 4, what);
+      EXPECT_EQ(r.stats.cone_vertices, 0) << what;
+    }
+  }
+}
+
+TEST(ExtractQuads, CubeHasSixNSquaredQuadsAndEightValenceThreeVertices) {
+  for (const auto& [m, n] : {std::pair(1, 1), std::pair(1, 3), std::pair(2, 2), std::pair(2, 3),
+                             std::pair(3, 4)}) {
+    const MappedMesh c = cube(m, n);
+    const QuadExtraction r = extract_quads(c.mesh, c.corner_uv);
+    const std::string what = std::to_string(12 * m * m) + " triangles, n = " + std::to_string(n);
+    EXPECT_EQ(r.stats.quads, 6 * n * n) << what;
+    EXPECT_EQ(r.stats.non_quads, 0) << what;
+    EXPECT_EQ(r.stats.cone_vertices, 8) << what;
+    EXPECT_EQ(r.stats.irregular_vertices, 8) << what;
+    EXPECT_EQ(r.mesh.num_vertices(), 6 * n * n + 2) << what;
+    const QuadMeshCheck check = check_quad_mesh(r.mesh);
+    EXPECT_TRUE(check.valid()) << what << ": " << check.first_problem;
+    EXPECT_EQ(check.boundary_edges, 0) << what;
+    EXPECT_EQ(check.interior_edges, 12 * n * n) << what;
+    // Every vertex is a point of the cube's n x n x n lattice on its surface.
+    for (int i = 0; i < r.mesh.num_vertices(); ++i)
+      for (int a = 0; a < 3; ++a) {
+        const double x = r.mesh.V(i, a) * n;
+        EXPECT_NEAR(x, std::round(x), 1e-12) << what;
+      }
+  }
+}
+
+TEST(ExtractQuads, OpenCylinderKeepsItsBoundaryOnIsolines) {
+  for (const auto& [around, up] : {std::pair(8, 5), std::pair(12, 3), std::pair(5, 2)}) {
+    const MappedMesh c = cylinder(12, 3, 2.0, around, up);
+    const QuadExtraction r = extract_quads(c.mesh, c.corner_uv);
+    const std::string what = std::to_string(around) + " x " + std::to_string(up);
+    EXPECT_EQ(r.stats.quads, around * up) << what;
+    EXPECT_EQ(r.stats.non_quads, 0) << what;
+    EXPECT_EQ(r.stats.irregular_vertices, 0) << what;
+    EXPECT_EQ(r.mesh.num_vertices(), around * (up + 1)) << what;
+    const QuadMeshCheck check = check_quad_mesh(r.mesh);
+    EXPECT_TRUE(check.valid()) << what << ": " << check.first_problem;
+    EXPECT_EQ(check.boundary_edges, 2 * around) << what;
+    for (int i = 0; i < r.mesh.num_vertices(); ++i) {  // z = 2 j / up
+      const double j = r.mesh.V(i, 2) * up / 2.0;
+      EXPECT_NEAR(j, std::round(j), 1e-12) << what;
+    }
+  }
+}
+
+TEST(ExtractQuads, BoundaryOffTheIsolinesIsClippedAndCovered) {
+  // A square rotated and shifted in UV: the grid is clipped by a boundary that follows no
+  // iso-line. The faces still tile the square exactly; the cells fully inside are quads.
+  for (double angle : {0.0, 0.3, 0.9}) {
+    const MappedMesh m = mapped_grid(6, 6, 1, 1, Mat2::Identity());
+    const double s = 4.3;
+    const Vec2 shift(0.37, 0.61);
+    const Mat2 R = Eigen::Rotation2Dd(angle).toRotationMatrix();
+    const MatXd uv = corner_uv_of(m.mesh, [&](const Vec3& p) {
+      return Vec2(s * R * p.head<2>() + shift);
+    });
+    const QuadExtraction r = extract_quads(m.mesh, uv);
+    const std::string what = "angle " + std::to_string(angle);
+    EXPECT_NEAR(xy_area(r.mesh), 1.0, 1e-12) << what;
+    const QuadMeshCheck check = check_quad_mesh(r.mesh);
+    EXPECT_EQ(check.non_manifold_edges, 0) << what;
+    EXPECT_EQ(check.degenerate_faces, 0) << what;
+    EXPECT_EQ(check.unreferenced_vertices, 0) << what;
+    EXPECT_EQ(r.stats.broken_edge_traces, 0) << what;
+    // Cells [i, i+1] x [j, j+1] whose corners are all inside the square.
+    const Mat2 inv = R.transpose() / s;
+    int inside = 0;
+    for (int i = -10; i < 10; ++i)
+      for (int j = -10; j < 10; ++j) {
+        bool in = true;
+        for (int c = 0; c < 4; ++c) {
+          const Vec2 x = inv * (Vec2(i + (c == 1 || c == 2), j + (c >= 2)) - shift);
+          in = in && x.minCoeff() > 0 && x.maxCoeff() < 1;
+        }
+        inside += in;
+      }
+    EXPECT_GE(r.stats.quads, inside) << what;
+    if (angle == 0.0) {  // axis-aligned: every clipped cell is a rectangle, corners kept
+      EXPECT_EQ(r.stats.non_quads, 0) << what;
+      EXPECT_EQ(r.stats.quads, 25) << what;
+    } else {
+      EXPECT_GT(r.stats.non_quads, 0) << what;
+    }
+  }
+}
+
+TEST(ExtractQuads, FlippedUvTrianglesAreCountedAndSkipped) {
+  const MappedMesh m = mapped_grid(8, 8, 4, 4, Mat2::Identity());
+  MatXd uv = m.corner_uv;
+  // Move the UV of one interior vertex (in every corner, so the map stays seamless) past
+  // its neighbours: some of its triangles fold over.
+  const int v = 3 * 9 + 3;
+  int expected = 0;
+  for (int f = 0; f < m.mesh.num_faces(); ++f) {
+    for (int c = 0; c < 3; ++c)
+      if (m.mesh.F(f, c) == v) uv.row(3 * f + c) += Eigen::RowVector2d(1.3, 0.2);
+    const Vec2 a = uv.row(3 * f), b = uv.row(3 * f + 1), c = uv.row(3 * f + 2);
+    const double area = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
+    expected += area < 0;
+  }
+  ASSERT_GT(expected, 0);
+  QuadExtraction r;
+  ASSERT_NO_THROW(r = extract_quads(m.mesh, uv));
+  EXPECT_EQ(r.stats.flipped_uv_triangles, expected);
+  // The cells away from the fold (it spans about 2 x 2 cells) come out whole.
+  EXPECT_GE(r.stats.quads, 8);
+  EXPECT_LE(r.stats.quads, 16);
+}
