@@ -78,6 +78,15 @@ TEST(ExtractQuadsErrors, ConeOffTheGrid) {
   EXPECT_NE(msg.find("not seamless"), std::string::npos) << msg;
 }
 
+TEST(ExtractQuadsErrors, HalfTurnConeOnAHalfIntegerPoint) {
+  // Integral transitions, but the cones at x = 1.5 are not grid points.
+  const MappedMesh p = pillowcase(3, 2, 1.5, 1);
+  const std::string msg = error_of(p.mesh, p.corner_uv);
+  EXPECT_NE(msg.find("is a cone (rotation by 180 degrees"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("(1.5, "), std::string::npos) << msg;
+  EXPECT_NE(msg.find("not an integer point"), std::string::npos) << msg;
+}
+
 TEST(ExtractQuadsErrors, OptionsOutOfRange) {
   const MappedMesh m = square();
   QuadExtractionOptions o;

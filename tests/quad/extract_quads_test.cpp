@@ -163,6 +163,94 @@ TEST(ExtractQuads, CubeHasSixNSquaredQuadsAndEightValenceThreeVertices) {
   }
 }
 
+TEST(ExtractQuads, PillowcaseHasFourHalfTurnCones) {
+  // 4 x 2 cells a side (with 2 x 1 the two sides would share the edge 1 x [0, 1] twice).
+  const MappedMesh p = pillowcase(3, 2, 4, 2);
+  const QuadExtraction r = extract_quads(p.mesh, p.corner_uv);
+  EXPECT_EQ(r.stats.cone_vertices, 4);
+  EXPECT_EQ(r.stats.quads, 16);
+  EXPECT_EQ(r.mesh.num_vertices(), 18);
+  EXPECT_EQ(r.stats.irregular_vertices, 4);  // the corners, of valence 2
+  const QuadMeshCheck check = check_quad_mesh(r.mesh);
+  EXPECT_TRUE(check.valid()) << check.first_problem;
+  EXPECT_EQ(check.boundary_edges, 0);
+}
+
+TEST(ExtractQuads, TorusWithTwoCutsIsAllRegular) {
+  for (const auto& [around, across] : {std::pair(7, 3), std::pair(24, 8), std::pair(10, 5)}) {
+    const MappedMesh t = torus(20, 10, around, across);
+    const QuadExtraction r = extract_quads(t.mesh, t.corner_uv);
+    const std::string what = std::to_string(around) + " x " + std::to_string(across);
+    EXPECT_EQ(r.stats.quads, around * across) << what;
+    EXPECT_EQ(r.stats.irregular_vertices, 0) << what;
+    EXPECT_EQ(r.mesh.num_vertices(), around * across) << what;
+    const QuadMeshCheck check = check_quad_mesh(r.mesh);
+    EXPECT_TRUE(check.valid()) << what << ": " << check.first_problem;
+    EXPECT_EQ(check.boundary_edges, 0) << what;
+  }
+}
+
+TEST(ExtractQuads, ACutAcrossEveryEdgeChangesNothing) {
+  // Every face gets its own chart: every interior edge carries a transition, and every
+  // grid point on an edge or a vertex is seen from charts that disagree.
+  Mat2 B;
+  B << 0.9, 0.3, -0.1, 1.1;
+  const MappedMesh m = mapped_grid(7, 6, 5, 4, B);
+  const MappedMesh c = cube(2, 3);
+  const MappedMesh t = torus(16, 8, 12, 4);
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    const std::string what = "seed " + std::to_string(seed);
+    expect_affine_grid(extract_quads(m.mesh, scramble_charts(m.corner_uv, seed)), B, 5, 4, what);
+    const QuadExtraction rc = extract_quads(c.mesh, scramble_charts(c.corner_uv, seed));
+    EXPECT_EQ(rc.stats.quads, 54) << what;
+    EXPECT_EQ(rc.stats.irregular_vertices, 8) << what;
+    EXPECT_TRUE(check_quad_mesh(rc.mesh).valid()) << what;
+    const QuadExtraction rt = extract_quads(t.mesh, scramble_charts(t.corner_uv, seed));
+    EXPECT_EQ(rt.stats.quads, 48) << what;
+    EXPECT_EQ(rt.stats.irregular_vertices, 0) << what;
+    EXPECT_TRUE(check_quad_mesh(rt.mesh).valid()) << what;
+  }
+}
+
+TEST(ExtractQuads, JitteredMeshesWithVerticesAndEdgesOnTheGrid) {
+  // Interior mesh vertices moved at random and rounded to quarters: many of them land on
+  // grid points and iso-lines, many edges run along iso-lines or through grid points.
+  Mat2 B;
+  B << 1.0, 0.25, 0.0, 0.75;
+  int tested = 0;
+  for (unsigned seed = 1; seed <= 40; ++seed) {
+    MappedMesh m = mapped_grid(6, 5, 6, 5, B);
+    unsigned x = seed * 747796405u + 2891336453u;
+    auto jitter = [&]() {
+      x = x * 1664525u + 1013904223u;
+      return (double((x >> 8) % 1000) / 1000.0 - 0.5) * 0.7;
+    };
+    const Mat2 Binv = B.inverse();
+    MatXd V = m.mesh.V;
+    for (int v = 0; v < V.rows(); ++v) {
+      if (m.mesh.boundary_vertex(v)) continue;
+      Vec2 uv = Binv * V.row(v).head<2>().transpose();
+      uv += Vec2(jitter(), jitter());
+      uv = (4.0 * uv).array().round().matrix() / 4.0;
+      V.row(v).head<2>() = (B * uv).transpose();
+    }
+    bool flipped = false;
+    for (int f = 0; f < m.mesh.num_faces(); ++f) {
+      const Vec2 a = V.row(m.mesh.F(f, 0)).head<2>(), b = V.row(m.mesh.F(f, 1)).head<2>(),
+                 c = V.row(m.mesh.F(f, 2)).head<2>();
+      flipped = flipped || (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x() <= 1e-9;
+    }
+    if (flipped) continue;
+    ++tested;
+    const TriMesh mesh = make_tri_mesh(V, m.mesh.F);
+    const MatXd uv = corner_uv_of(mesh, [&](const Vec3& p) { return Vec2(Binv * p.head<2>()); });
+    const std::string what = "seed " + std::to_string(seed);
+    expect_affine_grid(extract_quads(mesh, uv), B, 6, 5, what);
+    expect_affine_grid(extract_quads(mesh, scramble_charts(uv, seed)), B, 6, 5, what + ", cut");
+  }
+  EXPECT_GE(tested, 10);
+}
+
 TEST(ExtractQuads, OpenCylinderKeepsItsBoundaryOnIsolines) {
   for (const auto& [around, up] : {std::pair(8, 5), std::pair(12, 3), std::pair(5, 2)}) {
     const MappedMesh c = cylinder(12, 3, 2.0, around, up);

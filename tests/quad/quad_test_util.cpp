@@ -117,6 +117,108 @@ MappedMesh cylinder(int nt, int nz, double h, int around, int up) {
   return {make_tri_mesh(V, F), UV};
 }
 
+MappedMesh pillowcase(int nx, int ny, double a, double b) {
+  // Each cell is a fan of four triangles around its centre, so that no edge off the seam
+  // joins two seam vertices (nx, ny >= 2).
+  std::vector<Vec3> pos;
+  std::vector<int> top((nx + 1) * (ny + 1)), bottom((nx + 1) * (ny + 1));
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i) {
+      const bool boundary = i == 0 || j == 0 || i == nx || j == ny;
+      const Vec3 p(double(i) / nx, double(j) / ny, 0.0);
+      top[j * (nx + 1) + i] = static_cast<int>(pos.size());
+      pos.push_back(p + Vec3(0, 0, boundary ? 0.0 : 0.3));
+      if (boundary) {
+        bottom[j * (nx + 1) + i] = top[j * (nx + 1) + i];
+      } else {
+        bottom[j * (nx + 1) + i] = static_cast<int>(pos.size());
+        pos.push_back(p - Vec3(0, 0, 0.3));
+      }
+    }
+  std::vector<std::array<int, 3>> tris;
+  std::vector<std::array<Vec2, 3>> uvs;
+  for (int side = 0; side < 2; ++side)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const double s = side == 0 ? 1.0 : -1.0;
+        const int centre = static_cast<int>(pos.size());
+        pos.push_back(Vec3((i + 0.5) / nx, (j + 0.5) / ny, 0.3 * s));
+        const Vec2 cuv(a * (i + 0.5) / nx, s * b * (j + 0.5) / ny);
+        const int ci[4] = {i, i + 1, i + 1, i}, cj[4] = {j, j, j + 1, j + 1};
+        const std::vector<int>& ids = side == 0 ? top : bottom;
+        for (int k = 0; k < 4; ++k) {
+          int p = k, q = (k + 1) % 4;
+          if (side == 1) std::swap(p, q);
+          const int vp = ids[cj[p] * (nx + 1) + ci[p]], vq = ids[cj[q] * (nx + 1) + ci[q]];
+          tris.push_back({centre, vp, vq});
+          uvs.push_back({cuv, Vec2(a * ci[p] / nx, s * b * cj[p] / ny),
+                         Vec2(a * ci[q] / nx, s * b * cj[q] / ny)});
+        }
+      }
+  MatXd V(pos.size(), 3);
+  for (size_t i = 0; i < pos.size(); ++i) V.row(i) = pos[i].transpose();
+  MatXi F(tris.size(), 3);
+  MatXd UV(3 * tris.size(), 2);
+  for (size_t t = 0; t < tris.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      F(t, k) = tris[t][k];
+      UV.row(3 * t + k) = uvs[t][k].transpose();
+    }
+  return {make_tri_mesh(V, F), UV};
+}
+
+MappedMesh torus(int nt, int np, int around, int across) {
+  MatXd V(nt * np, 3);
+  for (int j = 0; j < np; ++j)
+    for (int i = 0; i < nt; ++i) {
+      const double a = 2.0 * M_PI * i / nt, b = 2.0 * M_PI * j / np;
+      const double r = 1.0 + 0.4 * std::cos(b);
+      V.row(j * nt + i) << r * std::cos(a), r * std::sin(a), 0.4 * std::sin(b);
+    }
+  MatXi F(2 * nt * np, 3);
+  MatXd UV(3 * F.rows(), 2);
+  int f = 0;
+  for (int j = 0; j < np; ++j)
+    for (int i = 0; i < nt; ++i) {
+      const int i1 = (i + 1) % nt, j1 = (j + 1) % np;
+      const int q[4] = {j * nt + i, j * nt + i1, j1 * nt + i1, j1 * nt + i};
+      const Vec2 uv[4] = {{double(around) * i / nt, double(across) * j / np},
+                          {double(around) * (i + 1) / nt, double(across) * j / np},
+                          {double(around) * (i + 1) / nt, double(across) * (j + 1) / np},
+                          {double(around) * i / nt, double(across) * (j + 1) / np}};
+      const int tri[2][3] = {{0, 1, 2}, {0, 2, 3}};
+      for (const auto& t : tri) {
+        for (int k = 0; k < 3; ++k) {
+          F(f, k) = q[t[k]];
+          UV.row(3 * f + k) = uv[t[k]].transpose();
+        }
+        ++f;
+      }
+    }
+  return {make_tri_mesh(V, F), UV};
+}
+
+MatXd scramble_charts(const MatXd& corner_uv, unsigned seed) {
+  MatXd out = corner_uv;
+  unsigned x = seed * 2654435761u + 12345u;
+  auto next = [&]() {
+    x ^= x << 13;
+    x ^= x >> 17;
+    x ^= x << 5;
+    return x;
+  };
+  for (Eigen::Index f = 0; f < out.rows() / 3; ++f) {
+    const int k = static_cast<int>(next() % 4);
+    const Vec2 t(double(next() % 21) - 10.0, double(next() % 21) - 10.0);
+    for (int c = 0; c < 3; ++c) {
+      Vec2 p = out.row(3 * f + c).transpose();
+      for (int i = 0; i < k; ++i) p = Vec2(-p.y(), p.x());
+      out.row(3 * f + c) = (p + t).transpose();
+    }
+  }
+  return out;
+}
+
 double xy_area(const QuadMesh& q) {
   double total = 0.0;
   auto add = [&](const int* c, size_t n) {

@@ -32,6 +32,19 @@ MappedMesh cube(int m, int n);
 /// both boundary loops lie on iso-lines.
 MappedMesh cylinder(int nt, int nz, double h, int around, int up);
 
+/// A pillowcase: two copies of the unit square glued along their boundary (top at z >= 0,
+/// bottom at z <= 0, interior vertices lifted by 0.3), nx x ny squares each, mapped to
+/// [0, a] x [0, b] on top and mirrored below: four 180-degree cones at the corners.
+MappedMesh pillowcase(int nx, int ny, double a, double b);
+
+/// A torus (radii 1 and 0.4) with nt x np segments and `around` x `across` cells: two cuts
+/// with integer translations, no cone.
+MappedMesh torus(int nt, int np, int around, int across);
+
+/// Each face's chart changed by its own rotation by k * 90 degrees and integer translation
+/// (pseudo-random from `seed`): the same map with a cut across every interior edge.
+MatXd scramble_charts(const MatXd& corner_uv, unsigned seed);
+
 /// Signed area of every face of q in the xy plane, summed.
 double xy_area(const QuadMesh& q);
 

@@ -65,8 +65,8 @@ void link_boundary(const TriMesh& mesh, GridGraph& graph) {
     int e = e0;
     for (int guard = 0; guard < ne && e >= 0 && !seen[e]; ++guard) {
       seen[e] = 1;
-      const auto it = graph.index.find({GraphVertex::kAtVertex, mesh.EV(e, 0), 0, 0});
-      if (it != graph.index.end()) loop.push_back(it->second);
+      const int at = graph.vertex_node[mesh.EV(e, 0)];
+      if (at >= 0) loop.push_back(at);
       const auto& inside = graph.boundary_points[e];
       loop.insert(loop.end(), inside.begin(), inside.end());
       e = leaving[mesh.EV(e, 1)];

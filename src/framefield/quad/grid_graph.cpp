@@ -10,6 +10,19 @@ namespace quad_detail {
 
 namespace {
 
+GraphKey key_of(const GraphVertex& g) {
+  if (g.type == GraphVertex::kCrossing) return {g.type, g.element, g.axis, g.value};
+  if (g.type == GraphVertex::kAtVertex) return {g.type, g.element, 0, 0};
+  return {g.type, g.element, g.p.u, g.p.v};
+}
+
+// Order within one element: type, then x, then y.
+bool key_less(const GraphKey& a, const GraphKey& b) {
+  if (a.type != b.type) return a.type < b.type;
+  if (a.x != b.x) return a.x < b.x;
+  return a.y < b.y;
+}
+
 int edge_in_face(const TriMesh& mesh, int f, int e) {
   for (int i = 0; i < 3; ++i)
     if (mesh.FE(f, i) == e) return i;
@@ -47,19 +60,59 @@ class Builder {
   }
 
   GridGraph build() {
-    for (int w = 0; w < mesh_.num_vertices(); ++w) add_vertex_point(w);
-    for (int e = 0; e < mesh_.num_edges(); ++e) add_edge_points(e);
-    for (int f = 0; f < mesh_.num_faces(); ++f)
+    const int nv = mesh_.num_vertices(), ne = mesh_.num_edges(), nf = mesh_.num_faces();
+    graph_.vertex_node.assign(nv, -1);
+    graph_.vertices.reserve(estimate_points());
+    for (int w = 0; w < nv; ++w) add_vertex_point(w);
+    graph_.edge_begin.assign(ne + 1, 0);
+    for (int e = 0; e < ne; ++e) {
+      const int first = size();
+      graph_.edge_begin[e] = static_cast<int>(graph_.edge_nodes.size());
+      add_edge_points(e);
+      const size_t from = graph_.edge_nodes.size();
+      for (int id = first; id < size(); ++id) graph_.edge_nodes.push_back(id);
+      std::sort(graph_.edge_nodes.begin() + from, graph_.edge_nodes.end(), [&](int p, int q) {
+        return key_less(key_of(graph_.vertices[p]), key_of(graph_.vertices[q]));
+      });
+    }
+    graph_.edge_begin[ne] = static_cast<int>(graph_.edge_nodes.size());
+    graph_.face_begin.assign(nf + 1, 0);
+    for (int f = 0; f < nf; ++f) {
+      graph_.face_begin[f] = size();  // added column by column: in key order
       if (map_.usable(f)) add_face_points(f);
+    }
+    graph_.face_begin[nf] = size();
     return std::move(graph_);
   }
 
  private:
-  void add(GraphVertex&& g, const GraphKey& key) {
+  // About the number of grid points: UV area plus half the boundary length, in cells.
+  size_t estimate_points() const {
+    double area = 0.0, boundary = 0.0;
+    const double s2 = double(S_) * double(S_);
+    for (int f = 0; f < mesh_.num_faces(); ++f)
+      area += std::abs(double(orient(map_.corner_uv(f, 0), map_.corner_uv(f, 1),
+                                     map_.corner_uv(f, 2)))) / (2.0 * s2);
+    for (int e = 0; e < mesh_.num_edges(); ++e) {
+      if (!mesh_.is_boundary_edge(e)) continue;
+      const int f = mesh_.EF(e, 0);
+      for (int i = 0; i < 3; ++i)
+        if (mesh_.FE(f, i) == e) {
+          const IPoint d = map_.corner_uv(f, (i + 1) % 3) - map_.corner_uv(f, i);
+          boundary += (std::abs(double(d.u)) + std::abs(double(d.v))) / double(S_);
+        }
+    }
+    const double estimate = 1.05 * (area + boundary) + 16.0;
+    return static_cast<size_t>(std::min({estimate, double(max_points_), double(1 << 22)}));
+  }
+
+  int size() const { return static_cast<int>(graph_.vertices.size()); }
+
+  void add(GraphVertex&& g) {
     if (static_cast<long long>(graph_.vertices.size()) >= max_points_)
       throw InvalidInput("extract_quads: the map has more than " + std::to_string(max_points_) +
                          " grid points (max_grid_points); is its scale right?");
-    graph_.index.emplace(key, static_cast<int>(graph_.vertices.size()));
+    if (g.type == GraphVertex::kAtVertex) graph_.vertex_node[g.element] = size();
     graph_.vertices.push_back(std::move(g));
   }
 
@@ -102,7 +155,7 @@ class Builder {
     }
     if (boundary) g.slots.push_back(boundary_slot(Slot::kBackward));
     if (!g.integer && !corner && grid == 0) return;  // an iso-line only touching the boundary
-    add(std::move(g), {GraphVertex::kAtVertex, w, 0, 0});
+    add(std::move(g));
   }
 
   // A boundary vertex where the boundary turns in UV by more than the corner angle.
@@ -198,12 +251,10 @@ class Builder {
         GraphVertex g;
         g.type = integer ? GraphVertex::kOnEdge : GraphVertex::kCrossing;
         g.element = e;
-        GraphKey key;
         if (integer) {
           if (ax != axis) continue;  // found on the other axis' pass
           const int64_t y = static_cast<int64_t>(num / den);
           g.p = ax == 0 ? IPoint{x, y} : IPoint{y, x};
-          key = {GraphVertex::kOnEdge, e, g.p.u, g.p.v};
         } else {
           if (!boundary) continue;
           g.integer = false;
@@ -213,12 +264,11 @@ class Builder {
           g.den = den;
           // Chart point used for candidate directions: on the line, off the grid.
           g.p = ax == 0 ? IPoint{x, 1} : IPoint{1, x};
-          key = {GraphVertex::kCrossing, e, ax, x};
         }
         edge_slots(e, g.p, g);
         if (!g.integer && g.slots.size() <= 2) continue;  // no grid slot: not a vertex
-        if (boundary) on_edge.push_back(static_cast<int>(graph_.vertices.size()));
-        add(std::move(g), key);
+        if (boundary) on_edge.push_back(size());
+        add(std::move(g));
       }
     }
     if (boundary) sort_along_edge(on_edge, a, d);
@@ -292,7 +342,7 @@ class Builder {
           s.dir = s.dir0 = d;
           g.slots.push_back(s);
         }
-        add(std::move(g), {GraphVertex::kInFace, f, q.u, q.v});
+        add(std::move(g));
       }
     }
   }
@@ -323,6 +373,24 @@ int64_t next_multiple(i128 num, i128 den, int64_t S, int sgn) {
 }
 
 }  // namespace
+
+int GridGraph::find(const GraphKey& key) const {
+  if (key.type == GraphVertex::kAtVertex) return vertex_node[key.element];
+  const auto less = [&](int id, const GraphKey& k) { return key_less(key_of(vertices[id]), k); };
+  if (key.type == GraphVertex::kInFace) {
+    int lo = face_begin[key.element], hi = face_begin[key.element + 1];
+    while (lo < hi) {  // ids are consecutive: binary search on them directly
+      const int mid = lo + (hi - lo) / 2;
+      if (less(mid, key)) lo = mid + 1;
+      else hi = mid;
+    }
+    return lo < face_begin[key.element + 1] && !key_less(key, key_of(vertices[lo])) ? lo : -1;
+  }
+  const auto first = edge_nodes.begin() + edge_begin[key.element];
+  const auto last = edge_nodes.begin() + edge_begin[key.element + 1];
+  const auto it = std::lower_bound(first, last, key, less);
+  return it != last && !key_less(key, key_of(vertices[*it])) ? *it : -1;
+}
 
 GridGraph build_grid_graph(const TriMesh& mesh, const GridMap& map, long long max_points,
                            double corner_degrees) {
@@ -388,9 +456,8 @@ bool resolve_landing(const TriMesh& mesh, const GridMap& map, const GridGraph& g
       break;
     }
   }
-  const auto it = graph.index.find(key);
-  if (it == graph.index.end()) return false;
-  vertex = it->second;
+  vertex = graph.find(key);
+  if (vertex < 0) return false;
   slot = find_slot(graph.vertices[vertex], face, dir, by_dir0);
   return slot >= 0;
 }

@@ -10,7 +10,6 @@
 /// Graph vertices are the integer UV points, plus on the boundary the points where an
 /// iso-line enters the surface (crossings) and the corners of the boundary.
 
-#include <unordered_map>
 #include <vector>
 
 #include "framefield/quad/grid_map.h"
@@ -45,23 +44,25 @@ struct GraphVertex {
   std::vector<Slot> slots;  ///< counter-clockwise
 };
 
+/// What identifies a graph vertex: (type, element, x, y) with (x, y) the point in the
+/// element's chart (kInFace, kOnEdge), (axis, value) of the iso-line (kCrossing), or
+/// (0, 0) (kAtVertex).
 struct GraphKey {
-  int64_t a, b, c, d;
-  bool operator==(const GraphKey& o) const { return a == o.a && b == o.b && c == o.c && d == o.d; }
-};
-struct GraphKeyHash {
-  size_t operator()(const GraphKey& k) const {
-    uint64_t h = 1469598103934665603ull;
-    for (int64_t x : {k.a, k.b, k.c, k.d}) h = (h ^ static_cast<uint64_t>(x)) * 1099511628211ull;
-    return static_cast<size_t>(h ^ (h >> 29));
-  }
+  int64_t type, element, x, y;
 };
 
 struct GridGraph {
   std::vector<GraphVertex> vertices;
-  std::unordered_map<GraphKey, int, GraphKeyHash> index;
+  std::vector<int> vertex_node;  ///< #V graph vertex at each mesh vertex, -1 if none
+  /// Graph vertices inside edge e: edge_nodes[edge_begin[e] .. edge_begin[e+1]), by key.
+  std::vector<int> edge_begin, edge_nodes;
+  /// Graph vertices inside face f: ids face_begin[f] .. face_begin[f+1] - 1, by key.
+  std::vector<int> face_begin;
   /// #E: graph vertices inside each boundary edge, in order from EV(e,0) to EV(e,1).
   std::vector<std::vector<int>> boundary_points;
+
+  /// The graph vertex with this key, -1 if none.
+  int find(const GraphKey& key) const;
 };
 
 /// Finds every graph vertex with its slots. A boundary vertex whose UV corner angle differs

@@ -38,11 +38,12 @@ void check_input(const TriMesh& mesh, const MatXd& uv, double tolerance, const s
   for (Eigen::Index r = 0; r < uv.rows(); ++r)
     for (int c = 0; c < 2; ++c) {
       const double x = uv(r, c);
+      if (std::isfinite(x) && std::abs(x) <= kMaxGridCoordinate) continue;
       const std::string where = "corner_uv row " + std::to_string(r) + " (face " +
                                 std::to_string(r / 3) + ", corner " + std::to_string(r % 3) +
                                 ")";
       if (!std::isfinite(x)) throw InvalidInput(what + ": " + where + " is not finite");
-      if (std::abs(x) > kMaxGridCoordinate) {
+      {
         std::ostringstream msg;
         msg << what << ": " << where << ": |uv| = " << std::abs(x) << " exceeds "
             << kMaxGridCoordinate << " grid units";

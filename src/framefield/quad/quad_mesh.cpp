@@ -3,7 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
-#include <unordered_map>
+#include <algorithm>
 
 #include "framefield/core/error.h"
 #include "framefield/core/file_io.h"
@@ -23,36 +23,63 @@ void for_each_face(const QuadMesh& q, const Fn& fn) {
   for (const auto& poly : q.polygons) fn(poly);
 }
 
-uint64_t edge_key(int a, int b) {
-  return (static_cast<uint64_t>(static_cast<uint32_t>(a)) << 32) | static_cast<uint32_t>(b);
-}
-
-// Directed edge -> number of uses; faces with bad indices or repeated vertices counted.
+// Directed edges of the faces as out-lists per vertex (CSR); faces with bad indices or
+// repeated vertices are counted and left out.
 struct EdgeCount {
-  std::unordered_map<uint64_t, int> directed;
+  std::vector<int> begin, to;
   int degenerate = 0;
   std::string first_degenerate;
+  int uses(int a, int b) const {
+    int n = 0;
+    for (int i = begin[a]; i < begin[a + 1]; ++i) n += to[i] == b;
+    return n;
+  }
 };
+
+bool good_face(const std::vector<int>& c, int nv) {
+  if (c.size() < 3) return false;
+  for (size_t i = 0; i < c.size(); ++i) {
+    if (c[i] < 0 || c[i] >= nv) return false;
+    for (size_t j = 0; j < i; ++j)
+      if (c[i] == c[j]) return false;
+  }
+  return true;
+}
 
 EdgeCount count_edges(const QuadMesh& q) {
   EdgeCount out;
   const int nv = q.num_vertices();
+  out.begin.assign(nv + 1, 0);
   int face = 0;
   for_each_face(q, [&](const std::vector<int>& c) {
-    bool bad = c.size() < 3;
-    for (size_t i = 0; i < c.size() && !bad; ++i) {
-      bad = c[i] < 0 || c[i] >= nv;
-      for (size_t j = 0; j < i && !bad; ++j) bad = c[i] == c[j];
-    }
-    if (bad) {
-      if (out.degenerate++ == 0)
-        out.first_degenerate = "face " + std::to_string(face) + " repeats a vertex or names one out of range";
-    } else {
-      for (size_t i = 0; i < c.size(); ++i) ++out.directed[edge_key(c[i], c[(i + 1) % c.size()])];
+    if (good_face(c, nv)) {
+      for (int v : c) ++out.begin[v + 1];
+    } else if (out.degenerate++ == 0) {
+      out.first_degenerate =
+          "face " + std::to_string(face) + " repeats a vertex or names one out of range";
     }
     ++face;
   });
+  for (int v = 0; v < nv; ++v) out.begin[v + 1] += out.begin[v];
+  out.to.resize(out.begin[nv]);
+  std::vector<int> fill(out.begin.begin(), out.begin.end() - 1);
+  for_each_face(q, [&](const std::vector<int>& c) {
+    if (!good_face(c, nv)) return;
+    for (size_t i = 0; i < c.size(); ++i) out.to[fill[c[i]]++] = c[(i + 1) % c.size()];
+  });
   return out;
+}
+
+// Calls fn(a, b, uses) once per distinct directed edge a -> b.
+template <class Fn>
+void for_each_directed(const EdgeCount& ec, const Fn& fn) {
+  for (int a = 0; a + 1 < static_cast<int>(ec.begin.size()); ++a)
+    for (int i = ec.begin[a]; i < ec.begin[a + 1]; ++i) {
+      const int b = ec.to[i];
+      bool first = true;
+      for (int j = ec.begin[a]; j < i && first; ++j) first = ec.to[j] != b;
+      if (first) fn(a, b, ec.uses(a, b));
+    }
 }
 
 }  // namespace
@@ -90,19 +117,17 @@ QuadMeshCheck check_quad_mesh(const QuadMesh& q) {
   const EdgeCount ec = count_edges(q);
   out.degenerate_faces = ec.degenerate;
   std::vector<char> used(q.num_vertices(), 0);
-  for (const auto& [key, count] : ec.directed) {
-    const int a = static_cast<int>(key >> 32), b = static_cast<int>(key & 0xffffffffu);
+  for_each_directed(ec, [&](int a, int b, int count) {
     used[a] = used[b] = 1;
     if (count > 1) {
       if (out.non_manifold_edges++ == 0 && out.first_problem.empty())
         out.first_problem = "edge " + std::to_string(a) + "-" + std::to_string(b) +
                             " is used " + std::to_string(count) + " times in the same direction";
-      continue;
+      return;
     }
-    const auto twin = ec.directed.find(edge_key(b, a));
-    if (twin == ec.directed.end()) ++out.boundary_edges;
+    if (ec.uses(b, a) == 0) ++out.boundary_edges;
     else if (a < b) ++out.interior_edges;
-  }
+  });
   for (char u : used) out.unreferenced_vertices += !u;
   if (out.first_problem.empty()) {
     if (out.non_quads > 0)
@@ -119,19 +144,14 @@ int count_irregular_vertices(const QuadMesh& q) {
   const EdgeCount ec = count_edges(q);
   std::vector<int> valence(q.num_vertices(), 0);
   std::vector<char> boundary(q.num_vertices(), 0);
-  for (const auto& [key, count] : ec.directed) {
-    const int a = static_cast<int>(key >> 32), b = static_cast<int>(key & 0xffffffffu);
-    const bool has_twin = ec.directed.count(edge_key(b, a)) > 0;
-    if (!has_twin) {
-      boundary[a] = boundary[b] = 1;
-      ++valence[a];
-      ++valence[b];
-    } else if (a < b) {
+  for_each_directed(ec, [&](int a, int b, int) {
+    const bool has_twin = ec.uses(b, a) > 0;
+    if (!has_twin) boundary[a] = boundary[b] = 1;
+    if (!has_twin || a < b) {
       ++valence[a];
       ++valence[b];
     }
-    (void)count;
-  }
+  });
   int irregular = 0;
   for (int v = 0; v < q.num_vertices(); ++v) irregular += !boundary[v] && valence[v] != 4;
   return irregular;
