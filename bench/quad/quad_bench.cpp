@@ -9,10 +9,10 @@
 // make_tri_mesh on the same mesh as the baseline measured in the same run.
 
 #include <chrono>
-#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <functional>
 
 #include "framefield/core/primitives.h"
@@ -50,7 +50,8 @@ MatXd affine_uv(const TriMesh& mesh, double scale) {
   MatXd uv(3 * mesh.num_faces(), 2);
   for (int f = 0; f < mesh.num_faces(); ++f)
     for (int k = 0; k < 3; ++k)
-      uv.row(3 * f + k) = (A * mesh.V.row(mesh.F(f, k)).head<2>().transpose() + Vec2(0.31, 0.17)).transpose();
+      uv.row(3 * f + k) =
+          (A * mesh.V.row(mesh.F(f, k)).head<2>().transpose() + Vec2(0.31, 0.17)).transpose();
   return uv;
 }
 
@@ -81,7 +82,8 @@ int main(int argc, char** argv) {
   }
   const TriMesh mesh = make_grid(n, n);
   double base_cpu = 0.0;
-  const double base = best_of(3, [&] { make_grid(n, n); }, &base_cpu);
+  const double base = best_of(
+      3, [&] { make_grid(n, n); }, &base_cpu);
   std::printf("mesh: %d triangles; baseline make_grid (builds the TriMesh) %.3f s (cpu %.3f s)\n",
               mesh.num_faces(), base, base_cpu);
   // About one quad per 3 triangles: n^2 / 1.5 quads over the unit square.
@@ -93,12 +95,13 @@ int main(int argc, char** argv) {
   const Case cases[] = {{"affine map", affine_uv(mesh, scale)},
                         {"a chart per face", scramble(affine_uv(mesh, scale))},
                         {"affine map, 3x finer", affine_uv(mesh, 3.0 * scale)}};
-  std::printf("%-22s %8s %9s %8s %8s %10s %8s\n", "case", "quads", "non-quads", "seconds",
-              "cpu s", "cpu ratio", "kquad/s");
+  std::printf("%-22s %8s %9s %8s %8s %10s %8s\n", "case", "quads", "non-quads", "seconds", "cpu s",
+              "cpu ratio", "kquad/s");
   for (const Case& c : cases) {
     QuadExtraction r;
     double cpu = 0.0;
-    const double t = best_of(3, [&] { r = extract_quads(mesh, c.uv); }, &cpu);
+    const double t = best_of(
+        3, [&] { r = extract_quads(mesh, c.uv); }, &cpu);
     std::printf("%-22s %8d %9d %8.3f %8.3f %10.2f %8.0f\n", c.name, r.stats.quads,
                 r.stats.non_quads, t, cpu, cpu / base_cpu, r.stats.quads / cpu / 1e3);
   }

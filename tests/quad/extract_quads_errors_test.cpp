@@ -24,7 +24,9 @@ std::string error_of(const TriMesh& mesh, const MatXd& uv, const QuadExtractionO
   return "";
 }
 
-MappedMesh square() { return mapped_grid(4, 4, 4, 4, Mat2::Identity()); }
+MappedMesh square() {
+  return mapped_grid(4, 4, 4, 4, Mat2::Identity());
+}
 
 }  // namespace
 

@@ -127,9 +127,11 @@ TEST(ExtractQuads, TransitionsAcrossACutInsideAPlanarMesh) {
       MatXd uv = m.corner_uv;
       for (int f = 0; f < m.mesh.num_faces(); ++f) {
         const double cx = (m.mesh.V(m.mesh.F(f, 0), 0) + m.mesh.V(m.mesh.F(f, 1), 0) +
-                           m.mesh.V(m.mesh.F(f, 2), 0)) / 3.0;
+                           m.mesh.V(m.mesh.F(f, 2), 0)) /
+                          3.0;
         if (cx > 2.0)
-          for (int c = 0; c < 3; ++c) uv.row(3 * f + c) = (rot90(uv.row(3 * f + c), k) + t).transpose();
+          for (int c = 0; c < 3; ++c)
+            uv.row(3 * f + c) = (rot90(uv.row(3 * f + c), k) + t).transpose();
       }
       const QuadExtraction r = extract_quads(m.mesh, uv);
       const std::string what = "k = " + std::to_string(k);
@@ -140,8 +142,8 @@ TEST(ExtractQuads, TransitionsAcrossACutInsideAPlanarMesh) {
 }
 
 TEST(ExtractQuads, CubeHasSixNSquaredQuadsAndEightValenceThreeVertices) {
-  for (const auto& [m, n] : {std::pair(1, 1), std::pair(1, 3), std::pair(2, 2), std::pair(2, 3),
-                             std::pair(3, 4)}) {
+  for (const auto& [m, n] :
+       {std::pair(1, 1), std::pair(1, 3), std::pair(2, 2), std::pair(2, 3), std::pair(3, 4)}) {
     const MappedMesh c = cube(m, n);
     const QuadExtraction r = extract_quads(c.mesh, c.corner_uv);
     const std::string what = std::to_string(12 * m * m) + " triangles, n = " + std::to_string(n);
@@ -278,9 +280,8 @@ TEST(ExtractQuads, BoundaryOffTheIsolinesIsClippedAndCovered) {
     const double s = 4.3;
     const Vec2 shift(0.37, 0.61);
     const Mat2 R = Eigen::Rotation2Dd(angle).toRotationMatrix();
-    const MatXd uv = corner_uv_of(m.mesh, [&](const Vec3& p) {
-      return Vec2(s * R * p.head<2>() + shift);
-    });
+    const MatXd uv =
+        corner_uv_of(m.mesh, [&](const Vec3& p) { return Vec2(s * R * p.head<2>() + shift); });
     const QuadExtraction r = extract_quads(m.mesh, uv);
     const std::string what = "angle " + std::to_string(angle);
     EXPECT_NEAR(xy_area(r.mesh), 1.0, 1e-12) << what;

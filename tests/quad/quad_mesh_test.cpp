@@ -65,8 +65,8 @@ TEST(QuadMesh, IrregularVerticesOfTheTorusGridAreNone) {
   q.V = MatXd::Zero(n * n, 3);
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i)
-      q.quads.push_back({j * n + i, j * n + (i + 1) % n, ((j + 1) % n) * n + (i + 1) % n,
-                         ((j + 1) % n) * n + i});
+      q.quads.push_back(
+          {j * n + i, j * n + (i + 1) % n, ((j + 1) % n) * n + (i + 1) % n, ((j + 1) % n) * n + i});
   EXPECT_EQ(count_irregular_vertices(q), 0);
   EXPECT_TRUE(check_quad_mesh(q).valid());
   const MappedMesh c = cube(1, 2);

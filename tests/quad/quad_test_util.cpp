@@ -53,8 +53,8 @@ MappedMesh cube(int m, int n) {
   std::vector<std::array<int, 3>> tris;
   std::vector<std::array<Vec2, 3>> uvs;
   auto id = [&](const Vec3& p) {
-    const auto key = std::make_tuple(std::lround(p.x() * m), std::lround(p.y() * m),
-                                     std::lround(p.z() * m));
+    const auto key =
+        std::make_tuple(std::lround(p.x() * m), std::lround(p.y() * m), std::lround(p.z() * m));
     const auto it = ids.find(key);
     if (it != ids.end()) return it->second;
     ids[key] = static_cast<int>(pos.size());

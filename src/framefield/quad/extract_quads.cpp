@@ -183,8 +183,10 @@ QuadExtraction extract_quads(const TriMesh& mesh, const MatXd& corner_uv,
     bool quad = f.size() == 4;
     for (size_t i = 0; i < f.size() && quad; ++i)
       for (size_t j = 0; j < i && quad; ++j) quad = f[i] != f[j];
-    if (quad) q.quads.push_back({f[0], f[1], f[2], f[3]});
-    else q.polygons.push_back(std::move(f));
+    if (quad)
+      q.quads.push_back({f[0], f[1], f[2], f[3]});
+    else
+      q.polygons.push_back(std::move(f));
   }
   out.stats.quads = static_cast<int>(q.quads.size());
   out.stats.non_quads = static_cast<int>(q.polygons.size());

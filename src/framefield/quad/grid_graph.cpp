@@ -91,8 +91,9 @@ class Builder {
     double area = 0.0, boundary = 0.0;
     const double s2 = double(S_) * double(S_);
     for (int f = 0; f < mesh_.num_faces(); ++f)
-      area += std::abs(double(orient(map_.corner_uv(f, 0), map_.corner_uv(f, 1),
-                                     map_.corner_uv(f, 2)))) / (2.0 * s2);
+      area += std::abs(double(
+                  orient(map_.corner_uv(f, 0), map_.corner_uv(f, 1), map_.corner_uv(f, 2)))) /
+              (2.0 * s2);
     for (int e = 0; e < mesh_.num_edges(); ++e) {
       if (!mesh_.is_boundary_edge(e)) continue;
       const int f = mesh_.EF(e, 0);
@@ -126,8 +127,7 @@ class Builder {
     g.integer = is_multiple(g.p.u, S_) && is_multiple(g.p.v, S_);
     const bool boundary = mesh_.boundary_vertex(w);
     const bool corner = boundary && is_corner(w);
-    if (!g.integer && !corner &&
-        !(boundary && (is_multiple(g.p.u, S_) || is_multiple(g.p.v, S_))))
+    if (!g.integer && !corner && !(boundary && (is_multiple(g.p.u, S_) || is_multiple(g.p.v, S_))))
       return;
     if (boundary) g.slots.push_back(boundary_slot(Slot::kForward));
     int grid = 0;
@@ -230,8 +230,10 @@ class Builder {
     std::vector<int>& on_edge = graph_.boundary_points[e];
     // Integer points: iterate the axis with the smaller non-zero extent (or the only one).
     int axis = 0;
-    if (d.u == 0) axis = 1;
-    else if (d.v != 0 && std::abs(d.v) < std::abs(d.u)) axis = 1;
+    if (d.u == 0)
+      axis = 1;
+    else if (d.v != 0 && std::abs(d.v) < std::abs(d.u))
+      axis = 1;
     for (int ax = 0; ax < 2; ++ax) {
       if (d[ax] == 0) continue;
       if (ax != axis && !boundary) continue;
@@ -310,7 +312,8 @@ class Builder {
     IPoint c[3];
     for (int k = 0; k < 3; ++k) c[k] = map_.corner_uv(f, k);
     int64_t first, last;
-    const int64_t umin = std::min({c[0].u, c[1].u, c[2].u}), umax = std::max({c[0].u, c[1].u, c[2].u});
+    const int64_t umin = std::min({c[0].u, c[1].u, c[2].u}),
+                  umax = std::max({c[0].u, c[1].u, c[2].u});
     open_range(umin, umax, S_, first, last);
     for (int64_t i = first; i <= last; ++i) {
       const int64_t x = i * S_;
@@ -319,8 +322,9 @@ class Builder {
         const IPoint& p = c[k];
         const IPoint& q = c[(k + 1) % 3];
         if ((p.u <= x && x <= q.u) || (q.u <= x && x <= p.u)) {
-          const double y = p.u == q.u ? double(p.v)
-                                      : double(p.v) + double(q.v - p.v) * double(x - p.u) / double(q.u - p.u);
+          const double y =
+              p.u == q.u ? double(p.v)
+                         : double(p.v) + double(q.v - p.v) * double(x - p.u) / double(q.u - p.u);
           lo = std::min(lo, y);
           hi = std::max(hi, y);
         }
@@ -381,8 +385,10 @@ int GridGraph::find(const GraphKey& key) const {
     int lo = face_begin[key.element], hi = face_begin[key.element + 1];
     while (lo < hi) {  // ids are consecutive: binary search on them directly
       const int mid = lo + (hi - lo) / 2;
-      if (less(mid, key)) lo = mid + 1;
-      else hi = mid;
+      if (less(mid, key))
+        lo = mid + 1;
+      else
+        hi = mid;
     }
     return lo < face_begin[key.element + 1] && !key_less(key, key_of(vertices[lo])) ? lo : -1;
   }
@@ -402,11 +408,17 @@ IPoint slot_target(const TriMesh& mesh, const GridMap& map, const GraphVertex& g
   const int moving = s.dir & 1, sgn = s.dir < 2 ? 1 : -1;
   IPoint p;
   switch (g.type) {
-    case GraphVertex::kInFace: p = g.p; break;
-    case GraphVertex::kOnEdge:
-      p = mesh.EF(g.element, 0) == s.face ? g.p : map.across(mesh, g.element, mesh.EF(g.element, 0)).apply(g.p);
+    case GraphVertex::kInFace:
+      p = g.p;
       break;
-    case GraphVertex::kAtVertex: p = map.corner_uv(s.face, s.corner); break;
+    case GraphVertex::kOnEdge:
+      p = mesh.EF(g.element, 0) == s.face
+              ? g.p
+              : map.across(mesh, g.element, mesh.EF(g.element, 0)).apply(g.p);
+      break;
+    case GraphVertex::kAtVertex:
+      p = map.corner_uv(s.face, s.corner);
+      break;
     case GraphVertex::kCrossing: {  // boundary edge: s.face is EF(e,0), dir along the line
       const int64_t m = next_multiple(g.num, g.den, S, sgn);
       return g.axis == 0 ? IPoint{g.value, m} : IPoint{m, g.value};
@@ -425,7 +437,8 @@ bool resolve_landing(const TriMesh& mesh, const GridMap& map, const GridGraph& g
   int face = -1, dir = back;
   bool by_dir0 = false;
   switch (l.kind) {
-    case Landing::kFail: return false;
+    case Landing::kFail:
+      return false;
     case Landing::kFace:
       key = {GraphVertex::kInFace, l.element, l.point.u, l.point.v};
       face = l.face;
@@ -433,7 +446,8 @@ bool resolve_landing(const TriMesh& mesh, const GridMap& map, const GridGraph& g
     case Landing::kEdge: {
       key = {GraphVertex::kOnEdge, l.element, l.point.u, l.point.v};
       by_dir0 = true;
-      if (mesh.EF(l.element, 0) != l.face) dir = map.across(mesh, l.element, l.face).apply_dir(back);
+      if (mesh.EF(l.element, 0) != l.face)
+        dir = map.across(mesh, l.element, l.face).apply_dir(back);
       break;
     }
     case Landing::kBoundaryEdge: {

@@ -38,9 +38,9 @@ struct GraphVertex {
   int element = -1;  ///< face, edge or vertex
   IPoint p;          ///< the point (not kCrossing), in the element's chart
   bool integer = true;
-  int axis = -1;        ///< kCrossing: the iso-line is coordinate `axis` = value (edge chart)
+  int axis = -1;  ///< kCrossing: the iso-line is coordinate `axis` = value (edge chart)
   int64_t value = 0;
-  i128 num = 0, den = 1;  ///< kCrossing: the other coordinate, num / den
+  i128 num = 0, den = 1;    ///< kCrossing: the other coordinate, num / den
   std::vector<Slot> slots;  ///< counter-clockwise
 };
 

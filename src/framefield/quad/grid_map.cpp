@@ -12,10 +12,14 @@ namespace {
 
 Vec2 rotate_d(const Vec2& p, int k) {
   switch (k & 3) {
-    case 0: return p;
-    case 1: return {-p.y(), p.x()};
-    case 2: return {-p.x(), -p.y()};
-    default: return {p.y(), -p.x()};
+    case 0:
+      return p;
+    case 1:
+      return {-p.y(), p.x()};
+    case 2:
+      return {-p.x(), -p.y()};
+    default:
+      return {p.y(), -p.x()};
   }
 }
 
@@ -29,9 +33,8 @@ void check_input(const TriMesh& mesh, const MatXd& uv, double tolerance, const s
   if (mesh.num_faces() == 0) throw InvalidInput(what + ": the mesh has no faces");
   if (uv.rows() != 3 * static_cast<Eigen::Index>(mesh.num_faces()) || uv.cols() != 2)
     throw InvalidInput(what + ": corner_uv must be #F*3 x 2 = " +
-                       std::to_string(3 * static_cast<long long>(mesh.num_faces())) +
-                       " x 2, got " + std::to_string(uv.rows()) + " x " +
-                       std::to_string(uv.cols()));
+                       std::to_string(3 * static_cast<long long>(mesh.num_faces())) + " x 2, got " +
+                       std::to_string(uv.rows()) + " x " + std::to_string(uv.cols()));
   if (!(tolerance > 0.0 && tolerance < 0.25))
     throw InvalidInput(what + ": seam_tolerance must be in (0, 0.25), got " +
                        std::to_string(tolerance));
@@ -40,8 +43,7 @@ void check_input(const TriMesh& mesh, const MatXd& uv, double tolerance, const s
       const double x = uv(r, c);
       if (std::isfinite(x) && std::abs(x) <= kMaxGridCoordinate) continue;
       const std::string where = "corner_uv row " + std::to_string(r) + " (face " +
-                                std::to_string(r / 3) + ", corner " + std::to_string(r % 3) +
-                                ")";
+                                std::to_string(r / 3) + ", corner " + std::to_string(r % 3) + ")";
       if (!std::isfinite(x)) throw InvalidInput(what + ": " + where + " is not finite");
       {
         std::ostringstream msg;
@@ -66,8 +68,8 @@ ChartMap derive_transition(const TriMesh& mesh, const MatXd& uv, int e, double t
   for (int k = 0; k < 4; ++k) {
     const Vec2 ra = rotate_d(p1a, k), rb = rotate_d(p1b, k);
     const Vec2 t = (p0a - ra).array().round().matrix();
-    const double residual = std::max((ra + t - p0a).cwiseAbs().maxCoeff(),
-                                     (rb + t - p0b).cwiseAbs().maxCoeff());
+    const double residual =
+        std::max((ra + t - p0a).cwiseAbs().maxCoeff(), (rb + t - p0b).cwiseAbs().maxCoeff());
     if (residual < best) {
       best = residual;
       out.k = k;
@@ -76,8 +78,8 @@ ChartMap derive_transition(const TriMesh& mesh, const MatXd& uv, int e, double t
   }
   if (best > tolerance) {
     std::ostringstream msg;
-    msg << what << ": the map is not seamless across edge " << e << " (vertices " << a << "-"
-        << b << ", faces " << f0 << " and " << f1
+    msg << what << ": the map is not seamless across edge " << e << " (vertices " << a << "-" << b
+        << ", faces " << f0 << " and " << f1
         << "): no rotation by k*90 degrees and integer translation maps one side onto the "
            "other (best mismatch "
         << best << " > seam_tolerance " << tolerance << ")";
@@ -174,9 +176,12 @@ GridMap make_grid_map(const TriMesh& mesh, const MatXd& corner_uv, double tolera
         // Cone point c = R^k c + t: (I - R^k) c = t. Twice c is integral in grid units.
         const IPoint t = hol.t;
         IPoint c2;  // 2c in fixed point
-        if (hol.k == 2) c2 = t;
-        else if (hol.k == 1) c2 = {t.u - t.v, t.u + t.v};  // 2 (I - R)^-1 = [[1, -1], [1, 1]]
-        else c2 = {t.u + t.v, t.v - t.u};                  // 2 (I - R^3)^-1 = [[1, 1], [-1, 1]]
+        if (hol.k == 2)
+          c2 = t;
+        else if (hol.k == 1)
+          c2 = {t.u - t.v, t.u + t.v};  // 2 (I - R)^-1 = [[1, -1], [1, 1]]
+        else
+          c2 = {t.u + t.v, t.v - t.u};  // 2 (I - R^3)^-1 = [[1, 1], [-1, 1]]
         const IPoint c{c2.u / 2, c2.v / 2};
         const double du = std::abs(double(c.u) / S - x.x()), dv = std::abs(double(c.v) / S - x.y());
         std::ostringstream msg;

@@ -8,8 +8,8 @@ namespace {
 // Where a line leaves a face. The line is v = c in normalised coordinates (the face's
 // chart rotated so that the direction of travel is +u); corners counter-clockwise.
 struct Exit {
-  int corner = -1;  // leaves through this corner
-  int edge = -1;    // or through the interior of edge (edge, edge + 1)
+  int corner = -1;        // leaves through this corner
+  int edge = -1;          // or through the interior of edge (edge, edge + 1)
   i128 num = 0, den = 1;  // u of the crossing with that edge, num / den, den > 0
 };
 
@@ -30,7 +30,8 @@ bool face_exit(const IPoint a[3], int64_t c, Exit& out) {
   if (zeros == 1) {
     const int j = s[0] == 0 ? 0 : (s[1] == 0 ? 1 : 2);
     const int p = (j + 1) % 3, q = (j + 2) % 3;
-    if (s[p] < 0 && s[q] > 0) edge = p;  // the opposite edge is where the line leaves
+    if (s[p] < 0 && s[q] > 0)
+      edge = p;  // the opposite edge is where the line leaves
     else {
       out.corner = j;
       return true;
@@ -73,8 +74,8 @@ bool along_next_edge(const GridMap& map, int face, int corner, int dir) {
   return cross(next, d) == 0 && dot(next, d) > 0;
 }
 
-Landing trace_grid_edge(const TriMesh& mesh, const GridMap& map, int face, int dir,
-                        IPoint target, int max_steps) {
+Landing trace_grid_edge(const TriMesh& mesh, const GridMap& map, int face, int dir, IPoint target,
+                        int max_steps) {
   Landing out;
   int g = face, d = dir;
   IPoint q = target;
@@ -85,8 +86,8 @@ Landing trace_grid_edge(const TriMesh& mesh, const GridMap& map, int face, int d
     const IPoint qn = rotate(q, -d);
     Exit ex;
     if (!face_exit(a, qn.v, ex)) return out;
-    const bool reached = ex.corner >= 0 ? a[ex.corner].u >= qn.u
-                                        : ex.num >= static_cast<i128>(qn.u) * ex.den;
+    const bool reached =
+        ex.corner >= 0 ? a[ex.corner].u >= qn.u : ex.num >= static_cast<i128>(qn.u) * ex.den;
     out.face = g;
     out.dir = d;
     if (reached) {  // the target is in the closure of g

@@ -28,14 +28,14 @@ struct Landing {
   int face = -1;    ///< face the trace arrived through
   int corner = -1;  ///< kVertex, kBoundaryVertex: local corner of the vertex in `face`
   int dir = 0;      ///< direction of travel (0..3) in the chart of `face`
-  IPoint point;     ///< kFace, kEdge: the target; kBoundaryEdge: a point of the line (chart of `face`)
+  IPoint point;  ///< kFace, kEdge: the target; kBoundaryEdge: a point of the line (chart of `face`)
 };
 
 /// Traces from a point of face `face` (inside it or on its boundary, such that direction
 /// `dir` enters the face or runs along one of its edges) along `dir` to `target`, given in
 /// the chart of `face`. Gives up after `max_steps` faces.
-Landing trace_grid_edge(const TriMesh& mesh, const GridMap& map, int face, int dir,
-                        IPoint target, int max_steps);
+Landing trace_grid_edge(const TriMesh& mesh, const GridMap& map, int face, int dir, IPoint target,
+                        int max_steps);
 
 /// True if grid direction `dir` (chart of `face`) lies in the half-open corner sector of
 /// `face` at its corner `corner`: from the edge corner -> next (included) counter-clockwise

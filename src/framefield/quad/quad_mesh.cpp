@@ -1,9 +1,9 @@
 #include "framefield/quad/quad_mesh.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
-#include <algorithm>
 
 #include "framefield/core/error.h"
 #include "framefield/core/file_io.h"
@@ -121,12 +121,14 @@ QuadMeshCheck check_quad_mesh(const QuadMesh& q) {
     used[a] = used[b] = 1;
     if (count > 1) {
       if (out.non_manifold_edges++ == 0 && out.first_problem.empty())
-        out.first_problem = "edge " + std::to_string(a) + "-" + std::to_string(b) +
-                            " is used " + std::to_string(count) + " times in the same direction";
+        out.first_problem = "edge " + std::to_string(a) + "-" + std::to_string(b) + " is used " +
+                            std::to_string(count) + " times in the same direction";
       return;
     }
-    if (ec.uses(b, a) == 0) ++out.boundary_edges;
-    else if (a < b) ++out.interior_edges;
+    if (ec.uses(b, a) == 0)
+      ++out.boundary_edges;
+    else if (a < b)
+      ++out.interior_edges;
   });
   for (char u : used) out.unreferenced_vertices += !u;
   if (out.first_problem.empty()) {

@@ -14,8 +14,8 @@ namespace framefield {
 
 /// Where a quad vertex lies on the triangle mesh it was extracted from.
 struct SurfacePoint {
-  int face = -1;                      ///< triangle index
-  Vec3 bary = Vec3(1.0, 0.0, 0.0);    ///< barycentric coordinates of corners 0, 1, 2 (sum 1)
+  int face = -1;                    ///< triangle index
+  Vec3 bary = Vec3(1.0, 0.0, 0.0);  ///< barycentric coordinates of corners 0, 1, 2 (sum 1)
 };
 
 struct QuadMesh {
@@ -44,11 +44,12 @@ MatXd map_to_mesh(const QuadMesh& quads, const MatXd& V, const MatXi& F);
 /// What check_quad_mesh() found.
 struct QuadMeshCheck {
   int quads = 0;
-  int non_quads = 0;              ///< polygons
-  int interior_edges = 0;         ///< edges shared by two faces in opposite directions
-  int boundary_edges = 0;         ///< edges of one face
-  int non_manifold_edges = 0;     ///< a directed edge used twice: inconsistent orientation or > 2 faces
-  int degenerate_faces = 0;       ///< faces repeating a vertex, or with a bad index
+  int non_quads = 0;       ///< polygons
+  int interior_edges = 0;  ///< edges shared by two faces in opposite directions
+  int boundary_edges = 0;  ///< edges of one face
+  int non_manifold_edges =
+      0;                     ///< a directed edge used twice: inconsistent orientation or > 2 faces
+  int degenerate_faces = 0;  ///< faces repeating a vertex, or with a bad index
   int unreferenced_vertices = 0;  ///< vertices no face uses
   std::string first_problem;      ///< empty if valid()
   /// Pure quads, edge-manifold, consistently oriented, every vertex used.
