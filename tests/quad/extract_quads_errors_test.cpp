@@ -108,7 +108,17 @@ TEST(ExtractQuadsErrors, TooManyGridPointsIsRefusedNotAllocated) {
   const MappedMesh m = square();
   QuadExtractionOptions o;
   o.max_grid_points = 1000;
-  // 4e6 cells: refused once the count passes the limit.
+  // 4e6 cells: refused before the search, from the UV area.
   const std::string msg = error_of(m.mesh, 500.0 * m.corner_uv, o);
   EXPECT_NE(msg.find("more than 1000 grid points"), std::string::npos) << msg;
+  // 1600 cells: found to be too many during the search.
+  o.max_grid_points = 1500;
+  EXPECT_NE(error_of(m.mesh, 10.0 * m.corner_uv, o).find("more than 1500"), std::string::npos);
+  // Slivers of no area spanning many grid lines: the search itself is bounded.
+  MatXd sliver = m.corner_uv;
+  for (Eigen::Index r = 0; r < sliver.rows(); ++r) sliver.row(r) << 4e6 * sliver(r, 0), 0.5;
+  // (36 edges crossing 4e6 lines each: past the budget of 16 * 10 + 1e8 steps.)
+  o.max_grid_points = 10;
+  const std::string thin = error_of(m.mesh, sliver, o);
+  EXPECT_NE(thin.find("more than 10 grid points"), std::string::npos) << thin;
 }

@@ -7,6 +7,25 @@
 namespace framefield {
 namespace test {
 
+namespace {
+
+// A mapped mesh from lists of positions, triangles and their corner UVs.
+MappedMesh from_lists(const std::vector<Vec3>& pos, const std::vector<std::array<int, 3>>& tris,
+                      const std::vector<std::array<Vec2, 3>>& uvs) {
+  MatXd V(pos.size(), 3);
+  for (size_t i = 0; i < pos.size(); ++i) V.row(i) = pos[i].transpose();
+  MatXi F(tris.size(), 3);
+  MatXd UV(3 * tris.size(), 2);
+  for (size_t t = 0; t < tris.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      F(t, k) = tris[t][k];
+      UV.row(3 * t + k) = uvs[t][k].transpose();
+    }
+  return {make_tri_mesh(V, F), UV};
+}
+
+}  // namespace
+
 MappedMesh mapped_grid(int nx, int ny, double umax, double vmax, const Mat2& B) {
   MatXd V((nx + 1) * (ny + 1), 3);
   MatXd UV((nx + 1) * (ny + 1), 2);
@@ -75,16 +94,7 @@ MappedMesh cube(int m, int n) {
         tris.push_back({v[0], v[2], v[3]});
         uvs.push_back({n * st[0], n * st[2], n * st[3]});
       }
-  MatXd V(pos.size(), 3);
-  for (size_t i = 0; i < pos.size(); ++i) V.row(i) = pos[i].transpose();
-  MatXi F(tris.size(), 3);
-  MatXd UV(3 * tris.size(), 2);
-  for (size_t t = 0; t < tris.size(); ++t)
-    for (int k = 0; k < 3; ++k) {
-      F(t, k) = tris[t][k];
-      UV.row(3 * t + k) = uvs[t][k].transpose();
-    }
-  return {make_tri_mesh(V, F), UV};
+  return from_lists(pos, tris, uvs);
 }
 
 MappedMesh cylinder(int nt, int nz, double h, int around, int up) {
@@ -155,16 +165,7 @@ MappedMesh pillowcase(int nx, int ny, double a, double b) {
                          Vec2(a * ci[q] / nx, s * b * cj[q] / ny)});
         }
       }
-  MatXd V(pos.size(), 3);
-  for (size_t i = 0; i < pos.size(); ++i) V.row(i) = pos[i].transpose();
-  MatXi F(tris.size(), 3);
-  MatXd UV(3 * tris.size(), 2);
-  for (size_t t = 0; t < tris.size(); ++t)
-    for (int k = 0; k < 3; ++k) {
-      F(t, k) = tris[t][k];
-      UV.row(3 * t + k) = uvs[t][k].transpose();
-    }
-  return {make_tri_mesh(V, F), UV};
+  return from_lists(pos, tris, uvs);
 }
 
 MappedMesh torus(int nt, int np, int around, int across) {

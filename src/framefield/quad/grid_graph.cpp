@@ -62,7 +62,10 @@ class Builder {
   GridGraph build() {
     const int nv = mesh_.num_vertices(), ne = mesh_.num_edges(), nf = mesh_.num_faces();
     graph_.vertex_node.assign(nv, -1);
-    graph_.vertices.reserve(estimate_points());
+    const double estimate = estimate_points();
+    if (estimate > 1.1 * double(max_points_) + 64.0) refuse();
+    graph_.vertices.reserve(
+        static_cast<size_t>(std::min({estimate, double(max_points_), double(1 << 22)})));
     for (int w = 0; w < nv; ++w) add_vertex_point(w);
     graph_.edge_begin.assign(ne + 1, 0);
     for (int e = 0; e < ne; ++e) {
@@ -86,8 +89,20 @@ class Builder {
   }
 
  private:
-  // About the number of grid points: UV area plus half the boundary length, in cells.
-  size_t estimate_points() const {
+  [[noreturn]] void refuse() const {
+    throw InvalidInput("extract_quads: the map has more than " + std::to_string(max_points_) +
+                       " grid points (max_grid_points); is its scale right?");
+  }
+
+  // Counts loop iterations of the point search, so that slivers spanning many grid lines
+  // cannot make it run for ever either.
+  void charge(int64_t n) {
+    work_ += n;
+    if (work_ > 16 * max_points_ + 100000000) refuse();
+  }
+
+  // About the number of grid points: UV area plus the boundary length, in cells.
+  double estimate_points() const {
     double area = 0.0, boundary = 0.0;
     const double s2 = double(S_) * double(S_);
     for (int f = 0; f < mesh_.num_faces(); ++f)
@@ -103,16 +118,13 @@ class Builder {
           boundary += (std::abs(double(d.u)) + std::abs(double(d.v))) / double(S_);
         }
     }
-    const double estimate = 1.05 * (area + boundary) + 16.0;
-    return static_cast<size_t>(std::min({estimate, double(max_points_), double(1 << 22)}));
+    return area + boundary + 16.0;
   }
 
   int size() const { return static_cast<int>(graph_.vertices.size()); }
 
   void add(GraphVertex&& g) {
-    if (static_cast<long long>(graph_.vertices.size()) >= max_points_)
-      throw InvalidInput("extract_quads: the map has more than " + std::to_string(max_points_) +
-                         " grid points (max_grid_points); is its scale right?");
+    if (static_cast<long long>(graph_.vertices.size()) >= max_points_) refuse();
     if (g.type == GraphVertex::kAtVertex) graph_.vertex_node[g.element] = size();
     graph_.vertices.push_back(std::move(g));
   }
@@ -240,6 +252,7 @@ class Builder {
       const int other = 1 - ax;
       int64_t first, last;
       open_range(a[ax], b[ax], S_, first, last);
+      charge(last - first + 1);
       for (int64_t k = first; k <= last; ++k) {
         const int64_t x = k * S_;
         // other coordinate = a[other] + (x - a[ax]) d[other] / d[ax] = num / den
@@ -315,6 +328,7 @@ class Builder {
     const int64_t umin = std::min({c[0].u, c[1].u, c[2].u}),
                   umax = std::max({c[0].u, c[1].u, c[2].u});
     open_range(umin, umax, S_, first, last);
+    charge(last - first + 1);
     for (int64_t i = first; i <= last; ++i) {
       const int64_t x = i * S_;
       double lo = 1e300, hi = -1e300;
@@ -332,6 +346,7 @@ class Builder {
       if (lo > hi) continue;
       const int64_t j0 = static_cast<int64_t>(std::floor(lo / double(S_))) - 1;
       const int64_t j1 = static_cast<int64_t>(std::ceil(hi / double(S_))) + 1;
+      charge(j1 - j0 + 1);
       for (int64_t j = j0; j <= j1; ++j) {
         const IPoint q{x, j * S_};
         if (orient(c[0], c[1], q) <= 0 || orient(c[1], c[2], q) <= 0 || orient(c[2], c[0], q) <= 0)
@@ -356,6 +371,7 @@ class Builder {
   const int64_t S_;
   const long long max_points_;
   const double corner_radians_;
+  long long work_ = 0;
   GridGraph graph_;
 };
 
