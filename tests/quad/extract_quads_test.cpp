@@ -312,6 +312,33 @@ TEST(ExtractQuads, BoundaryOffTheIsolinesIsClippedAndCovered) {
   }
 }
 
+TEST(ExtractQuads, IsolinesThroughBoundaryVertices) {
+  // u = x + y / 4 on [0, 4]^2 meshed with unit squares: the boundary x = 0 is no iso-line,
+  // but its vertices (0, 0) and (0, 4) lie on u = 0 and u = 1; v = y + 1/2 puts the
+  // crossings of the vertical boundaries inside edges, and the top and bottom are no
+  // iso-lines either. With a chart per face too.
+  const MappedMesh m = mapped_grid(4, 4, 4, 4, Mat2::Identity());
+  const MatXd uv =
+      corner_uv_of(m.mesh, [](const Vec3& p) { return Vec2(p.x() + 0.25 * p.y(), p.y() + 0.5); });
+  for (unsigned seed = 0; seed < 4; ++seed) {
+    const QuadExtraction r = extract_quads(m.mesh, seed == 0 ? uv : scramble_charts(uv, seed));
+    const std::string what = "seed " + std::to_string(seed);
+    EXPECT_NEAR(xy_area(r.mesh), 16.0, 1e-12) << what;
+    const QuadMeshCheck check = check_quad_mesh(r.mesh);
+    EXPECT_EQ(check.non_manifold_edges + check.degenerate_faces, 0) << what;
+    EXPECT_EQ(r.stats.broken_edge_traces, 0) << what;
+    // Cells [i, i+1] x [j, j+1] inside y / 4 <= u <= 4 + y / 4 (y = v - 1/2, 0 <= y <= 4).
+    int inside = 0;
+    for (int j = 1; j <= 3; ++j)
+      for (int i = 0; i <= 4; ++i) {
+        const double y0 = j - 0.5, y1 = j + 0.5;  // y range of the cell
+        inside += i >= y1 / 4 && i + 1 <= 4 + y0 / 4;
+      }
+    EXPECT_GE(r.stats.quads, inside) << what;
+    EXPECT_EQ(r.mesh.num_faces(), 5 * 5) << what;  // u spans 5 columns, v 5 rows
+  }
+}
+
 TEST(ExtractQuads, FlippedUvTrianglesAreCountedAndSkipped) {
   const MappedMesh m = mapped_grid(8, 8, 4, 4, Mat2::Identity());
   MatXd uv = m.corner_uv;
