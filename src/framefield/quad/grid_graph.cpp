@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "framefield/core/error.h"
 
@@ -55,7 +56,10 @@ class Builder {
         map_(map),
         S_(map.scale),
         max_points_(max_points),
-        corner_radians_(corner_degrees * M_PI / 180.0) {
+        corner_radians_(corner_degrees * M_PI / 180.0),
+        budget_(max_points > (std::numeric_limits<long long>::max() - 100000000) / 16
+                    ? std::numeric_limits<long long>::max()
+                    : 16 * max_points + 100000000) {
     graph_.boundary_points.resize(mesh.num_edges());
   }
 
@@ -98,7 +102,7 @@ class Builder {
   // cannot make it run for ever either.
   void charge(int64_t n) {
     work_ += n;
-    if (work_ > 16 * max_points_ + 100000000) refuse();
+    if (work_ > budget_) refuse();
   }
 
   // About the number of grid points: UV area plus the boundary length, in cells.
@@ -371,6 +375,7 @@ class Builder {
   const int64_t S_;
   const long long max_points_;
   const double corner_radians_;
+  const long long budget_;
   long long work_ = 0;
   GridGraph graph_;
 };
