@@ -1,7 +1,5 @@
 #include "framefield/field/frame_field_interpolation.h"
 
-#include <Eigen/OrderingMethods>
-#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -11,6 +9,7 @@
 #include "framefield/core/error.h"
 #include "framefield/core/frame.h"
 #include "framefield/core/sparse_solver.h"
+#include "framefield/field/detail/face_systems.h"
 
 namespace framefield {
 namespace {
@@ -19,24 +18,9 @@ using Complex = std::complex<double>;
 using SpMatC = Eigen::SparseMatrix<Complex>;
 using VecXc = Eigen::VectorXcd;
 
-// Checks ids are in range and unique. Returns a per-face map: constraint index or -1.
-std::vector<int> constraint_slots(const char* fn, const TriMesh& mesh,
-                                  const std::vector<int>& faces, const char* arg) {
-  const int nf = mesh.num_faces();
-  std::vector<int> slot(nf, -1);
-  for (size_t i = 0; i < faces.size(); ++i) {
-    const int f = faces[i];
-    if (f < 0 || f >= nf)
-      throw InvalidInput(std::string(fn) + ": " + arg + "[" + std::to_string(i) + "] = " +
-                         std::to_string(f) + " is out of range [0, " + std::to_string(nf) + ")");
-    if (slot[f] >= 0)
-      throw InvalidInput(std::string(fn) + ": " + arg + "[" + std::to_string(i) +
-                         "] = " + std::to_string(f) + " repeats " + arg + "[" +
-                         std::to_string(slot[f]) + "]");
-    slot[f] = static_cast<int>(i);
-  }
-  return slot;
-}
+using detail::assemble;
+using detail::constraint_slots;
+using detail::PreorderedCholesky;
 
 // Connected components of the face graph: label per face, number of components.
 std::vector<int> face_components(const TriMesh& mesh, int& count) {
@@ -64,127 +48,26 @@ std::vector<int> face_components(const TriMesh& mesh, int& count) {
 }
 
 // The unknowns of a constrained problem: the unconstrained faces of the components that
-// hold a constraint. They are numbered in a fill-reducing (AMD) elimination order of
-// their face graph; every energy below lives on that graph with the same sparsity, so
-// the ordering is computed once and the systems are assembled already permuted.
-struct FreeFaces {
-  VecXd w;                             // #E edge weights
+// hold a constraint (detail::FreeFaces), plus the components for the unconstrained ones.
+struct FreeFaces : detail::FreeFaces {
   std::vector<int> comp;               // #F component label
   int num_comps = 0;                   // number of components
   std::vector<char> constrained_comp;  // per component: 1 if it holds a constraint
-  std::vector<int> index;              // #F unknown id (elimination order) or -1
-  int count = 0;                       // number of unknowns
 };
-
-// True when edge e couples its two faces in the energies.
-bool couples(const TriMesh& mesh, const VecXd& w, int e) {
-  return mesh.EF(e, 1) >= 0 && w(e) > 0.0;
-}
 
 FreeFaces free_faces(const TriMesh& mesh, const std::vector<int>& slot,
                      const std::vector<int>& faces, const InterpolationOptions& options) {
   const int nf = mesh.num_faces();
   FreeFaces ff;
-  ff.w = face_edge_weights(mesh, options.weights);
   ff.comp = face_components(mesh, ff.num_comps);
   ff.constrained_comp.assign(ff.num_comps, 0);
   for (int f : faces) ff.constrained_comp[ff.comp[f]] = 1;
-  std::vector<int> natural(nf, -1);
-  int n = 0;
-  for (int f = 0; f < nf; ++f)
-    if (slot[f] < 0 && ff.constrained_comp[ff.comp[f]]) natural[f] = n++;
-  ff.count = n;
-  ff.index.assign(nf, -1);
-  if (n == 0) return ff;
-
-  // Symmetric pattern of the free-face graph, then its AMD ordering.
-  std::vector<Triplet> t;
-  t.reserve(static_cast<size_t>(n) + 2 * static_cast<size_t>(mesh.num_edges()));
-  for (int i = 0; i < n; ++i) t.emplace_back(i, i, 1.0);
-  for (int e = 0; e < mesh.num_edges(); ++e) {
-    if (!couples(mesh, ff.w, e)) continue;
-    const int i0 = natural[mesh.EF(e, 0)], i1 = natural[mesh.EF(e, 1)];
-    if (i0 < 0 || i1 < 0) continue;
-    t.emplace_back(i0, i1, 1.0);
-    t.emplace_back(i1, i0, 1.0);
-  }
-  SpMat pattern(n, n);
-  pattern.setFromTriplets(t.begin(), t.end());
-  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> order;
-  Eigen::AMDOrdering<int>()(pattern, order);
-  // order.indices()(k) is the natural id of the k-th unknown to eliminate.
-  std::vector<int> position(n);
-  for (int k = 0; k < n; ++k) position[order.indices()(k)] = k;
-  for (int f = 0; f < nf; ++f)
-    if (natural[f] >= 0) ff.index[f] = position[natural[f]];
+  std::vector<char> free(nf, 0);
+  for (int f = 0; f < nf; ++f) free[f] = slot[f] < 0 && ff.constrained_comp[ff.comp[f]];
+  static_cast<detail::FreeFaces&>(ff) =
+      detail::order_free_faces(mesh, free, face_edge_weights(mesh, options.weights));
   return ff;
 }
-
-// Lower triangle A and right-hand side b of the Hermitian positive definite system of
-//   min sum_e w_e |x_f0 - r(k_e) x_f1|^2,  |r| = 1 (r = 1 for a scalar energy),
-// over the free faces, the other faces fixed at `fixed` (#F values). Every free face
-// gets a diagonal entry, so all systems on `ff` share one sparsity pattern.
-template <class Scalar, class RotationFn>
-void assemble(const TriMesh& mesh, const FreeFaces& ff,
-              const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& fixed, RotationFn r,
-              Eigen::SparseMatrix<Scalar>& A, Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& b) {
-  using Eigen::numext::conj;
-  std::vector<Eigen::Triplet<Scalar>> t;
-  t.reserve(static_cast<size_t>(ff.count) + 3 * static_cast<size_t>(mesh.num_edges()));
-  for (int i = 0; i < ff.count; ++i) t.emplace_back(i, i, Scalar(0));
-  b.setZero(ff.count);
-  for (int e = 0; e < mesh.num_edges(); ++e) {
-    if (!couples(mesh, ff.w, e)) continue;
-    const int f0 = mesh.EF(e, 0), f1 = mesh.EF(e, 1);
-    const int i0 = ff.index[f0], i1 = ff.index[f1];
-    if (i0 < 0 && i1 < 0) continue;
-    const double we = ff.w(e);
-    const Scalar re = r(mesh.transport(e));
-    if (i0 >= 0) t.emplace_back(i0, i0, Scalar(we));
-    if (i1 >= 0) t.emplace_back(i1, i1, Scalar(we));
-    if (i0 >= 0 && i1 >= 0) {
-      // A(i0, i1) = -w r and A(i1, i0) = -w conj(r); keep the one below the diagonal.
-      if (i0 > i1)
-        t.emplace_back(i0, i1, -we * re);
-      else
-        t.emplace_back(i1, i0, -we * conj(re));
-    } else if (i0 >= 0) {
-      b(i0) += we * re * fixed(f1);
-    } else {
-      b(i1) += we * conj(re) * fixed(f0);
-    }
-  }
-  A.resize(ff.count, ff.count);
-  A.setFromTriplets(t.begin(), t.end());
-}
-
-// Sparse Cholesky of systems assembled by `assemble` (already in elimination order).
-// The symbolic analysis of the first system is reused for the later ones, which must
-// come from the same FreeFaces (hence have the same pattern).
-template <class Scalar>
-class PreorderedCholesky {
- public:
-  using Vec = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
-  using Mat = Eigen::SparseMatrix<Scalar>;
-
-  Vec solve(const Mat& A, const Vec& b, const std::string& what) {
-    if (!analysed_) {
-      llt_.analyzePattern(A);
-      analysed_ = true;
-    }
-    llt_.factorize(A);
-    if (llt_.info() != Eigen::Success)
-      throw SolverError(what + ": Cholesky factorisation failed (matrix not positive definite)");
-    Vec x = llt_.solve(b);
-    if (llt_.info() != Eigen::Success || !x.allFinite())
-      throw SolverError(what + ": triangular solve failed");
-    return x;
-  }
-
- private:
-  Eigen::SimplicialLLT<Mat, Eigen::Lower, Eigen::NaturalOrdering<int>> llt_;
-  bool analysed_ = false;
-};
 
 Mat2 cross_block(double k) {
   return rotation(4.0 * k);
