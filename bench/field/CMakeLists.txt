@@ -12,3 +12,15 @@ if(TARGET framefield_field)
   endif()
   framefield_warnings(bench_field)
 endif()
+
+# Curvature fields before/after (issue 8 §1): singular vertices and times, same process.
+if(TARGET framefield_field)
+  add_executable(bench_curvature_field bench_curvature_field.cpp)
+  target_link_libraries(bench_curvature_field PRIVATE framefield::field)
+  set(FRAMEFIELD_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
+      "The shared data set (meshes/*.off) read by the tests on large real meshes")
+  target_compile_definitions(bench_curvature_field PRIVATE
+    FRAMEFIELD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    FRAMEFIELD_SHARED_DATA_DIR="${FRAMEFIELD_SHARED_DATA_DIR}")
+  framefield_warnings(bench_curvature_field)
+endif()

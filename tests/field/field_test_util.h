@@ -1,6 +1,8 @@
 #pragma once
 // Helpers shared by the field tests.
 
+#include <cstdlib>
+#include <fstream>
 #include <random>
 #include <string>
 #include <vector>
@@ -14,6 +16,34 @@ namespace framefield::test {
 
 inline std::string mesh_path(const std::string& name) {
   return std::string(FRAMEFIELD_SOURCE_DIR) + "/meshes/" + name;
+}
+
+#ifdef FRAMEFIELD_SHARED_DATA_DIR
+// A mesh of the shared data set (FRAMEFIELD_SHARED_DATA_DIR/meshes), or "" when absent
+// (FRAMEFIELD_SHARED_DATA in the environment overrides the configured directory).
+inline std::string shared_mesh_path(const std::string& name) {
+  const char* env = std::getenv("FRAMEFIELD_SHARED_DATA");
+  const std::string p = std::string(env ? env : FRAMEFIELD_SHARED_DATA_DIR) + "/meshes/" + name;
+  return std::ifstream(p).good() ? p : std::string();
+}
+#endif
+
+// 1-to-4 midpoint subdivision: the same surface at twice the resolution.
+inline TriMesh subdivide_midpoint(const TriMesh& m) {
+  const int nv = m.num_vertices(), ne = m.num_edges(), nf = m.num_faces();
+  MatXd V(nv + ne, 3);
+  V.topRows(nv) = m.V;
+  for (int e = 0; e < ne; ++e) V.row(nv + e) = 0.5 * (m.V.row(m.EV(e, 0)) + m.V.row(m.EV(e, 1)));
+  MatXi F(4 * nf, 3);
+  for (int f = 0; f < nf; ++f) {
+    const int a = m.F(f, 0), b = m.F(f, 1), c = m.F(f, 2);
+    const int ab = nv + m.FE(f, 0), bc = nv + m.FE(f, 1), ca = nv + m.FE(f, 2);
+    F.row(4 * f) << a, ab, ca;
+    F.row(4 * f + 1) << ab, b, bc;
+    F.row(4 * f + 2) << ca, bc, c;
+    F.row(4 * f + 3) << ab, bc, ca;
+  }
+  return make_tri_mesh(V, F, "subdivided");
 }
 
 // Angle of B1 of face f in the global xy frame of a planar (z = 0, normal +z) mesh.

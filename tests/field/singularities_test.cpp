@@ -38,6 +38,17 @@ void expect_valid_indices(const TriMesh& m, const Singularities& s, const std::s
   EXPECT_NEAR(sum, s.index_sum, 1e-9) << what;
   EXPECT_EQ(pos, s.positive) << what;
   EXPECT_EQ(neg, s.negative) << what;
+  ASSERT_EQ(s.boundary_index.size(), m.num_vertices());
+  double bsum = 0.0;
+  for (int v = 0; v < m.num_vertices(); ++v) {
+    EXPECT_LT(quarter_residual(s.boundary_index(v)), 1e-12) << what;
+    if (!m.boundary_vertex(v)) {
+      EXPECT_EQ(s.boundary_index(v), 0.0) << what;
+    }
+    bsum += s.boundary_index(v);
+  }
+  EXPECT_NEAR(bsum, s.boundary_index_sum, 1e-9) << what;
+  EXPECT_NEAR(s.total_index_sum, euler_characteristic(m), 1e-9) << what;
 }
 
 struct ClosedMesh {
@@ -144,5 +155,64 @@ TEST(CrossFieldSingularities, RejectsBadInput) {
     FAIL();
   } catch (const InvalidInput& e) {
     EXPECT_NE(std::string(e.what()).find("theta(6)"), std::string::npos);
+  }
+}
+
+TEST(CrossFieldSingularities, RandomFieldOnOpenMeshesSumsToEulerCharacteristicWithBoundary) {
+  // Any field, aligned with the boundary or not: boundary indices are quarters and the
+  // interior and boundary indices together sum to the Euler characteristic.
+  for (const char* name : {"camelhead.off", "three_peaks.off"}) {
+    TriMesh m = read_mesh(mesh_path(name));
+    ASSERT_GT(count_boundary_loops(m), 0);
+    rotate_face_bases(m, random_angles(m.num_faces(), 4));
+    const Singularities s = cross_field_singularities(m, 10.0 * random_angles(m.num_faces(), 9));
+    expect_valid_indices(m, s, name);
+    EXPECT_GT(s.boundary_positive + s.boundary_negative, 0) << name;
+  }
+}
+
+// An L-shaped planar domain cut from a grid, the constant axis field on it.
+TEST(CrossFieldSingularities, BoundaryIndicesOfConvexAndConcaveCorners) {
+  const TriMesh grid = make_grid(8, 8);
+  std::vector<int> keep;
+  for (int f = 0; f < grid.num_faces(); ++f) {
+    Vec3 c = Vec3::Zero();
+    for (int i = 0; i < 3; ++i) c += grid.V.row(grid.F(f, i)).transpose() / 3.0;
+    if (!(c(0) > 0.5 && c(1) > 0.5)) keep.push_back(f);
+  }
+  std::vector<int> id(grid.num_vertices(), -1);
+  MatXi F(static_cast<int>(keep.size()), 3);
+  int nv = 0;
+  for (size_t k = 0; k < keep.size(); ++k)
+    for (int i = 0; i < 3; ++i) {
+      int& v = id[grid.F(keep[k], i)];
+      if (v < 0) v = nv++;
+      F(static_cast<int>(k), i) = v;
+    }
+  MatXd V(nv, 3);
+  for (int v = 0; v < grid.num_vertices(); ++v)
+    if (id[v] >= 0) V.row(id[v]) = grid.V.row(v);
+  TriMesh m = make_tri_mesh(V, F, "L");
+  rotate_face_bases(m, random_angles(m.num_faces(), 21));
+  VecXd theta(m.num_faces());
+  for (int f = 0; f < m.num_faces(); ++f) theta(f) = 0.1 - basis_angle(m, f) + 0.5 * kPi * (f % 3);
+  // A field at 0.1 rad from the axes: not aligned, yet every corner counts as for the
+  // aligned field, since the end terms measure the field against the boundary edges.
+  for (double offset : {0.0, 0.1}) {
+    VecXd t = theta.array() - 0.1 + offset;
+    const Singularities s = cross_field_singularities(m, t);
+    expect_valid_indices(m, s, "L");
+    EXPECT_EQ(s.positive + s.negative, 0);
+    for (int v = 0; v < m.num_vertices(); ++v) {
+      const Vec3 p = m.V.row(v);
+      const bool concave = (p - Vec3(0.5, 0.5, 0.0)).norm() < 1e-12;
+      const bool convex = (p - Vec3(0, 0, 0)).norm() < 1e-12 || (p - Vec3(1, 0, 0)).norm() < 1e-12 ||
+                          (p - Vec3(0, 1, 0)).norm() < 1e-12 ||
+                          (p - Vec3(1, 0.5, 0)).norm() < 1e-12 ||
+                          (p - Vec3(0.5, 1, 0)).norm() < 1e-12;
+      EXPECT_EQ(s.boundary_index(v), concave ? -0.25 : convex ? 0.25 : 0.0) << p.transpose();
+    }
+    EXPECT_EQ(s.boundary_positive, 5);
+    EXPECT_EQ(s.boundary_negative, 1);
   }
 }

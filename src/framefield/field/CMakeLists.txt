@@ -6,5 +6,6 @@ framefield_add_module(field
     detail/face_systems.cpp
     singularities.cpp
     constraint_sources.cpp
+    curvature_field.cpp
   PUBLIC_DEPS framefield::core
   PRIVATE_DEPS nlohmann_json::nlohmann_json)

@@ -1,6 +1,5 @@
 #include "framefield/field/constraint_sources.h"
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -287,100 +286,6 @@ void write_face_constraints_json(const std::string& path, const TriMesh& mesh,
   }
   const nlohmann::json doc = {{"version", 1}, {"faces", items}};
   write_file_atomically(path, doc.dump(1) + "\n");
-}
-
-FaceCurvature face_curvature(const TriMesh& mesh, int smoothing) {
-  if (smoothing < 0) throw InvalidInput("face_curvature: smoothing must be >= 0");
-  const int nf = mesh.num_faces(), nv = mesh.num_vertices();
-  MatXd VN = MatXd::Zero(nv, 3);
-  for (int f = 0; f < nf; ++f)
-    for (int i = 0; i < 3; ++i) VN.row(mesh.F(f, i)) += mesh.area(f) * mesh.N.row(f);
-  for (int v = 0; v < nv; ++v) {
-    const double n = VN.row(v).norm();
-    if (n > 0) VN.row(v) /= n;
-  }
-  // Tensor coordinates (a, sqrt2 b, c) of S per face, so that transport is orthogonal.
-  const double r2 = std::sqrt(2.0);
-  MatXd X(nf, 3);
-  for (int f = 0; f < nf; ++f) {
-    Eigen::Matrix3d AtA = Eigen::Matrix3d::Zero();
-    Vec3 Atb = Vec3::Zero();
-    for (int i = 0; i < 3; ++i) {
-      const int a = mesh.F(f, i), b = mesh.F(f, (i + 1) % 3);
-      const Vec2 e = mesh.to_local(f, (mesh.V.row(b) - mesh.V.row(a)).transpose());
-      const Vec2 dn = mesh.to_local(f, (VN.row(b) - VN.row(a)).transpose());
-      const Vec3 r0(e(0), e(1), 0.0), r1(0.0, e(0), e(1));  // rows for (a, b, c)
-      AtA += r0 * r0.transpose() + r1 * r1.transpose();
-      Atb += r0 * dn(0) + r1 * dn(1);
-    }
-    const Vec3 abc = AtA.ldlt().solve(Atb);
-    X.row(f) << abc(0), r2 * abc(1), abc(2);
-  }
-  for (int it = 0; it < smoothing; ++it) {
-    MatXd Y = X.array().colwise() * mesh.area.array();
-    VecXd wsum = mesh.area;
-    for (int e = 0; e < mesh.num_edges(); ++e) {
-      const int f0 = mesh.EF(e, 0), f1 = mesh.EF(e, 1);
-      if (f1 < 0) continue;
-      // angle in f0 = angle in f1 + k: a tensor of f1 reads T(k) x in f0.
-      const Mat3 T = tensor_transport(mesh.transport(e));
-      Y.row(f0) += mesh.area(f1) * (T * X.row(f1).transpose()).transpose();
-      Y.row(f1) += mesh.area(f0) * (T.transpose() * X.row(f0).transpose()).transpose();
-      wsum(f0) += mesh.area(f1);
-      wsum(f1) += mesh.area(f0);
-    }
-    X = Y.array().colwise() / wsum.array();
-  }
-  FaceCurvature out;
-  out.d1.resize(nf, 2);
-  out.k1.resize(nf);
-  out.k2.resize(nf);
-  for (int f = 0; f < nf; ++f) {
-    const Mat2 S = coords_to_tensor(X.row(f).transpose());
-    Eigen::SelfAdjointEigenSolver<Mat2> es(S);
-    const Vec2 lambda = es.eigenvalues();
-    const int i = std::abs(lambda(1)) >= std::abs(lambda(0)) ? 1 : 0;
-    const Vec2 d = es.eigenvectors().col(i).normalized();
-    out.d1.row(f) = d.transpose();
-    out.k1(f) = lambda(i);
-    out.k2(f) = lambda(1 - i);
-  }
-  return out;
-}
-
-FrameConstraints curvature_constraints(const TriMesh& mesh,
-                                       const CurvatureConstraintOptions& options) {
-  const char* fn = "curvature_constraints";
-  if (!(options.anisotropy >= 0.0 && options.anisotropy <= 1.0))
-    throw InvalidInput(std::string(fn) + ": options.anisotropy must be in [0, 1]");
-  if (!(options.min_curvature >= 0.0) || !std::isfinite(options.min_curvature))
-    throw InvalidInput(std::string(fn) + ": options.min_curvature must be finite and >= 0");
-  if (!(options.min_length > 0.0 && options.min_length <= options.max_length) ||
-      !std::isfinite(options.max_length))
-    throw InvalidInput(std::string(fn) + ": options need 0 < min_length <= max_length (finite)");
-  if (options.smoothing < 0)
-    throw InvalidInput(std::string(fn) + ": options.smoothing must be >= 0");
-  const FaceCurvature k = face_curvature(mesh, options.smoothing);
-  const double diag = mesh.bbox_diagonal();
-  const double lo = options.min_length * diag, hi = options.max_length * diag;
-  auto length = [&](double kappa) {
-    const double a = std::abs(kappa);
-    return a > 0.0 ? std::clamp(1.0 / a, lo, hi) : hi;
-  };
-  FrameConstraints c;
-  for (int f = 0; f < mesh.num_faces(); ++f) {
-    const double a1 = std::abs(k.k1(f)), a2 = std::abs(k.k2(f));
-    if (!(a1 * diag >= options.min_curvature) || a1 == 0.0) continue;
-    if ((a1 - a2) / a1 < options.anisotropy) continue;
-    const Vec2 d1 = k.d1.row(f).transpose();
-    const Vec2 d2(-d1(1), d1(0));
-    Mat2 frame;
-    frame.col(0) = length(k.k1(f)) * d1;
-    frame.col(1) = length(k.k2(f)) * d2;
-    c.faces.push_back(f);
-    c.frames.push_back(frame);
-  }
-  return c;
 }
 
 FrameConstraints uv_jacobian_constraints(const TriMesh& mesh, const MatXd& TC, const MatXi& FTC,

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "framefield/core/tri_mesh.h"
+#include "framefield/field/curvature_field.h"
 #include "framefield/field/frame_field_interpolation.h"
 
 namespace framefield {
@@ -51,41 +52,7 @@ FrameConstraints read_face_constraints_json(const std::string& path, const TriMe
 void write_face_constraints_json(const std::string& path, const TriMesh& mesh,
                                  const FrameConstraints& constraints);
 
-/// Per-face principal curvatures, in face bases.
-struct FaceCurvature {
-  MatXd d1;  ///< #F x 2 unit direction of the curvature of largest magnitude (face basis)
-  VecXd k1;  ///< #F signed curvature along d1 (|k1| >= |k2|), 1 / length units
-  VecXd k2;  ///< #F signed curvature along d2 = rot90(d1)
-};
-
-/// Estimates a shape operator per face from the vertex normals (area-weighted
-/// face normals): S is the least-squares symmetric 2x2 map with S e_i = dn_i for
-/// the three edges e_i of the face and the differences dn_i of the vertex normals
-/// along them (both in the face basis). It is then averaged `smoothing` times
-/// with its edge neighbours (transported, conjugation by R(k_e)).
-/// Sign: positive on convex parts of an outward-oriented mesh (1/r on a sphere).
-/// \throw InvalidInput if smoothing < 0.
-FaceCurvature face_curvature(const TriMesh& mesh, int smoothing = 1);
-
-struct CurvatureConstraintOptions {
-  /// Keep a face when (|k1| - |k2|) / |k1| >= anisotropy; in [0, 1].
-  double anisotropy = 0.5;
-  /// Ignore faces with |k1| * bbox_diagonal below this (nearly flat faces).
-  double min_curvature = 2.0;
-  /// Frame vector lengths 1 / |k_i|, clamped to [min_length, max_length] * bbox diagonal.
-  double min_length = 0.005;
-  double max_length = 0.05;
-  int smoothing = 1;  ///< passed to face_curvature
-};
-
-/// Principal-curvature constraints (paper Fig. 11): on faces where the curvature is
-/// anisotropic enough, a frame aligned with the principal directions whose lengths
-/// are inversely proportional to the curvature magnitudes (clamped): small cells
-/// across sharp bends, long cells along them.
-/// \throw InvalidInput on options out of range (anisotropy outside [0, 1],
-///   min_curvature < 0, 0 < min_length <= max_length violated, smoothing < 0).
-FrameConstraints curvature_constraints(const TriMesh& mesh,
-                                       const CurvatureConstraintOptions& options = {});
+// face_curvature, curvature_constraints and curvature_frame_field: see curvature_field.h.
 
 /// UV-Jacobian constraints (paper Fig. 12): frame = (dp/du, dp/dv) * scale on every
 /// face whose three corners are off seams, for a UV map given per corner (OBJ `vt`,
