@@ -4,7 +4,8 @@ framefield_add_test(field_test
     singularities_test.cpp
     constraint_sources_test.cpp
     curvature_field_test.cpp
-  LIBS framefield::field)
+    deformed_cross_field_test.cpp
+  LIBS framefield::field framefield::deform)
 
 # The larger real meshes (scans of 70k-100k faces) are not copied into the repository; the
 # tests that need them read the project's shared data set and skip, naming the directory,

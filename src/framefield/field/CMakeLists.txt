@@ -7,5 +7,6 @@ framefield_add_module(field
     singularities.cpp
     constraint_sources.cpp
     curvature_field.cpp
+    deformed_cross_field.cpp
   PUBLIC_DEPS framefield::core
   PRIVATE_DEPS nlohmann_json::nlohmann_json)
