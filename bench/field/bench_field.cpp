@@ -8,7 +8,8 @@
 // On bumpy_cube the old formulation (real 2n x 2n cross system and the 3n x 3n L^B
 // tensor system, kept below as a private copy) is timed in the same process, with the
 // old solver backend (CHOLMOD supernodal) and with the current SpdSolver, and the
-// results are compared. Last, the deformation-type system (cotan + small diagonal,
+// results are compared. Then the re-solve of FrameFieldInterpolator with new values on the
+// same faces against a fresh interpolate_frame_field (issue 7 §5). Last, the deformation-type system (cotan + small diagonal,
 // #V x #V) is factored with SpdSolver.
 
 #include <algorithm>
@@ -190,6 +191,22 @@ int main(int argc, char** argv) {
                     t_spd, t_spd / t);
         compare("new vs old", field, old_field);
         compare("new vs old with SpdSolver", field, old_spd);
+
+        // Re-solving with new constraint values on the same faces (issue 7 §5): the
+        // factorisations of FrameFieldInterpolator against a fresh interpolate_frame_field.
+        FrameConstraints moved = c;
+        for (Mat2& fr : moved.frames) fr = rotation(0.3) * fr * 1.5;
+        const double t_setup =
+            best_of(3, [&] { FrameFieldInterpolator interpolator(mesh, c.faces); });
+        const FrameFieldInterpolator interpolator(mesh, c.faces);
+        FrameField resolved;
+        const double t_resolve = best_of(3, [&] { resolved = interpolator.interpolate(moved.frames); });
+        FrameField fresh;
+        const double t_fresh = best_of(3, [&] { fresh = interpolate_frame_field(mesh, moved); });
+        std::printf("  new values on the same faces: fresh interpolate_frame_field %.4f s, "
+                    "FrameFieldInterpolator setup %.4f s, re-solve %.4f s (%.1fx faster)\n",
+                    t_fresh, t_setup, t_resolve, t_fresh / t_resolve);
+        compare("re-solve vs fresh", resolved, fresh);
 
         // Deformation-type system: cotan stiffness plus a small mass term, #V x #V.
         SpMat K = cotan_laplacian(mesh);

@@ -5,6 +5,7 @@ framefield_add_test(field_test
     constraint_sources_test.cpp
     curvature_field_test.cpp
     deformed_cross_field_test.cpp
+    frame_field_interpolator_test.cpp
   LIBS framefield::field framefield::deform)
 
 # The larger real meshes (scans of 70k-100k faces) are not copied into the repository; the

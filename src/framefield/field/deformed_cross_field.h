@@ -6,6 +6,7 @@
 /// the deformed surface needs them (DESIGN §5: smoothing on the original mesh instead gives
 /// 27 flipped parametrisation triangles on bumpy_cube instead of 7). The output is what the
 /// integer-grid parametrisation takes: one unit tangent direction per deformed face.
+/// See docs/frame_field_interpolation.md.
 
 #include <vector>
 

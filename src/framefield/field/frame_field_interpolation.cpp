@@ -110,29 +110,11 @@ std::vector<int> check_tensor_input(const char* fn, const TriMesh& mesh,
   return slot;
 }
 
-// smooth_cross_field on checked input. u = exp(4 i theta) is solved for as one complex
-// unknown per face: the energy is the Hermitian form of the connection Laplacian with
-// rotation exp(4 i k_e), an n x n complex system instead of the real 2n x 2n one.
-VecXd cross_angles(const TriMesh& mesh, const FreeFaces& ff, const std::vector<int>& slot,
-                   const std::vector<int>& faces, const std::vector<double>& theta,
-                   PreorderedCholesky<Complex>& solver, const char* fn) {
+// Faces of components without a constraint get the smoothest field, i.e. the eigenvector
+// of the smallest eigenvalue of the (PSD) energy matrix, by inverse iteration with a tiny
+// shift; written into U (#F), the other faces untouched.
+void smoothest_unconstrained(const TriMesh& mesh, const FreeFaces& ff, VecXc& U, const char* fn) {
   const int nf = mesh.num_faces();
-  VecXc U = VecXc::Zero(nf);
-  for (size_t i = 0; i < faces.size(); ++i) U(faces[i]) = std::polar(1.0, 4.0 * theta[i]);
-
-  // Free faces of constrained components: one linear solve with the constraints eliminated.
-  if (ff.count > 0) {
-    SpMatC A;
-    VecXc b;
-    assemble(
-        mesh, ff, U, [](double k) { return std::polar(1.0, 4.0 * k); }, A, b);
-    const VecXc x = solver.solve(A, b, std::string(fn) + " system");
-    for (int f = 0; f < nf; ++f)
-      if (ff.index[f] >= 0) U(f) = x(ff.index[f]);
-  }
-
-  // Components without a constraint: the smoothest field, i.e. the eigenvector of the
-  // smallest eigenvalue of the (PSD) energy matrix, by inverse iteration with a tiny shift.
   const VecXd& w = ff.w;
   std::vector<int> index(nf, -1);
   for (int c = 0; c < ff.num_comps; ++c) {
@@ -181,6 +163,31 @@ VecXd cross_angles(const TriMesh& mesh, const FreeFaces& ff, const std::vector<i
     for (int f = 0; f < nf; ++f)
       if (index[f] >= 0) U(f) = Complex(x(2 * index[f]), x(2 * index[f] + 1));
   }
+
+}
+
+// smooth_cross_field on checked input. u = exp(4 i theta) is solved for as one complex
+// unknown per face: the energy is the Hermitian form of the connection Laplacian with
+// rotation exp(4 i k_e), an n x n complex system instead of the real 2n x 2n one.
+VecXd cross_angles(const TriMesh& mesh, const FreeFaces& ff, const std::vector<int>& slot,
+                   const std::vector<int>& faces, const std::vector<double>& theta,
+                   PreorderedCholesky<Complex>& solver, const char* fn) {
+  const int nf = mesh.num_faces();
+  VecXc U = VecXc::Zero(nf);
+  for (size_t i = 0; i < faces.size(); ++i) U(faces[i]) = std::polar(1.0, 4.0 * theta[i]);
+
+  // Free faces of constrained components: one linear solve with the constraints eliminated.
+  if (ff.count > 0) {
+    SpMatC A;
+    VecXc b;
+    assemble(
+        mesh, ff, U, [](double k) { return std::polar(1.0, 4.0 * k); }, A, b);
+    const VecXc x = solver.solve(A, b, std::string(fn) + " system");
+    for (int f = 0; f < nf; ++f)
+      if (ff.index[f] >= 0) U(f) = x(ff.index[f]);
+  }
+
+  smoothest_unconstrained(mesh, ff, U, fn);
 
   VecXd result(nf);
   for (int f = 0; f < nf; ++f) {
@@ -236,6 +243,16 @@ MatXd tensor_entries(const TriMesh& mesh, const FreeFaces& ff, const std::vector
   return result;
 }
 
+// Decomposes constraint i (Lemma 3.1) with interpolate_frame_field's message on failure.
+CrossTensor decompose_checked(const char* fn, const FrameConstraints& constraints, size_t i) {
+  try {
+    return decompose_frame(constraints.frames[i]);
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(std::string(fn) + ": constraint " + std::to_string(i) + " (face " +
+                       std::to_string(constraints.faces[i]) + "): " + e.what());
+  }
+}
+
 }  // namespace
 
 VecXd smooth_cross_field(const TriMesh& mesh, const std::vector<int>& faces,
@@ -266,33 +283,135 @@ FrameField interpolate_frame_field(const TriMesh& mesh, const FrameConstraints& 
                        " entries but constraints.frames has " +
                        std::to_string(constraints.frames.size()));
   if (nc == 0) throw InvalidInput(std::string(fn) + ": no constraint");
-  const std::vector<int> slot = constraint_slots(fn, mesh, constraints.faces, "constraints.faces");
-  std::vector<double> theta(nc);
-  MatXd W(static_cast<Eigen::Index>(nc), 3);
+  constraint_slots(fn, mesh, constraints.faces, "constraints.faces");
+  for (size_t i = 0; i < nc; ++i) decompose_checked(fn, constraints, i);
+  return FrameFieldInterpolator(mesh, constraints.faces, options).interpolate(constraints.frames);
+}
+
+// The right-hand sides of the systems on the free faces depend on the constraint values
+// through the edges between a free and a constrained face only: b(i) += w r x_fixed, with
+// r = exp(i n k) (or its conjugate, by the side the free face is on).
+struct Coupling {
+  int free;       // unknown id
+  int slot;       // constraint index of the fixed face
+  double weight;  // w_e
+  double angle;   // transport k_e as seen from the free face (sign folded in)
+};
+
+struct FrameFieldInterpolator::Impl {
+  std::vector<int> faces;
+  FreeFaces ff;
+  std::vector<Coupling> couplings;
+  PreorderedCholesky<Complex> cross;       // rotation exp(4 i k)
+  PreorderedCholesky<Complex> connection;  // rotation exp(2 i k), tensor anisotropy
+  PreorderedCholesky<double> scalar;       // tensor trace
+  VecXc smoothest;                         // #F u on the faces of unconstrained components
+  int num_faces = 0;
+
+  template <class Scalar, class R>
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> rhs(const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& x,
+                                               R r) const {
+    Eigen::Matrix<Scalar, Eigen::Dynamic, 1> b =
+        Eigen::Matrix<Scalar, Eigen::Dynamic, 1>::Zero(ff.count);
+    for (const Coupling& c : couplings) b(c.free) += c.weight * r(c.angle) * x(c.slot);
+    return b;
+  }
+};
+
+FrameFieldInterpolator::FrameFieldInterpolator(const TriMesh& mesh, const std::vector<int>& faces,
+                                               const InterpolationOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  const char* fn = "FrameFieldInterpolator";
+  if (faces.empty()) throw InvalidInput(std::string(fn) + ": no constrained face");
+  const std::vector<int> slot = constraint_slots(fn, mesh, faces, "faces");
+  Impl& m = *impl_;
+  m.faces = faces;
+  m.num_faces = mesh.num_faces();
+  m.ff = free_faces(mesh, slot, faces, options);
+  for (int e = 0; e < mesh.num_edges(); ++e) {
+    if (!detail::couples(mesh, m.ff.w, e)) continue;
+    const int f0 = mesh.EF(e, 0), f1 = mesh.EF(e, 1);
+    const int i0 = m.ff.index[f0], i1 = m.ff.index[f1];
+    // As in detail::assemble: b(i0) += w r(k) x_f1, b(i1) += w conj(r(k)) x_f0 = w r(-k) x_f0.
+    if (i0 >= 0 && i1 < 0 && slot[f1] >= 0)
+      m.couplings.push_back({i0, slot[f1], m.ff.w(e), mesh.transport(e)});
+    if (i1 >= 0 && i0 < 0 && slot[f0] >= 0)
+      m.couplings.push_back({i1, slot[f0], m.ff.w(e), -mesh.transport(e)});
+  }
+  if (m.ff.count > 0) {
+    const VecXc zc = VecXc::Zero(m.num_faces);
+    const VecXd zr = VecXd::Zero(m.num_faces);
+    SpMatC A;
+    VecXc b;
+    assemble(
+        mesh, m.ff, zc, [](double k) { return std::polar(1.0, 4.0 * k); }, A, b);
+    m.cross.factor(A, "smooth_cross_field system");
+    assemble(
+        mesh, m.ff, zc, [](double k) { return std::polar(1.0, 2.0 * k); }, A, b);
+    m.connection.factor(A, "harmonic_tensor_field system");
+    SpMat As;
+    VecXd bs;
+    assemble(
+        mesh, m.ff, zr, [](double) { return 1.0; }, As, bs);
+    m.scalar.factor(As, "harmonic_tensor_field system");
+  }
+  m.smoothest = VecXc::Zero(m.num_faces);
+  smoothest_unconstrained(mesh, m.ff, m.smoothest, "smooth_cross_field");
+}
+
+FrameFieldInterpolator::~FrameFieldInterpolator() = default;
+FrameFieldInterpolator::FrameFieldInterpolator(FrameFieldInterpolator&&) noexcept = default;
+FrameFieldInterpolator& FrameFieldInterpolator::operator=(FrameFieldInterpolator&&) noexcept =
+    default;
+
+const std::vector<int>& FrameFieldInterpolator::faces() const { return impl_->faces; }
+
+FrameField FrameFieldInterpolator::interpolate(const std::vector<Mat2>& frames) const {
+  const char* fn = "FrameFieldInterpolator::interpolate";
+  const Impl& m = *impl_;
+  const size_t nc = m.faces.size();
+  if (frames.size() != nc)
+    throw InvalidInput(std::string(fn) + ": " + std::to_string(frames.size()) +
+                       " frames for " + std::to_string(nc) + " constrained faces");
+  const int nf = m.num_faces;
+  const double r2 = std::sqrt(2.0);
+  VecXc u(nc), z(nc);
+  VecXd t(nc);
+  FrameField field;
+  field.theta.resize(nf);
+  field.W.resize(nf, 3);
+  field.W.col(0).setOnes();  // faces of unconstrained components: W = I
+  field.W.col(1).setZero();
+  field.W.col(2).setOnes();
   for (size_t i = 0; i < nc; ++i) {
     CrossTensor ct;
     try {
-      ct = decompose_frame(constraints.frames[i]);
+      ct = decompose_frame(frames[i]);
     } catch (const InvalidInput& e) {
-      throw InvalidInput(std::string(fn) + ": constraint " + std::to_string(i) + " (face " +
-                         std::to_string(constraints.faces[i]) + "): " + e.what());
+      throw InvalidInput(std::string(fn) + ": frame " + std::to_string(i) + " (face " +
+                         std::to_string(m.faces[i]) + "): " + e.what());
     }
-    theta[i] = ct.theta;
-    W.row(static_cast<Eigen::Index>(i)) << ct.W(0, 0), ct.W(0, 1), ct.W(1, 1);
+    const int f = m.faces[i];
+    const double a = ct.W(0, 0), b = ct.W(0, 1), c = ct.W(1, 1);
+    field.theta(f) = wrap_positive(ct.theta, 0.5 * kPi);
+    field.W.row(f) << a, b, c;
+    u(i) = std::polar(1.0, 4.0 * ct.theta);
+    t(i) = (a + c) / r2;
+    z(i) = Complex((a - c) / r2, r2 * b);
   }
-  check_cross_input("smooth_cross_field", mesh, constraints.faces, theta);
-  check_tensor_input("harmonic_tensor_field", mesh, constraints.faces, W);
-
-  // Both parts live on the same free faces: one ordering and, for the two complex
-  // connection Laplacians (rotations exp(4 i k) and exp(2 i k)), one symbolic analysis.
-  const FreeFaces ff = free_faces(mesh, slot, constraints.faces, options);
-  PreorderedCholesky<double> scalar_solver;
-  PreorderedCholesky<Complex> connection_solver;
-  FrameField field;
-  field.theta = cross_angles(mesh, ff, slot, constraints.faces, theta, connection_solver,
-                             "smooth_cross_field");
-  field.W = tensor_entries(mesh, ff, constraints.faces, W, scalar_solver, connection_solver,
-                           "harmonic_tensor_field");
+  for (int f = 0; f < nf; ++f)
+    if (m.ff.index[f] < 0 && !m.ff.constrained_comp[m.ff.comp[f]])
+      field.theta(f) = wrap_positive(0.25 * std::arg(m.smoothest(f)), 0.5 * kPi);
+  if (m.ff.count == 0) return field;
+  const VecXc x = m.cross.solve(m.rhs(u, [](double k) { return std::polar(1.0, 4.0 * k); }));
+  const VecXd tt = m.scalar.solve(m.rhs(t, [](double) { return 1.0; }));
+  const VecXc zz = m.connection.solve(m.rhs(z, [](double k) { return std::polar(1.0, 2.0 * k); }));
+  for (int f = 0; f < nf; ++f) {
+    const int i = m.ff.index[f];
+    if (i < 0) continue;
+    field.theta(f) = wrap_positive(0.25 * std::arg(x(i)), 0.5 * kPi);
+    field.W.row(f) << (tt(i) + zz(i).real()) / r2, zz(i).imag() / r2, (tt(i) - zz(i).real()) / r2;
+  }
   return field;
 }
 

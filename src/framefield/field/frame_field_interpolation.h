@@ -2,8 +2,10 @@
 /// \file frame_field_interpolation.h
 /// Interpolating sparse frame constraints into a dense frame field (paper §5):
 /// a smooth cross field with hard constraints plus a harmonic SPD tensor field
-/// under the transported operator L^B (paper Appendix A).
+/// under the transported operator L^B (paper Appendix A). Derivation, the reusable
+/// interpolator and its measurements: docs/frame_field_interpolation.md.
 
+#include <memory>
 #include <vector>
 
 #include "framefield/core/frame_field.h"
@@ -44,9 +46,41 @@ MatXd harmonic_tensor_field(const TriMesh& mesh, const std::vector<int>& faces, 
                             const InterpolationOptions& options = {});
 
 /// Both parts together: decomposes every constraint (Lemma 3.1), interpolates the
-/// cross and the tensor parts and returns the dense frame field.
+/// cross and the tensor parts and returns the dense frame field. A thin wrapper of
+/// FrameFieldInterpolator(mesh, constraints.faces, options).interpolate(constraints.frames).
 /// \throw InvalidInput naming the first bad constraint (index and face), SolverError.
 FrameField interpolate_frame_field(const TriMesh& mesh, const FrameConstraints& constraints,
                                    const InterpolationOptions& options = {});
+
+/// interpolate_frame_field for one fixed set of constrained faces and many sets of
+/// constraint values (a viewer dragging a frame, a remesher re-solving): the three
+/// systems (cross, tensor trace, tensor anisotropy) depend only on the mesh, the faces
+/// and the weights, so they are factored once here and every interpolate() costs one
+/// back-substitution per system plus O(#F) work. Results equal interpolate_frame_field
+/// with the same faces and frames (to rounding, ~1e-12). Holds no reference to `mesh`.
+class FrameFieldInterpolator {
+ public:
+  /// Orders and factors the systems for the constrained `faces` (unique ids, at least one).
+  /// \throw InvalidInput on no face, an id out of range or repeated (naming the first);
+  ///   SolverError if a factorisation fails.
+  FrameFieldInterpolator(const TriMesh& mesh, const std::vector<int>& faces,
+                         const InterpolationOptions& options = {});
+  ~FrameFieldInterpolator();
+  FrameFieldInterpolator(FrameFieldInterpolator&&) noexcept;
+  FrameFieldInterpolator& operator=(FrameFieldInterpolator&&) noexcept;
+
+  /// The dense field for new values: frames[i] (columns = frame vectors in the basis of
+  /// faces()[i], det > 0 or negated as in decompose_frame).
+  /// \throw InvalidInput on a size other than faces().size() or a bad frame (naming its
+  ///   index and face); SolverError.
+  FrameField interpolate(const std::vector<Mat2>& frames) const;
+
+  /// The constrained faces, in the order the frames are given.
+  const std::vector<int>& faces() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace framefield
