@@ -31,17 +31,6 @@ std::string write_text(const std::string& name, const std::string& text) {
   return p;
 }
 
-template <class E, class Fn>
-void expect_error(Fn fn, const std::vector<std::string>& parts) {
-  try {
-    fn();
-    ADD_FAILURE() << "no exception";
-  } catch (const E& e) {
-    for (const auto& p : parts)
-      EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what() << " lacks " << p;
-  }
-}
-
 }  // namespace
 
 TEST(ConstraintText, ReadsTheReferenceFileAndInterpolates) {
@@ -219,22 +208,8 @@ TEST(ConstraintJson, ErrorsNameItemAndField) {
 
 TEST(CurvatureConstraints, CylinderGivesCircumferentialMaxCurvature) {
   // Open cylinder of radius r along z: k1 = 1/r around, k2 = 0 along the axis.
-  const int n = 48, h = 20;
   const double r = 0.5;
-  MatXd V(n * (h + 1), 3);
-  for (int j = 0; j <= h; ++j)
-    for (int i = 0; i < n; ++i) {
-      const double a = 2 * kPi * i / n;
-      V.row(j * n + i) << r * std::cos(a), r * std::sin(a), 2.0 * j / h;
-    }
-  MatXi F(2 * n * h, 3);
-  for (int j = 0; j < h; ++j)
-    for (int i = 0; i < n; ++i) {
-      const int a = j * n + i, b = j * n + (i + 1) % n, c = a + n, d = b + n;
-      F.row(2 * (j * n + i)) << a, b, d;
-      F.row(2 * (j * n + i) + 1) << a, d, c;
-    }
-  const TriMesh m = make_tri_mesh(V, F, "cylinder");
+  const TriMesh m = make_cylinder(48, 20, r);
   const FaceCurvature k = face_curvature(m, 0);
   CurvatureConstraintOptions o;
   o.max_length = 10.0;  // no clamping of 1/k2 beyond ~ 2.2 * 10

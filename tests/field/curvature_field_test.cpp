@@ -30,36 +30,18 @@ int checked_singularities(const TriMesh& m, const VecXd& theta, const std::strin
   return singular_vertices(s);
 }
 
-// Angle (face basis) of the longest boundary edge of f, or NaN.
-double longest_boundary_edge_angle(const TriMesh& m, int f) {
-  double best = -1.0, angle = std::nan("");
-  for (int i = 0; i < 3; ++i) {
-    if (m.TT(f, i) >= 0) continue;
-    const Vec3 e = (m.V.row(m.F(f, (i + 1) % 3)) - m.V.row(m.F(f, i))).transpose();
-    if (e.norm() > best) {
-      best = e.norm();
-      const Vec2 d = m.to_local(f, e);
-      angle = std::atan2(d(1), d(0));
-    }
+// Per face: the angle (face basis) of its longest boundary edge, NaN without one.
+VecXd longest_boundary_edge_angles(const TriMesh& m) {
+  VecXd angle = VecXd::Constant(m.num_faces(), std::nan("")), length = VecXd::Zero(m.num_faces());
+  for (int e = 0; e < m.num_edges(); ++e) {
+    if (!m.is_boundary_edge(e)) continue;
+    const int f = m.EF(e, 0);  // EV is oriented as an edge of EF(e, 0)
+    const Vec3 d = (m.V.row(m.EV(e, 1)) - m.V.row(m.EV(e, 0))).transpose();
+    if (d.norm() <= length(f)) continue;
+    length(f) = d.norm();
+    angle(f) = std::atan2(d.dot(m.B2.row(f)), d.dot(m.B1.row(f)));
   }
   return angle;
-}
-
-TriMesh cylinder(int n, int h, double r) {
-  MatXd V(n * (h + 1), 3);
-  for (int j = 0; j <= h; ++j)
-    for (int i = 0; i < n; ++i) {
-      const double a = 2 * kPi * i / n;
-      V.row(j * n + i) << r * std::cos(a), r * std::sin(a), 2.0 * j / h;
-    }
-  MatXi F(2 * n * h, 3);
-  for (int j = 0; j < h; ++j)
-    for (int i = 0; i < n; ++i) {
-      const int a = j * n + i, b = j * n + (i + 1) % n, c = a + n, d = b + n;
-      F.row(2 * (j * n + i)) << a, b, d;
-      F.row(2 * (j * n + i) + 1) << a, d, c;
-    }
-  return make_tri_mesh(V, F, "cylinder");
 }
 
 }  // namespace
@@ -104,9 +86,10 @@ TEST(CurvatureField, OpenSurfacesFollowTheBoundaryAndSumToEulerCharacteristic) {
     const TriMesh m = read_mesh(mesh_path(name));
     ASSERT_GT(count_boundary_loops(m), 0) << name;
     const CurvatureField cf = curvature_frame_field(m);
+    const VecXd edge_angle = longest_boundary_edge_angles(m);
     int boundary_faces = 0;
     for (int f = 0; f < m.num_faces(); ++f) {
-      const double a = longest_boundary_edge_angle(m, f);
+      const double a = edge_angle(f);
       if (!std::isfinite(a)) continue;
       ++boundary_faces;
       EXPECT_NEAR(wrap_centered(cf.field.theta(f) - a, 0.5 * kPi), 0.0, 1e-9) << name << f;
@@ -117,7 +100,7 @@ TEST(CurvatureField, OpenSurfacesFollowTheBoundaryAndSumToEulerCharacteristic) {
     // The constraints hold every boundary face, so the interpolated field follows it too.
     const FrameField interpolated = interpolate_frame_field(m, cf.constraints);
     for (int f = 0; f < m.num_faces(); ++f) {
-      const double a = longest_boundary_edge_angle(m, f);
+      const double a = edge_angle(f);
       if (std::isfinite(a)) {
         EXPECT_NEAR(wrap_centered(interpolated.theta(f) - a, 0.5 * kPi), 0.0, 1e-9) << f;
       }
@@ -144,7 +127,7 @@ TEST(CurvatureField, FlatSquareGivesTheAxisFieldWithFourCorners) {
 
 TEST(CurvatureField, CylinderFollowsTheCircumferenceWithLengthR) {
   const double r = 0.5;
-  const TriMesh m = cylinder(48, 20, r);
+  const TriMesh m = make_cylinder(48, 20, r);
   CurvatureConstraintOptions o;
   o.max_length = 10.0;
   const CurvatureField cf = curvature_frame_field(m, o);
@@ -193,12 +176,7 @@ TEST(CurvatureField, CurvatureAtScaleIgnoresNoise) {
 TEST(CurvatureField, RejectsBadOptions) {
   const TriMesh m = make_icosphere(1);
   auto expect_invalid = [&](const CurvatureConstraintOptions& o, const std::string& part) {
-    try {
-      curvature_frame_field(m, o);
-      ADD_FAILURE() << "no exception for " << part;
-    } catch (const InvalidInput& e) {
-      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
-    }
+    expect_error<InvalidInput>([&] { curvature_frame_field(m, o); }, {part});
   };
   CurvatureConstraintOptions o;
   o.curvature_radius = 0.0;
@@ -215,12 +193,6 @@ TEST(CurvatureField, RejectsBadOptions) {
   o = {};
   o.anisotropy = -0.1;
   expect_invalid(o, "anisotropy");
-  for (double radius : {0.0, -1.0, std::nan(""), HUGE_VAL}) {
-    try {
-      face_curvature_at_scale(m, radius);
-      ADD_FAILURE() << radius;
-    } catch (const InvalidInput& e) {
-      EXPECT_NE(std::string(e.what()).find("radius"), std::string::npos) << e.what();
-    }
-  }
+  for (double radius : {0.0, -1.0, std::nan(""), HUGE_VAL})
+    expect_error<InvalidInput>([&] { face_curvature_at_scale(m, radius); }, {"radius"});
 }

@@ -97,12 +97,7 @@ TEST(DeformedCrossField, RejectsBadInput) {
   FrameField ff = identity_frame_field(m.num_faces());
   auto expect_invalid = [&](const FrameField& field, const std::vector<int>& faces,
                             const std::string& part) {
-    try {
-      deformed_cross_field(m, field, faces);
-      ADD_FAILURE() << "no exception for " << part;
-    } catch (const InvalidInput& e) {
-      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
-    }
+    expect_error<InvalidInput>([&] { deformed_cross_field(m, field, faces); }, {part});
   };
   expect_invalid(identity_frame_field(m.num_faces() - 1), {}, "#F");
   FrameField bad = ff;

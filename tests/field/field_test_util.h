@@ -1,6 +1,9 @@
 #pragma once
 // Helpers shared by the field tests.
 
+#include <gtest/gtest.h>
+
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <random>
@@ -27,6 +30,36 @@ inline std::string shared_mesh_path(const std::string& name) {
   return std::ifstream(p).good() ? p : std::string();
 }
 #endif
+
+// Open cylinder of radius r along z, height 2: n around, h rings of quads split in two.
+inline TriMesh make_cylinder(int n, int h, double r) {
+  MatXd V(n * (h + 1), 3);
+  for (int j = 0; j <= h; ++j)
+    for (int i = 0; i < n; ++i) {
+      const double a = 2 * kPi * i / n;
+      V.row(j * n + i) << r * std::cos(a), r * std::sin(a), 2.0 * j / h;
+    }
+  MatXi F(2 * n * h, 3);
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < n; ++i) {
+      const int a = j * n + i, b = j * n + (i + 1) % n, c = a + n, d = b + n;
+      F.row(2 * (j * n + i)) << a, b, d;
+      F.row(2 * (j * n + i) + 1) << a, d, c;
+    }
+  return make_tri_mesh(V, F, "cylinder");
+}
+
+// Runs fn and expects an exception of type E whose message holds every one of parts.
+template <class E, class Fn>
+void expect_error(Fn fn, const std::vector<std::string>& parts) {
+  try {
+    fn();
+    ADD_FAILURE() << "no exception";
+  } catch (const E& e) {
+    for (const auto& p : parts)
+      EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what() << " lacks " << p;
+  }
+}
 
 // 1-to-4 midpoint subdivision: the same surface at twice the resolution.
 inline TriMesh subdivide_midpoint(const TriMesh& m) {

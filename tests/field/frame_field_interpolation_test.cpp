@@ -22,13 +22,7 @@ namespace {
 // Expects `fn` to throw InvalidInput whose message contains every string in `parts`.
 template <class Fn>
 void expect_invalid(Fn fn, const std::vector<std::string>& parts) {
-  try {
-    fn();
-    ADD_FAILURE() << "no exception";
-  } catch (const InvalidInput& e) {
-    for (const auto& p : parts)
-      EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what() << " lacks " << p;
-  }
+  expect_error<InvalidInput>(fn, parts);
 }
 
 // Distance of two cross angles modulo pi/2.

@@ -109,13 +109,7 @@ TEST(FrameFieldInterpolator, CurvedMeshesWeightsAndUnconstrainedComponents) {
 TEST(FrameFieldInterpolator, MovesAndRejectsBadInput) {
   const TriMesh m = make_grid(3, 3);
   auto expect_invalid = [](auto fn, const std::vector<std::string>& parts) {
-    try {
-      fn();
-      ADD_FAILURE() << "no exception";
-    } catch (const InvalidInput& e) {
-      for (const auto& p : parts)
-        EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what() << " lacks " << p;
-    }
+    expect_error<InvalidInput>(fn, parts);
   };
   expect_invalid([&] { FrameFieldInterpolator(m, {}); },
                  {"FrameFieldInterpolator", "no constrained face"});
