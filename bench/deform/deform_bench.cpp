@@ -1,6 +1,6 @@
 // Frame-driven deformation on a real mesh: E_d against wall time for the plain
-// local/global iteration and the Anderson-accelerated one (issue 3), for every
-// global-step solver (DeformOptions::global_solver) in the same process.
+// local/global iteration and the Anderson-accelerated one (issue 3), in the same
+// process.
 //
 //   deform_bench [mesh.off] [constraints.txt] [lambda] [repeats]   ("" = default)
 //
@@ -13,8 +13,7 @@
 //
 // Time to E_d <= 0.040: the smallest iteration count reaching it (bisection over the
 // count, E_d taken as non-increasing in it), then the timed run with that count.
-// Ratios: against the reference implementation (3.4 s for E_d = 0.047) and against
-// the old path (GlobalSolver::direct, core's SpdSolver) measured here.
+// Ratio: against the reference implementation (3.4 s for E_d = 0.047).
 
 #include <algorithm>
 #include <chrono>
@@ -70,30 +69,17 @@ Run run(const TriMesh& mesh, const FrameField& field, const DeformOptions& o, in
   return best;
 }
 
-const char* solver_name(GlobalSolver s) {
-  switch (s) {
-    case GlobalSolver::augmented:
-      return "augmented";
-    case GlobalSolver::direct:
-      return "direct";
-    case GlobalSolver::direct_simplicial:
-      return "direct-llt";
-  }
-  return "?";
-}
-
-void print(const char* solver, const char* mode, const Run& r) {
+void print(const char* mode, const Run& r) {
   const int it = std::max(1, r.result.iterations);
-  std::printf("%-11s %-9s %6d %6d %8.3f %8.3f %8.4f %8.3f %8.4f %12.6e %5d\n", solver, mode,
-              r.result.iterations, r.result.accelerated_steps, r.setup, r.solve, r.solve / it,
-              r.total(), r.result.E_d,
+  std::printf("%-9s %6d %6d %8.3f %8.3f %8.4f %8.3f %8.4f %12.6e %5d\n", mode, r.result.iterations,
+              r.result.accelerated_steps, r.setup, r.solve, r.solve / it, r.total(), r.result.E_d,
               r.result.energy.empty() ? r.result.initial_energy : r.result.energy.back(),
               r.result.flipped_triangles);
 }
 
 void print_header() {
-  std::printf("%-11s %-9s %6s %6s %8s %8s %8s %8s %8s %12s %5s\n", "solver", "mode", "iters",
-              "accel", "setup", "solve", "per it", "seconds", "E_d", "energy", "flips");
+  std::printf("%-9s %6s %6s %8s %8s %8s %8s %8s %12s %5s\n", "mode", "iters", "accel", "setup",
+              "solve", "per it", "seconds", "E_d", "energy", "flips");
 }
 
 /// Smallest iteration count in [1, cap] whose run reaches E_d <= target (cap + 1 if none).
@@ -138,23 +124,18 @@ int main(int argc, char** argv) {
                 lambda, repeats);
     std::printf("E_d of the rest shape: %.4f\n\n", deformation_error(mesh, mesh.V, field));
 
-    const std::vector<GlobalSolver> solvers = {GlobalSolver::direct, GlobalSolver::augmented,
-                                               GlobalSolver::direct_simplicial};
     DeformOptions o;
     o.lambda = lambda;
     o.tolerance = 0.0;
 
     std::printf("E_d against time (tolerance 0, fixed iteration counts):\n");
     print_header();
-    for (GlobalSolver s : solvers) {
-      o.global_solver = s;
-      for (int iterations : {10, 20, 50, 100}) {
-        o.max_iterations = iterations;
-        o.accelerate = false;
-        print(solver_name(s), "plain", run(mesh, field, o, repeats));
-        o.accelerate = true;
-        print(solver_name(s), "anderson", run(mesh, field, o, repeats));
-      }
+    for (int iterations : {10, 20, 50, 100}) {
+      o.max_iterations = iterations;
+      o.accelerate = false;
+      print("plain", run(mesh, field, o, repeats));
+      o.accelerate = true;
+      print("anderson", run(mesh, field, o, repeats));
     }
 
     std::printf("\ntime to reach E_d <= %.3f (reference: %.1f s for E_d %.3f):\n", kTarget,
@@ -163,22 +144,15 @@ int main(int argc, char** argv) {
     for (bool accelerate : {false, true}) {
       const char* mode = accelerate ? "anderson" : "plain";
       o.accelerate = accelerate;
-      o.global_solver = GlobalSolver::augmented;
       const int k = iterations_to_reach(mesh, field, o, kTarget, 200);
       if (k > 200) {
         std::printf("%-9s: E_d %.3f not reached in 200 iterations\n", mode, kTarget);
         continue;
       }
       o.max_iterations = k;
-      double baseline = 0.0;
-      for (GlobalSolver s : solvers) {
-        o.global_solver = s;
-        const Run r = run(mesh, field, o, repeats);
-        if (s == GlobalSolver::direct) baseline = r.total();
-        print(solver_name(s), mode, r);
-        std::printf("%-21s -> %.2fx faster than the reference, %.2fx than direct\n", "",
-                    kReferenceTime / r.total(), baseline / r.total());
-      }
+      const Run r = run(mesh, field, o, repeats);
+      print(mode, r);
+      std::printf("%-16s -> %.2fx faster than the reference\n", "", kReferenceTime / r.total());
     }
 
     std::printf("\ndefault stopping rule (tolerance %g, cap %d):\n", DeformOptions().tolerance,
@@ -188,8 +162,7 @@ int main(int argc, char** argv) {
     o.lambda = lambda;
     for (bool accelerate : {false, true}) {
       o.accelerate = accelerate;
-      print(solver_name(o.global_solver), accelerate ? "anderson" : "plain",
-            run(mesh, field, o, 1));
+      print(accelerate ? "anderson" : "plain", run(mesh, field, o, 1));
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "deform_bench: %s\n", e.what());

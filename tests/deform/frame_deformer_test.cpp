@@ -618,52 +618,6 @@ TEST(FrameDeformer, SolveIsRepeatableAndSetFieldRetargets) {
   EXPECT_LT(max_abs(z.V - m.V), 1e-14);
 }
 
-// --- Global solvers ---------------------------------------------------------
-
-TEST(FrameDeformer, GlobalSolversComputeTheSameIterates) {
-  // The augmented quasi-definite system and the two factorisations of the reduced
-  // matrix solve the same linear system: the iterates agree to rounding, on a closed
-  // surface, on a planar mesh with hard pins and weighted faces, and with soft pins.
-  struct Case {
-    TriMesh mesh;
-    std::vector<int> weighted;
-    std::vector<Pin> pins;
-    bool soft = false;
-  };
-  std::vector<Case> cases;
-  cases.push_back({make_torus(24, 12), {}, {}, false});
-  const TriMesh g = make_grid(12, 9, 2.0, 1.5);
-  cases.push_back(
-      {g, {0, 5, 17, 40}, {{0, Vec3(-0.1, 0.0, 0.0)}, {20, Vec3(1.0, 0.2, 0.0)}}, false});
-  cases.push_back({g, {}, {{0, Vec3(-0.1, 0.0, 0.0)}, {20, Vec3(1.0, 0.2, 0.0)}}, true});
-  for (const Case& c : cases)
-    for (double lambda : {0.0, 0.1, 10.0}) {
-      DeformOptions o;
-      o.lambda = lambda;
-      o.tolerance = 0.0;
-      o.max_iterations = 5;
-      o.accelerate = false;
-      o.soft_pins = c.soft;
-      o.fidelity = 3.0;
-      const FrameField field = wavy_field(c.mesh, 0.5);
-      o.global_solver = GlobalSolver::direct;
-      const DeformResult ref = deform_to_frame_field(c.mesh, field, c.weighted, c.pins, o);
-      const double scale = max_abs(ref.V);
-      for (GlobalSolver s : {GlobalSolver::augmented, GlobalSolver::direct_simplicial}) {
-        o.global_solver = s;
-        const DeformResult r = deform_to_frame_field(c.mesh, field, c.weighted, c.pins, o);
-        ASSERT_EQ(r.iterations, ref.iterations);
-        EXPECT_LT(max_abs(r.V - ref.V), 1e-9 * scale)
-            << "solver " << static_cast<int>(s) << ", lambda " << lambda;
-        EXPECT_NEAR(r.energy.back(), ref.energy.back(), 1e-9 * ref.energy.back());
-      }
-    }
-  DeformOptions bad;
-  bad.global_solver = static_cast<GlobalSolver>(7);
-  const TriMesh m = make_grid(3, 3);
-  EXPECT_THROW(FrameDeformer(m, identity_frame_field(m.num_faces()), {}, {}, bad), InvalidInput);
-}
-
 namespace framefield {
 namespace {
 

@@ -1,0 +1,144 @@
+// The fold-free solver: L-BFGS on the energy plus the injectivity barriers, with the
+// factored global matrix (reweighted by the barrier's curvature) as the initial
+// inverse Hessian, every step limited to before the first inversion
+// (docs/deformation.md, "Fold-free").
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "framefield/core/error.h"
+#include "framefield/deform/detail/deform_checks.h"
+#include "framefield/deform/detail/deformer_state.h"
+#include "framefield/deform/detail/line_search.h"
+#include "framefield/deform/injectivity.h"
+#include "framefield/deform/lbfgs.h"
+
+namespace framefield {
+namespace detail {
+
+void DeformerState::solve_fold_free(MatXd& P, DeformResult& res) {
+  const DeformOptions& o = opt;
+  std::vector<Mat32> T(nf), Tc(nf);
+  MatXd grad, grad_c, data_grad;
+  update_frame_normals(P);
+  double E = objective(P, T, &grad);
+  if (!std::isfinite(E))
+    throw SolverError(
+        "FrameDeformer::solve: the start shape has a degenerate or inverted triangle");
+  res.initial_energy = E;
+  if (n_free == 0 || o.max_iterations == 0) {
+    res.status = n_free == 0 ? DeformStatus::converged : DeformStatus::iteration_cap;
+    return;
+  }
+  // H0 = (1/2) A^-1: A is the Hessian of the quadratic model of one local/global
+  // step (gradient 2 (A x - b)), so the first full step is a local/global step.
+  const auto apply_h0 = [this](const VecXd& g) {
+    MatXd B(n_free, dim);
+    for (int k = 0; k < dim; ++k) B.col(k) = g.segment(k * n_free, n_free);
+    const MatXd X = precond.solve(B);
+    VecXd r(g.size());
+    for (int k = 0; k < dim; ++k) r.segment(k * n_free, n_free) = 0.5 * X.col(k);
+    return r;
+  };
+  const auto full_motion = [this](const VecXd& d) {
+    MatXd D = MatXd::Zero(nv, 3);
+    for (int i = 0; i < n_free; ++i)
+      for (int k = 0; k < dim; ++k) D(free_vertices[i], k) = d(k * n_free + i);
+    return D;
+  };
+
+  LbfgsHistory history(o.lbfgs_memory);
+  VecXd g = flatten(grad);
+  int quiet_iterations = 0, last_refactor = 0;
+  bool last_step_full = true;
+  for (int it = 1; it <= o.max_iterations; ++it) {
+    if (stop_requested) {
+      res.status = DeformStatus::stopped;
+      return;
+    }
+    // Refactor the preconditioner where the barrier's curvature has changed a face's
+    // weight by more than 2x since the last factorisation, at most every fourth
+    // iteration unless the last line search had to shorten its step.
+    if (it - last_refactor >= 4 || !last_step_full) {
+      const VecXd omega = barrier_curvature_weights(P);
+      if (((omega.array() / precond_weight.array()).log().abs() > std::log(2.0)).any()) {
+        precond_weight = omega;
+        refactor_preconditioner(precond_weight);
+        res.refactorisations++;
+        last_refactor = it;
+      }
+    }
+    VecXd d;
+    if (it == 1 && o.perturbation > 0.0) {
+      // A seeded perturbation of the first rotations: the first direction is the
+      // perturbed local/global step.
+      std::mt19937 rng(o.seed);
+      std::vector<Mat32> Tp(nf);
+      local_step(P, Tp, &rng);
+      d = flatten(global_step(Tp)) - flatten(P);
+    } else {
+      d = history.direction(g, apply_h0);
+    }
+    if (!(g.dot(d) < 0.0)) {
+      history.clear();
+      d = -apply_h0(g);
+    }
+    const MatXd D = full_motion(d);
+    const double a_max = planar ? max_step_keeping_orientation_2d(P, D, mesh.F)
+                                : max_step_keeping_orientation(P, D, mesh.F, frame_normal);
+    MatXd C;
+    const LineSearchResult step = backtracking_before_inversion(a_max, E, g.dot(d), [&](double a) {
+      C = P + a * D;
+      return objective(C, Tc, &grad_c, &data_grad);
+    });
+    if (!step.found) {
+      if (history.size() > 0) {  // retry once along the preconditioned gradient
+        history.clear();
+        --it;
+        continue;
+      }
+      res.status = DeformStatus::stalled;
+      return;
+    }
+    double Ec = step.energy;
+    check_finite(Ec, C, it);
+    // The decrease is measured in the orientation planes of this step; on surfaces
+    // the planes then move with the surface, which changes the barrier's value.
+    const double decrease = E - Ec;
+    if (!planar) {
+      const double old_barrier = face_barrier_term(C, nullptr);
+      update_frame_normals(C);
+      grad_c = data_grad;
+      Ec += face_barrier_term(C, &grad_c) - old_barrier + hinge_term(C, &grad_c);
+      check_finite(Ec, C, it);
+    }
+    const VecXd gc = flatten(grad_c);
+    history.push(step.step * d, gc - g);
+    last_step_full = step.first_trial;
+    res.energy.push_back(Ec);
+    res.iterations = it;
+    P.swap(C);
+    T.swap(Tc);
+    g = gc;
+    const double E_before = E;
+    E = Ec;
+    if (o.progress)
+      o.progress("deform", static_cast<double>(it) / o.max_iterations, o.progress_user);
+    // A quiet full step has converged; a step the line search had to shorten only
+    // counts if the next one is quiet too (it may have followed a poor direction).
+    if (decrease <= o.tolerance * std::abs(E_before)) {
+      if (step.first_trial || ++quiet_iterations >= 2) {
+        res.status = DeformStatus::converged;
+        return;
+      }
+    } else {
+      quiet_iterations = 0;
+    }
+  }
+  res.status = DeformStatus::iteration_cap;
+}
+
+}  // namespace detail
+}  // namespace framefield
