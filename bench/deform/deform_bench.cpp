@@ -2,7 +2,9 @@
 // local/global iteration and the Anderson-accelerated one (issue 3), in the same
 // process.
 //
-//   deform_bench [mesh.off] [constraints.txt] [lambda] [repeats]   ("" = default)
+//   deform_bench [mesh.off] [constraints.txt] [lambda] [repeats] [resolve]   ("" = default)
+//
+// With a fifth argument "resolve" only the re-solving figures are taken.
 //
 // Defaults: meshes/bumpy_cube.off with meshes/bumpy_cube_frame_constraints.txt,
 // lambda = 0.1, repeats = 3. Every row is a fresh run (construction with the
@@ -14,6 +16,12 @@
 // Time to E_d <= 0.040: the smallest iteration count reaching it (bisection over the
 // count, E_d taken as non-increasing in it), then the timed run with that count.
 // Ratio: against the reference implementation (3.4 s for E_d = 0.047).
+//
+// Re-solving (issue 7 §5): eight vertices pinned, then moved by 1% of the bounding-box
+// diagonal (or the face weights changed), solved by the same FrameDeformer
+// (set_pin_positions / set_face_weights, then solve from the previous answer) against
+// a fresh FrameDeformer for the new inputs solved from the rest shape, best of
+// `repeats`, in the same process.
 
 #include <algorithm>
 #include <chrono>
@@ -97,6 +105,81 @@ int iterations_to_reach(const TriMesh& mesh, const FrameField& field, DeformOpti
   return lo;
 }
 
+/// Best of `repeats` of f() in seconds.
+template <class F>
+double best_seconds(int repeats, F&& f) {
+  double best = 1e300;
+  for (int i = 0; i < repeats; ++i) {
+    const auto t0 = Clock::now();
+    f();
+    best = std::min(best, seconds_since(t0));
+  }
+  return best;
+}
+
+void resolve_figures(const TriMesh& mesh, const FrameField& field, double lambda, int repeats) {
+  DeformOptions o;
+  o.lambda = lambda;
+  std::vector<Pin> pins, moved;
+  const double step = 0.01 * mesh.bbox_diagonal();
+  for (int k = 0; k < 8; ++k) {
+    const int v = static_cast<int>((static_cast<long long>(k) * mesh.num_vertices()) / 8);
+    pins.push_back({v, mesh.V.row(v).transpose()});
+    moved.push_back({v, mesh.V.row(v).transpose() + Vec3(step, -0.5 * step, 0.25 * step)});
+  }
+  std::vector<Vec3> moved_positions;
+  for (const Pin& p : moved) moved_positions.push_back(p.position);
+  std::vector<int> weighted;  // every third face weighted 10x
+  for (int f = 0; f < mesh.num_faces(); f += 3) weighted.push_back(f);
+  VecXd weights = VecXd::Ones(mesh.num_faces());
+  for (int f : weighted) weights(f) = 10.0;
+
+  std::printf("\nre-solving (8 pins moved by 1%% of the diagonal; tolerance %g):\n", o.tolerance);
+  std::printf("%-34s %8s %8s %6s %8s\n", "", "update", "solve", "iters", "E_d");
+  FrameDeformer reused(mesh, field, {}, pins, o);
+  const DeformResult previous = reused.solve();
+  DeformResult r_fresh, r_reused;
+  double fresh_setup = 1e300, fresh_solve = 1e300;
+  for (int i = 0; i < repeats; ++i) {
+    auto t0 = Clock::now();
+    FrameDeformer fresh(mesh, field, {}, moved, o);
+    fresh_setup = std::min(fresh_setup, seconds_since(t0));
+    t0 = Clock::now();
+    r_fresh = fresh.solve();
+    fresh_solve = std::min(fresh_solve, seconds_since(t0));
+  }
+  const double t_set = best_seconds(repeats, [&] { reused.set_pin_positions(moved_positions); });
+  const double t_warm = best_seconds(repeats, [&] { r_reused = reused.solve(previous.V); });
+  std::printf("%-34s %8.3f %8.3f %6d %8.4f\n", "fresh FrameDeformer, from rest", fresh_setup,
+              fresh_solve, r_fresh.iterations, r_fresh.E_d);
+  std::printf("%-34s %8.3f %8.3f %6d %8.4f\n", "set_pin_positions + warm start", t_set, t_warm,
+              r_reused.iterations, r_reused.E_d);
+  std::printf("%-34s -> %.1fx faster (update %.0fx, solve %.1fx)\n", "",
+              (fresh_setup + fresh_solve) / (t_set + t_warm), fresh_setup / t_set,
+              fresh_solve / t_warm);
+
+  // New face weights: a numeric refactorisation against a fresh deformer.
+  double fresh_w = 1e300;
+  DeformResult r_fresh_w, r_reused_w;
+  for (int i = 0; i < repeats; ++i) {
+    const auto t0 = Clock::now();
+    FrameDeformer fresh(mesh, field, weighted, moved, [&] {
+      DeformOptions w = o;
+      w.fidelity = 10.0;
+      return w;
+    }());
+    fresh_w = std::min(fresh_w, seconds_since(t0));
+    if (i == 0) r_fresh_w = fresh.solve(previous.V);
+  }
+  const double t_weights = best_seconds(repeats, [&] { reused.set_face_weights(weights); });
+  r_reused_w = reused.solve(previous.V);
+  double max_diff = (r_fresh_w.V - r_reused_w.V).cwiseAbs().maxCoeff();
+  std::printf("%-34s %8.3f\n", "fresh FrameDeformer, new weights", fresh_w);
+  std::printf("%-34s %8.3f   -> %.1fx faster; same warm solve to %.1e of the diagonal\n",
+              "set_face_weights (numeric only)", t_weights, fresh_w / t_weights,
+              max_diff / mesh.bbox_diagonal());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -123,6 +206,10 @@ int main(int argc, char** argv) {
     std::printf("read %.3f s, interpolation %.3f s, lambda %g, best of %d runs\n", t_read, t_interp,
                 lambda, repeats);
     std::printf("E_d of the rest shape: %.4f\n\n", deformation_error(mesh, mesh.V, field));
+    if (arg(5) == "resolve") {
+      resolve_figures(mesh, field, lambda, repeats);
+      return 0;
+    }
 
     DeformOptions o;
     o.lambda = lambda;
@@ -164,6 +251,7 @@ int main(int argc, char** argv) {
       o.accelerate = accelerate;
       print(accelerate ? "anderson" : "plain", run(mesh, field, o, 1));
     }
+    resolve_figures(mesh, field, lambda, repeats);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "deform_bench: %s\n", e.what());
     return 1;

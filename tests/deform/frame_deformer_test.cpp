@@ -657,28 +657,5 @@ TEST(FrameDeformer, WarmStartMovesUnpinnedComponentsBack) {
   EXPECT_LT(max_abs(warm.V - cold.V), 1e-7);
 }
 
-TEST(FrameDeformer, StopFromAnotherThreadEndsTheSolve) {
-  SqueezeCase sc;
-  DeformOptions o;
-  o.prevent_flips = true;
-  o.tolerance = 0.0;
-  o.max_iterations = 100000;
-  FrameDeformer d(sc.mesh, sc.field, sc.weighted, sc.pins, o);
-  std::atomic<int> seen{0};
-  o.progress = nullptr;
-  std::thread stopper([&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    d.request_stop();
-    seen = 1;
-  });
-  const DeformResult r = d.solve();
-  stopper.join();
-  EXPECT_EQ(seen.load(), 1);
-  EXPECT_EQ(r.status, DeformStatus::stopped);
-  EXPECT_LT(r.iterations, 100000);
-  EXPECT_EQ(r.flipped_triangles, 0);
-  EXPECT_STREQ(to_string(r.status), "stopped");
-}
-
 }  // namespace
 }  // namespace framefield

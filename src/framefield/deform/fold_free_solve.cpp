@@ -20,6 +20,12 @@ namespace detail {
 
 void DeformerState::solve_fold_free(MatXd& P, DeformResult& res) {
   const DeformOptions& o = opt;
+  // Every solve starts from the unweighted preconditioner, so that its result does not
+  // depend on earlier solves.
+  if (n_free > 0 && (precond_weight.array() != 1.0).any()) {
+    precond_weight = VecXd::Ones(nf);
+    refactor_preconditioner(precond_weight);
+  }
   std::vector<Mat32> T(nf), Tc(nf);
   MatXd grad, grad_c, data_grad;
   update_frame_normals(P);

@@ -5,6 +5,7 @@
 
 #include "framefield/deform/frame_deformer.h"
 
+#include <cmath>
 #include <string>
 #include <utility>
 
@@ -89,9 +90,9 @@ FrameDeformer::FrameDeformer(const TriMesh& mesh, const FrameField& field,
   s.choose_unknowns();
   s.assemble_global_matrix();
   s.assemble_rhs();
-  s.factor(false);
+  s.factor();
   if (options.prevent_flips) s.find_hinges();
-  s.check_start_flip_free("FrameDeformer");
+  s.check_start_flip_free(s.Pstart, "FrameDeformer");
 }
 
 FrameDeformer::~FrameDeformer() = default;
@@ -106,6 +107,74 @@ DeformerState& FrameDeformer::state(const char* function) const {
 
 void FrameDeformer::set_field(const FrameField& field) {
   state("set_field").set_targets(field);
+}
+
+void FrameDeformer::set_pin_positions(const std::vector<Vec3>& positions) {
+  DeformerState& s = state("set_pin_positions");
+  if (positions.size() != s.pins.size())
+    throw InvalidInput("FrameDeformer::set_pin_positions: " + str(positions.size()) +
+                       " positions for " + str(s.pins.size()) + " pins");
+  std::vector<Pin> moved = s.pins;
+  for (size_t i = 0; i < positions.size(); ++i) {
+    if (!positions[i].allFinite())
+      throw InvalidInput("FrameDeformer::set_pin_positions: positions[" + str(i) +
+                         "] is not finite");
+    if (s.planar && positions[i].z() != 0.0)
+      throw InvalidInput("FrameDeformer::set_pin_positions: positions[" + str(i) +
+                         "] has z != 0 on a planar mesh");
+    moved[i].position = positions[i];
+  }
+  MatXd start = s.start_shape(moved);
+  s.check_start_flip_free(start, "FrameDeformer::set_pin_positions");
+  // The matrices do not depend on where the pins are: only the start shape and the
+  // right-hand side change.
+  s.pins = std::move(moved);
+  s.Pstart = std::move(start);
+  s.assemble_rhs();
+}
+
+void FrameDeformer::set_pins(const std::vector<Pin>& pins) {
+  DeformerState& s = state("set_pins");
+  s.check_pins(pins);
+  s.check_start_flip_free(s.start_shape(pins), "FrameDeformer::set_pins");
+  try {
+    s.pins = pins;
+    s.assemble_soft_pins();
+    s.choose_unknowns();
+    s.assemble_global_matrix();
+    s.assemble_rhs();
+    s.factor();
+  } catch (...) {
+    impl_.reset();  // half-updated: unusable, as if moved from
+    throw;
+  }
+}
+
+void FrameDeformer::set_face_weights(const VecXd& weights) {
+  DeformerState& s = state("set_face_weights");
+  if (weights.size() != s.nf)
+    throw InvalidInput("FrameDeformer::set_face_weights: weights must have #F = " + str(s.nf) +
+                       " entries, got " + str(weights.size()));
+  for (int f = 0; f < s.nf; ++f)
+    if (!std::isfinite(weights(f)) || !(weights(f) > 0.0))
+      throw InvalidInput("FrameDeformer::set_face_weights: weights(" + str(f) +
+                         ") = " + std::to_string(weights(f)) + " must be finite and > 0");
+  try {
+    s.face_weight = weights;
+    s.assemble_faces();
+    s.assemble_soft_pins();  // mu follows the data term
+    s.assemble_global_matrix();
+    s.assemble_rhs();
+    s.factor();
+  } catch (...) {
+    impl_.reset();
+    throw;
+  }
+}
+
+FactorisationCounts FrameDeformer::factorisations() const {
+  const DeformerState& s = state("factorisations");
+  return {s.symbolic_factorisations, s.numeric_factorisations};
 }
 
 void FrameDeformer::request_stop() {

@@ -103,9 +103,18 @@ struct DeformResult {
   int folded_edges = 0;       ///< see count_folded_edges
 };
 
-/// Holds the factorised global matrix; solve() may be called repeatedly (the
-/// viewer re-solves when only the targets change). Not thread-safe except
-/// request_stop().
+/// How often a FrameDeformer factored its matrices outside the solves (the global
+/// matrix and, with prevent_flips, the fold-free preconditioner count separately).
+struct FactorisationCounts {
+  int symbolic = 0;  ///< full factorisations (ordering, symbolic analysis and numeric)
+  int numeric = 0;   ///< numeric refactorisations reusing the symbolic analysis
+};
+
+/// Holds the factorised global matrix; solve() may be called repeatedly, and the
+/// targets, pin positions, pins and face weights changed in between without
+/// refactoring from scratch (docs/deformation.md, "Re-solving"). A solve's result
+/// depends only on the current inputs and its start, not on earlier solves. Not
+/// thread-safe except request_stop().
 class FrameDeformer {
  public:
   /// \param mesh the rest mesh (made by make_tri_mesh), planar (is_planar) or a surface.
@@ -142,6 +151,35 @@ class FrameDeformer {
   /// Replaces the frame field (the targets only enter the right-hand side, so
   /// nothing is refactored). \throw InvalidInput as the constructor.
   void set_field(const FrameField& field);
+
+  /// New target positions (mesh units) for the pinned vertices, one per pin in the
+  /// order of the constructor's (or the last set_pins') pins: only the right-hand side
+  /// and the start shape change, nothing is refactored. The next solve() starts from
+  /// the rest shape with the new hard pin positions.
+  /// \throw InvalidInput on a wrong count, a non-finite position, z != 0 on a planar
+  ///   mesh, or (prevent_flips, planar) an inverted start shape; the deformer is then
+  ///   unchanged.
+  void set_pin_positions(const std::vector<Vec3>& positions);
+
+  /// Replaces the pins (as the constructor's `pins`). Where the unknowns keep their
+  /// matrix pattern (the same hard-pinned vertices, or soft pins on components that
+  /// were pinned before), the matrices are refactored numerically only
+  /// (SpdSolver::refactor); otherwise they are factored from scratch.
+  /// \throw InvalidInput as the constructor (the deformer is then unchanged);
+  ///   SolverError if a factorisation fails (the deformer is then unusable, as if moved
+  ///   from).
+  void set_pins(const std::vector<Pin>& pins);
+
+  /// Replaces the per-face weights c_t of the data term (#F, finite, > 0; the
+  /// constructor sets options.fidelity on `weighted_faces` and 1 elsewhere). The
+  /// pattern of the matrices does not change: numeric refactorisation only.
+  /// \throw InvalidInput on a wrong size or a bad value (naming the face; the deformer
+  ///   is then unchanged); SolverError as set_pins.
+  void set_face_weights(const VecXd& weights);
+
+  /// Factorisations done so far by the constructor and the set_* calls (the fold-free
+  /// solver's refactorisations during a solve are in DeformResult::refactorisations).
+  FactorisationCounts factorisations() const;
 
  private:
   detail::DeformerState& state(const char* function) const;

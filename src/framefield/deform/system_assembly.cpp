@@ -182,15 +182,20 @@ void DeformerState::assemble_soft_pins() {
   soft_pin_matrix.setFromTriplets(pt.begin(), pt.end());
 }
 
+MatXd DeformerState::start_shape(const std::vector<Pin>& new_pins) const {
+  MatXd P = P0;
+  if (!opt.soft_pins)
+    for (const Pin& p : new_pins) P.row(p.vertex) = p.position.transpose();
+  return P;
+}
+
 void DeformerState::choose_unknowns() {
   std::vector<char> fixed(nv, 0);
   const bool hard = !(opt.soft_pins && !pins.empty());
   if (hard)
     for (const Pin& p : pins) fixed[p.vertex] = 1;
   // Start shape; vertices of no face and one vertex per unpinned component are fixed.
-  Pstart = P0;
-  if (!opt.soft_pins)
-    for (const Pin& p : pins) Pstart.row(p.vertex) = p.position.transpose();
+  Pstart = start_shape(pins);
   UnionFind uf(nv);
   std::vector<char> used(nv, 0);
   for (int t = 0; t < nf; ++t)
@@ -251,12 +256,29 @@ void DeformerState::assemble_rhs() {
     }
 }
 
-void DeformerState::factor(bool numeric_only) {
+namespace {
+
+bool same_pattern(const SpMat& a, const SpMat& b) {
+  if (a.rows() != b.rows() || a.cols() != b.cols() || a.nonZeros() != b.nonZeros() ||
+      !a.isCompressed() || !b.isCompressed())
+    return false;
+  return std::equal(a.outerIndexPtr(), a.outerIndexPtr() + a.outerSize() + 1, b.outerIndexPtr()) &&
+         std::equal(a.innerIndexPtr(), a.innerIndexPtr() + a.nonZeros(), b.innerIndexPtr());
+}
+
+}  // namespace
+
+void DeformerState::factor() {
   if (n_free > 0) {
-    if (numeric_only)
-      global_solver.refactor(reduced_global_matrix());
-    else
-      global_solver.factor(reduced_global_matrix(), "FrameDeformer: global step matrix");
+    SpMat A = reduced_global_matrix();
+    if (symbolic_factorisations > 0 && same_pattern(A, global_reduced)) {
+      global_solver.refactor(A);
+      ++numeric_factorisations;
+    } else {
+      global_solver.factor(A, "FrameDeformer: global step matrix");
+      ++symbolic_factorisations;
+    }
+    global_reduced = std::move(A);
   }
   if (!opt.prevent_flips) return;
   // The fold-free solver's preconditioner: the global matrix with per-face
@@ -266,12 +288,16 @@ void DeformerState::factor(bool numeric_only) {
   precond_const = restrict_to_free(C);
   precond_weight = VecXd::Ones(nf);
   if (n_free == 0) return;
+  SpMat A = preconditioner_matrix(precond_weight);
+  const bool numeric_only = precond_matrix.nonZeros() > 0 && same_pattern(A, precond_matrix);
+  precond_matrix = std::move(A);
   if (numeric_only) {
-    refactor_preconditioner(precond_weight);
-    return;
+    precond.refactor(precond_matrix);
+    ++numeric_factorisations;
+  } else {
+    precond.factor(precond_matrix, "FrameDeformer: fold-free preconditioner");
+    ++symbolic_factorisations;
   }
-  precond_matrix = preconditioner_matrix(precond_weight);
-  precond.factor(precond_matrix, "FrameDeformer: fold-free preconditioner");
   // Where each contribution lands in the compressed matrix.
   const auto slot = [this](int r, int c) {
     const int* begin = precond_matrix.innerIndexPtr() + precond_matrix.outerIndexPtr()[c];
@@ -343,10 +369,10 @@ SpMat DeformerState::preconditioner_matrix(const VecXd& omega) const {
   return A;
 }
 
-void DeformerState::check_start_flip_free(const char* function) const {
+void DeformerState::check_start_flip_free(const MatXd& start, const char* function) const {
   if (!opt.prevent_flips || !planar) return;
   int f = -1;
-  if (has_flip_2d(Pstart, mesh.F, &f))
+  if (has_flip_2d(start, mesh.F, &f))
     throw InvalidInput(std::string(function) +
                        ": with options.prevent_flips the start shape (rest "
                        "shape with hard pins at their targets) must be flip-free; face " +

@@ -62,7 +62,10 @@ struct DeformerState {
   // --- the factored global step ---------------------------------------------------
   /// Constant part of the right-hand side (#free x dim): lambda L p0 + mu x_pin - A_fc x_c.
   MatXd rhs_const;
-  SpdSolver global_solver;  ///< the reduced global matrix, factored
+  SpMat global_reduced;             ///< reduced_global_matrix() as last factored
+  SpdSolver global_solver;          ///< global_reduced, factored
+  int symbolic_factorisations = 0;  ///< full (symbolic + numeric) factorisations so far
+  int numeric_factorisations = 0;   ///< numeric-only refactorisations outside the solves
 
   // --- fold-free solver -------------------------------------------------------------
   SpMat precond_const;   ///< #free x #free: regulariser and soft pins
@@ -102,9 +105,12 @@ struct DeformerState {
   SpMat reduced_global_matrix() const;
   /// rhs_const for the current pins and Pstart.
   void assemble_rhs();
-  /// Factors (numeric_only: refactors with the same pattern) the global matrix and,
-  /// with prevent_flips, the preconditioner.
-  void factor(bool numeric_only);
+  /// Factors the global matrix and, with prevent_flips, the preconditioner (weights
+  /// 1); each is only refactored numerically where its pattern is that of its last
+  /// factorisation.
+  void factor();
+  /// The start shape for `new_pins`: the rest shape with hard pins at their targets.
+  MatXd start_shape(const std::vector<Pin>& new_pins) const;
   /// The rows and columns of the free vertices of a #V x #V matrix.
   SpMat restrict_to_free(const SpMat& A) const;
   /// The global matrix on the free vertices with face t's data term scaled by omega(t).
@@ -112,8 +118,8 @@ struct DeformerState {
   /// precond_matrix's values for the weights omega (same pattern, no allocation), then
   /// the numeric refactorisation of precond.
   void refactor_preconditioner(const VecXd& omega);
-  /// prevent_flips on planar meshes: InvalidInput if Pstart has an inverted face.
-  void check_start_flip_free(const char* function) const;
+  /// prevent_flips on planar meshes: InvalidInput if `start` has an inverted face.
+  void check_start_flip_free(const MatXd& start, const char* function) const;
 
   // === local_global.cpp =============================================================
   /// Free coordinates of P, column-major (x of every free vertex, then y, ...).
