@@ -12,23 +12,13 @@
 #include "framefield/core/error.h"
 #include "framefield/core/primitives.h"
 #include "framefield/deform/frame_deformer.h"
+#include "wavy_field.h"
 
 using namespace framefield;
 
 namespace {
 
-FrameField wavy_field(const TriMesh& m, double amplitude) {
-  FrameField field;
-  field.theta.setZero(m.num_faces());
-  field.W.resize(m.num_faces(), 3);
-  for (int f = 0; f < m.num_faces(); ++f) {
-    Vec3 c = Vec3::Zero();
-    for (int i = 0; i < 3; ++i) c += m.V.row(m.F(f, i)).transpose() / 3.0;
-    field.W.row(f) << 1.0 + amplitude * std::sin(3.0 * c.x() + 2.0 * c.y()), 0.2 * amplitude,
-        1.0 + amplitude * std::cos(2.0 * c.y() - c.z());
-  }
-  return field;
-}
+using framefield::test::wavy_field;
 
 /// A deformation problem and a second set of pin positions and face weights.
 struct Case {

@@ -12,8 +12,10 @@
 #include "framefield/core/error.h"
 #include "framefield/core/laplacian.h"
 #include "framefield/core/primitives.h"
+#include "wavy_field.h"
 
 using namespace framefield;
+using framefield::test::wavy_field;
 
 namespace {
 
@@ -38,23 +40,6 @@ FrameField world_tensor_field(const TriMesh& m, const Mat2& W_world, std::mt1993
     const Mat2 W = B.transpose() * W_world * B;
     field.W.row(f) << W(0, 0), 0.5 * (W(0, 1) + W(1, 0)), W(1, 1);
     field.theta(f) = rng ? u(*rng) : 0.0;
-  }
-  return field;
-}
-
-/// A smooth non-trivial field: anisotropy varying with the face centroid.
-FrameField wavy_field(const TriMesh& m, double amplitude) {
-  FrameField field;
-  field.theta.resize(m.num_faces());
-  field.W.resize(m.num_faces(), 3);
-  for (int f = 0; f < m.num_faces(); ++f) {
-    Vec3 c = Vec3::Zero();
-    for (int i = 0; i < 3; ++i) c += m.V.row(m.F(f, i)).transpose() / 3.0;
-    const double s = 1.0 + amplitude * std::sin(3.0 * c.x() + 2.0 * c.y());
-    const double t = 1.0 + amplitude * std::cos(2.0 * c.y() - c.z());
-    field.W.row(f) << s, 0.2 * amplitude, t;
-    field.theta(f) = 0.1 * f;
-    field.theta(f) = std::fmod(field.theta(f), 0.5 * kPi);
   }
   return field;
 }
