@@ -12,8 +12,10 @@
 #include "framefield/core/error.h"
 #include "framefield/core/laplacian.h"
 #include "framefield/core/primitives.h"
+#include "wavy_field.h"
 
 using namespace framefield;
+using framefield::test::wavy_field;
 
 namespace {
 
@@ -38,23 +40,6 @@ FrameField world_tensor_field(const TriMesh& m, const Mat2& W_world, std::mt1993
     const Mat2 W = B.transpose() * W_world * B;
     field.W.row(f) << W(0, 0), 0.5 * (W(0, 1) + W(1, 0)), W(1, 1);
     field.theta(f) = rng ? u(*rng) : 0.0;
-  }
-  return field;
-}
-
-/// A smooth non-trivial field: anisotropy varying with the face centroid.
-FrameField wavy_field(const TriMesh& m, double amplitude) {
-  FrameField field;
-  field.theta.resize(m.num_faces());
-  field.W.resize(m.num_faces(), 3);
-  for (int f = 0; f < m.num_faces(); ++f) {
-    Vec3 c = Vec3::Zero();
-    for (int i = 0; i < 3; ++i) c += m.V.row(m.F(f, i)).transpose() / 3.0;
-    const double s = 1.0 + amplitude * std::sin(3.0 * c.x() + 2.0 * c.y());
-    const double t = 1.0 + amplitude * std::cos(2.0 * c.y() - c.z());
-    field.W.row(f) << s, 0.2 * amplitude, t;
-    field.theta(f) = 0.1 * f;
-    field.theta(f) = std::fmod(field.theta(f), 0.5 * kPi);
   }
   return field;
 }
@@ -618,52 +603,6 @@ TEST(FrameDeformer, SolveIsRepeatableAndSetFieldRetargets) {
   EXPECT_LT(max_abs(z.V - m.V), 1e-14);
 }
 
-// --- Global solvers ---------------------------------------------------------
-
-TEST(FrameDeformer, GlobalSolversComputeTheSameIterates) {
-  // The augmented quasi-definite system and the two factorisations of the reduced
-  // matrix solve the same linear system: the iterates agree to rounding, on a closed
-  // surface, on a planar mesh with hard pins and weighted faces, and with soft pins.
-  struct Case {
-    TriMesh mesh;
-    std::vector<int> weighted;
-    std::vector<Pin> pins;
-    bool soft = false;
-  };
-  std::vector<Case> cases;
-  cases.push_back({make_torus(24, 12), {}, {}, false});
-  const TriMesh g = make_grid(12, 9, 2.0, 1.5);
-  cases.push_back(
-      {g, {0, 5, 17, 40}, {{0, Vec3(-0.1, 0.0, 0.0)}, {20, Vec3(1.0, 0.2, 0.0)}}, false});
-  cases.push_back({g, {}, {{0, Vec3(-0.1, 0.0, 0.0)}, {20, Vec3(1.0, 0.2, 0.0)}}, true});
-  for (const Case& c : cases)
-    for (double lambda : {0.0, 0.1, 10.0}) {
-      DeformOptions o;
-      o.lambda = lambda;
-      o.tolerance = 0.0;
-      o.max_iterations = 5;
-      o.accelerate = false;
-      o.soft_pins = c.soft;
-      o.fidelity = 3.0;
-      const FrameField field = wavy_field(c.mesh, 0.5);
-      o.global_solver = GlobalSolver::direct;
-      const DeformResult ref = deform_to_frame_field(c.mesh, field, c.weighted, c.pins, o);
-      const double scale = max_abs(ref.V);
-      for (GlobalSolver s : {GlobalSolver::augmented, GlobalSolver::direct_simplicial}) {
-        o.global_solver = s;
-        const DeformResult r = deform_to_frame_field(c.mesh, field, c.weighted, c.pins, o);
-        ASSERT_EQ(r.iterations, ref.iterations);
-        EXPECT_LT(max_abs(r.V - ref.V), 1e-9 * scale)
-            << "solver " << static_cast<int>(s) << ", lambda " << lambda;
-        EXPECT_NEAR(r.energy.back(), ref.energy.back(), 1e-9 * ref.energy.back());
-      }
-    }
-  DeformOptions bad;
-  bad.global_solver = static_cast<GlobalSolver>(7);
-  const TriMesh m = make_grid(3, 3);
-  EXPECT_THROW(FrameDeformer(m, identity_frame_field(m.num_faces()), {}, {}, bad), InvalidInput);
-}
-
 namespace framefield {
 namespace {
 
@@ -701,29 +640,6 @@ TEST(FrameDeformer, WarmStartMovesUnpinnedComponentsBack) {
   start.col(0).array() += 5.0;
   const DeformResult warm = d.solve(start);
   EXPECT_LT(max_abs(warm.V - cold.V), 1e-7);
-}
-
-TEST(FrameDeformer, StopFromAnotherThreadEndsTheSolve) {
-  SqueezeCase sc;
-  DeformOptions o;
-  o.prevent_flips = true;
-  o.tolerance = 0.0;
-  o.max_iterations = 100000;
-  FrameDeformer d(sc.mesh, sc.field, sc.weighted, sc.pins, o);
-  std::atomic<int> seen{0};
-  o.progress = nullptr;
-  std::thread stopper([&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    d.request_stop();
-    seen = 1;
-  });
-  const DeformResult r = d.solve();
-  stopper.join();
-  EXPECT_EQ(seen.load(), 1);
-  EXPECT_EQ(r.status, DeformStatus::stopped);
-  EXPECT_LT(r.iterations, 100000);
-  EXPECT_EQ(r.flipped_triangles, 0);
-  EXPECT_STREQ(to_string(r.status), "stopped");
 }
 
 }  // namespace
