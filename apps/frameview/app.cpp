@@ -1,0 +1,454 @@
+#include "app.h"
+
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "framefield/core/error.h"
+#include "framefield/core/file_io.h"
+#include "framefield/imageio/image_io.h"
+
+namespace framefield::view {
+namespace {
+
+constexpr double kPanelWidth = 340.0;   // window pixels, on the right
+constexpr double kGrabTolerance = 9.0;  // window pixels
+constexpr double kWaitTimeout = 300.0;  // seconds a script's `wait` may take
+
+bool is_json(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".json";
+}
+
+}  // namespace
+
+App::App(GLFWwindow* window, LiveWarpOptions options)
+    : window_(window),
+      options_(std::move(options)),
+      gl_(std::make_unique<GlView>()),
+      start_(std::chrono::steady_clock::now()) {}
+
+App::~App() = default;
+
+void App::message(const std::string& text, bool error) {
+  message_ = text;
+  message_error_ = error;
+  if (error) ++stats_.errors;
+  std::fprintf(stderr, "frameview: %s%s\n", error ? "error: " : "", text.c_str());
+}
+
+void App::open(const std::string& path) {
+  try {
+    if (is_json(path)) {
+      constraints_path_ = path;
+      if (!source_) throw InvalidInput("'" + path + "': open an image before its constraints");
+      if (!std::filesystem::exists(path)) {
+        ConstraintSet empty;
+        empty.source = path;
+        editor_.reset(empty, editor_.width(), editor_.height());
+        edited(LiveEdit::commit);
+        message("new constraints file '" + path + "'", false);
+        return;
+      }
+      ConstraintSet set = read_constraints(path, editor_.width(), editor_.height());
+      editor_.reset(set, editor_.width(), editor_.height());
+      edited(LiveEdit::commit);
+      message("opened '" + path + "': " + std::to_string(set.items.size()) + " constraints", false);
+      return;
+    }
+    Image image = read_image(path);
+    const double w = static_cast<double>(image.width), h = static_cast<double>(image.height);
+    auto live = std::make_unique<LiveWarp>(w, h, options_);
+    gl_->set_image(image);
+    live_ = std::move(live);
+    source_ = std::move(image);
+    image_path_ = path;
+    shown_.reset();
+    glyph_faces_.clear();
+    ConstraintSet empty;
+    empty.source = constraints_path_;
+    editor_.reset(empty, w, h);
+    fitted_ = false;
+    edited(LiveEdit::commit);
+    message("opened '" + path + "': " + std::to_string(source_->width) + " x " +
+                std::to_string(source_->height),
+            false);
+  } catch (const std::exception& e) {
+    message(e.what(), true);
+  }
+}
+
+void App::drop(const std::vector<std::string>& paths) {
+  // Images first, so that a dropped pair (image + constraints) opens in order.
+  for (const std::string& p : paths)
+    if (!is_json(p)) open(p);
+  for (const std::string& p : paths)
+    if (is_json(p)) open(p);
+}
+
+void App::save(const std::string& path) {
+  try {
+    write_file_atomically(path, constraints_to_json(editor_.set()));
+    constraints_path_ = path;
+    message("saved '" + path + "'", false);
+  } catch (const std::exception& e) {
+    message(e.what(), true);
+  }
+}
+
+void App::export_warp(const std::string& path) {
+  try {
+    if (!source_) throw InvalidInput("'" + path + "': there is no image to export");
+    check_image_format(path);
+    // Exactly what framewarp does with the saved file.
+    const ConstraintSet set =
+        parse_constraints(constraints_to_json(editor_.set()), constraints_path_,
+                          static_cast<double>(source_->width), static_cast<double>(source_->height));
+    const Image out = render_constraints_warp(*source_, set, options_.warp);
+    write_image(path, out);
+    export_path_ = path;
+    message("exported '" + path + "': " + std::to_string(out.width) + " x " +
+                std::to_string(out.height),
+            false);
+  } catch (const std::exception& e) {
+    message(e.what(), true);
+  }
+}
+
+void App::edited(LiveEdit edit) {
+  if (!live_) return;
+  const double now = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const std::uint64_t rev = live_->submit(editor_.set(), edit);
+  submitted_at_[rev] = now;
+  if (stats_.first_edit < 0.0 && edit == LiveEdit::drag) stats_.first_edit = now;
+}
+
+Viewport App::source_pane() const {
+  const double cw = std::max(1.0, window_w_ - kPanelWidth);
+  Viewport v;
+  v.w = mode_ == ViewMode::both ? cw / 2.0 : cw;
+  v.h = window_h_;
+  v.scale = scale_;
+  v.ox = ox_;
+  v.oy = oy_;
+  return v;
+}
+
+Viewport App::warped_pane() const {
+  Viewport v = source_pane();
+  if (mode_ == ViewMode::both) {
+    v.x0 = v.w;
+    v.ox += v.w;
+  }
+  return v;
+}
+
+void App::fit() {
+  if (!source_) return;
+  const Viewport v = source_pane();
+  const double w = static_cast<double>(source_->width), h = static_cast<double>(source_->height);
+  scale_ = 0.95 * std::min(v.w / w, v.h / h);
+  ox_ = 0.5 * (v.w - scale_ * w);
+  oy_ = 0.5 * (v.h - scale_ * h);
+  fitted_ = true;
+  if (print_view_) std::printf("view %.17g %.17g %.17g\n", scale_, ox_, oy_), std::fflush(stdout);
+}
+
+Vec2 App::to_image(double wx, double wy) const { return Vec2((wx - ox_) / scale_, (wy - oy_) / scale_); }
+Vec2 App::to_window(const Vec2& p) const { return Vec2(ox_ + scale_ * p.x(), oy_ + scale_ * p.y()); }
+
+void App::mouse_press(double wx, double wy) {
+  const Viewport v = source_pane();
+  if (!source_ || mode_ == ViewMode::warped || wx < v.x0 || wx >= v.x0 + v.w) return;
+  const Vec2 p = to_image(wx, wy);
+  const Handle h = editor_.hit(p, kGrabTolerance / scale_);
+  if (h.kind != Handle::Kind::none) {
+    editor_.begin_drag(h, p);
+    return;
+  }
+  if (p.x() < 0 || p.y() < 0 || p.x() > editor_.width() || p.y() > editor_.height()) {
+    editor_.select(-1);
+    return;
+  }
+  if (pin_tool_)
+    editor_.add_pin(p);
+  else
+    editor_.add_point(p, std::min(editor_.width(), editor_.height()) / 8.0, Vec2(1.5, 1.5));
+  edited(LiveEdit::commit);
+}
+
+void App::mouse_move(double wx, double wy) {
+  if (editor_.dragging() && editor_.drag_to(to_image(wx, wy))) edited(LiveEdit::drag);
+}
+
+void App::mouse_release() {
+  if (editor_.end_drag()) edited(LiveEdit::commit);
+}
+
+void App::key(const std::string& name) {
+  if (name == "f") {
+    fit();
+  } else if (name == "v") {
+    mode_ = mode_ == ViewMode::source ? ViewMode::warped
+            : mode_ == ViewMode::warped ? ViewMode::both
+                                         : ViewMode::source;
+    fit();
+  } else if (name == "t") {
+    show_mesh_ = !show_mesh_;
+  } else if (name == "h") {
+    show_field_ = !show_field_;
+  } else if (name == "e") {
+    show_error_ = !show_error_;
+  } else if (name == "p") {
+    pin_tool_ = !pin_tool_;
+  } else if (name == "escape") {
+    editor_.select(-1);
+  } else if (name == "delete") {
+    if (editor_.remove_selected()) edited(LiveEdit::commit);
+  } else if (name == "ctrl+d") {
+    if (editor_.duplicate_selected()) edited(LiveEdit::commit);
+  } else if (name == "ctrl+z") {
+    if (editor_.undo()) edited(LiveEdit::commit);
+  } else if (name == "ctrl+shift+z" || name == "ctrl+y") {
+    if (editor_.redo()) edited(LiveEdit::commit);
+  } else if (name == "ctrl+s") {
+    save(constraints_path_);
+  } else if (name == "ctrl+e") {
+    export_warp(export_path_);
+  } else if (name == "ctrl+q") {
+    quit_ = true;
+  } else {
+    message("unknown key '" + name + "'", true);
+  }
+}
+
+void App::handle_input() {
+  ImGuiIO& io = ImGui::GetIO();
+  const double mx = io.MousePos.x, my = io.MousePos.y;
+  if (!io.WantCaptureMouse) {
+    if (ImGui::IsMouseClicked(ImGuiMouseButton_Left)) mouse_press(mx, my);
+    if (ImGui::IsMouseClicked(ImGuiMouseButton_Right) || ImGui::IsMouseClicked(ImGuiMouseButton_Middle)) {
+      panning_ = true;
+      pan_x_ = mx;
+      pan_y_ = my;
+    }
+    if (io.MouseWheel != 0.0f && source_) {
+      const double factor = std::pow(1.15, io.MouseWheel);
+      // Zoom about the cursor: the image point under it stays.
+      const Vec2 p = to_image(mx, my);
+      scale_ *= factor;
+      ox_ = mx - scale_ * p.x();
+      oy_ = my - scale_ * p.y();
+    }
+  }
+  if (editor_.dragging()) {
+    mouse_move(mx, my);
+    if (!ImGui::IsMouseDown(ImGuiMouseButton_Left)) mouse_release();
+  }
+  if (panning_) {
+    ox_ += mx - pan_x_;
+    oy_ += my - pan_y_;
+    pan_x_ = mx;
+    pan_y_ = my;
+    if (!ImGui::IsMouseDown(ImGuiMouseButton_Right) && !ImGui::IsMouseDown(ImGuiMouseButton_Middle))
+      panning_ = false;
+  }
+  if (io.WantCaptureKeyboard) return;
+  const bool ctrl = io.KeyCtrl, shift = io.KeyShift;
+  const auto pressed = [](int k) { return ImGui::IsKeyPressed(k, false); };
+  if (ctrl) {
+    if (pressed(GLFW_KEY_Z)) key(shift ? "ctrl+shift+z" : "ctrl+z");
+    if (pressed(GLFW_KEY_Y)) key("ctrl+y");
+    if (pressed(GLFW_KEY_D)) key("ctrl+d");
+    if (pressed(GLFW_KEY_S)) key("ctrl+s");
+    if (pressed(GLFW_KEY_E)) key("ctrl+e");
+    if (pressed(GLFW_KEY_Q)) key("ctrl+q");
+    return;
+  }
+  const std::pair<int, const char*> plain[] = {{GLFW_KEY_F, "f"}, {GLFW_KEY_V, "v"},
+                                               {GLFW_KEY_T, "t"}, {GLFW_KEY_H, "h"},
+                                               {GLFW_KEY_E, "e"}, {GLFW_KEY_P, "p"},
+                                               {GLFW_KEY_ESCAPE, "escape"},
+                                               {GLFW_KEY_DELETE, "delete"},
+                                               {GLFW_KEY_BACKSPACE, "delete"}};
+  for (const auto& [k, name] : plain)
+    if (pressed(k)) key(name);
+}
+
+bool App::caught_up() const {
+  if (!live_) return true;
+  return live_->idle() && shown_ && shown_->revision == live_->revision();
+}
+
+bool App::busy() const {
+  return (live_ && !caught_up()) || script_pos_ < script_.size() || !pending_screenshot_.empty() ||
+         (!final_screenshot_.empty() && !final_shot_taken_);
+}
+
+bool App::step_script() {
+  if (script_pos_ >= script_.size()) return true;
+  const ScriptCommand& c = script_[script_pos_];
+  const std::string at = "script line " + std::to_string(c.line) + ": ";
+  const double now = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const auto& n = c.numbers;
+  if (c.name == "drag") {
+    const int steps = n.size() > 4 ? std::max(1, static_cast<int>(n[4])) : 10;
+    const Vec2 a = to_window(Vec2(n[0], n[1])), b = to_window(Vec2(n[2], n[3]));
+    ++drag_step_;
+    if (drag_step_ == 0) {
+      mouse_press(a.x(), a.y());
+      if (!editor_.dragging()) message(at + "drag: no handle at the start point", true);
+    } else if (drag_step_ <= steps) {
+      const Vec2 p = a + (b - a) * (static_cast<double>(drag_step_) / steps);
+      mouse_move(p.x(), p.y());
+    } else {
+      mouse_release();
+      drag_step_ = -1;
+      ++script_pos_;
+    }
+    return false;
+  }
+  if (c.name == "wait") {
+    if (wait_started_ < 0.0) wait_started_ = now;
+    if (!caught_up() && now - wait_started_ < kWaitTimeout) return false;
+    if (!caught_up()) message(at + "wait: the solve did not finish in time", true);
+    wait_started_ = -1.0;
+  } else if (c.name == "sleep") {
+    if (wait_until_ < 0.0) wait_until_ = now + n[0];
+    if (now < wait_until_) return false;
+    wait_until_ = -1.0;
+  } else if (c.name == "open") {
+    open(c.text);
+  } else if (c.name == "add-point") {
+    if (!source_) {
+      message(at + "add-point: no image is open", true);
+    } else {
+      editor_.add_point(Vec2(n[0], n[1]), n[2], Vec2(1.5, 1.5));
+      edited(LiveEdit::commit);
+    }
+  } else if (c.name == "add-pin") {
+    if (source_) {
+      editor_.add_pin(Vec2(n[0], n[1]));
+      edited(LiveEdit::commit);
+    }
+  } else if (c.name == "click") {
+    const Vec2 p = to_window(Vec2(n[0], n[1]));
+    mouse_press(p.x(), p.y());
+    mouse_release();
+  } else if (c.name == "key") {
+    key(c.text);
+  } else if (c.name == "set-scale") {
+    if (!(n[1] > 0.0 && n[2] > 0.0) || !editor_.set_scale(static_cast<int>(n[0]), Vec2(n[1], n[2])))
+      message(at + "set-scale: no constraint " + std::to_string(static_cast<int>(n[0])) +
+                  " or a scale <= 0",
+              true);
+    else
+      edited(LiveEdit::commit);
+  } else if (c.name == "view") {
+    if (c.text == "source") mode_ = ViewMode::source;
+    else if (c.text == "warped") mode_ = ViewMode::warped;
+    else if (c.text == "both") mode_ = ViewMode::both;
+    else message(at + "view: '" + c.text + "' is not source, warped or both", true);
+    fit();
+  } else if (c.name == "save") {
+    save(c.text);
+  } else if (c.name == "export") {
+    export_warp(c.text);
+  } else if (c.name == "screenshot") {
+    pending_screenshot_ = c.text;
+  } else if (c.name == "quit") {
+    quit_ = true;
+  }
+  ++script_pos_;
+  return script_pos_ >= script_.size();
+}
+
+void App::take_results() {
+  if (!live_) return;
+  std::shared_ptr<const LiveResult> r = live_->latest();
+  if (!r || r == shown_) return;
+  const bool new_error = !r->error.empty() && (!shown_ || shown_->error != r->error);
+  const bool new_mesh = r->mesh && (!shown_ || shown_->mesh != r->mesh);
+  shown_ = r;
+  ++stats_.results_shown;
+  if (new_error) message(r->error, true);
+  if (!r->mesh) return;
+  const TriMesh& m = *r->mesh;
+  const double w = editor_.width(), h = editor_.height();
+  MatXd rgb(m.num_faces(), 3);
+  for (int f = 0; f < m.num_faces(); ++f) {
+    // 0 (no error) blue -> 0.25 yellow -> 0.5 and above red.
+    const double t = std::clamp(r->face_error.size() > f ? r->face_error[f] / 0.5 : 0.0, 0.0, 1.0);
+    rgb.row(f) << std::min(1.0, 2.0 * t), t < 0.5 ? 2.0 * t : 2.0 - 2.0 * t, std::max(0.0, 1.0 - 2.0 * t);
+  }
+  if (new_mesh) {
+    gl_->set_mesh(0, m.V, m.V, m.F, w, h, nullptr);
+    // The faces whose frames are drawn: one per cell of a grid over the image.
+    glyph_faces_.clear();
+    const double cell = std::max(w, h) / 28.0;
+    std::map<std::pair<int, int>, int> taken;
+    for (int f = 0; f < m.num_faces(); ++f) {
+      const Vec2 c = (m.V.row(m.F(f, 0)) + m.V.row(m.F(f, 1)) + m.V.row(m.F(f, 2))).head<2>() / 3.0;
+      if (taken.emplace(std::make_pair(int(c.x() / cell), int(c.y() / cell)), f).second)
+        glyph_faces_.push_back(f);
+    }
+  }
+  if (r->deformed.rows() == m.num_vertices()) gl_->set_mesh(1, r->deformed, m.V, m.F, w, h, &rgb);
+}
+
+bool App::frame() {
+  glfwGetFramebufferSize(window_, &window_w_, &window_h_);
+  const int shown_before = stats_.results_shown;
+  take_results();
+  if (source_ && !fitted_) fit();
+
+  ImGui_ImplOpenGL3_NewFrame();
+  ImGui_ImplGlfw_NewFrame();
+  ImGui::NewFrame();
+  if (script_pos_ < script_.size()) {
+    step_script();
+  } else {
+    handle_input();
+  }
+  draw_scene();
+  draw_overlays();
+  draw_panel();
+  ImGui::Render();
+  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  ++stats_.frames;
+
+  const double now = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  if (stats_.results_shown != shown_before && shown_) {
+    const auto it = submitted_at_.find(shown_->revision);
+    if (it != submitted_at_.end()) stats_.latency_seconds.push_back(now - it->second);
+    submitted_at_.erase(submitted_at_.begin(), submitted_at_.upper_bound(shown_->revision));
+    stats_.last_shown = now;
+  }
+  const bool script_done = script_pos_ >= script_.size();
+  if (!final_screenshot_.empty() && !final_shot_taken_ && script_done &&
+      (!script_.empty() || caught_up())) {
+    pending_screenshot_ = final_screenshot_;
+    final_shot_taken_ = true;
+    quit_ = true;
+  }
+  if (!pending_screenshot_.empty()) {
+    try {
+      write_image(pending_screenshot_, GlView::read_window(window_w_, window_h_));
+      if (print_view_) std::printf("screenshot %s\n", pending_screenshot_.c_str()), std::fflush(stdout);
+    } catch (const std::exception& e) {
+      message(e.what(), true);
+    }
+    pending_screenshot_.clear();
+  }
+  glfwSwapBuffers(window_);
+  return !quit_ && !glfwWindowShouldClose(window_);
+}
+
+}  // namespace framefield::view

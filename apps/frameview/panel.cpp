@@ -1,0 +1,279 @@
+// frameview's drawing: the panes (GL), the handles and frame crosses over them (ImGui's
+// background draw list), and the panel with the numbers, the files and the bindings.
+
+#include <imgui.h>
+#include <imgui_stdlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "app.h"
+
+namespace framefield::view {
+namespace {
+
+// Handle colours (the screenshot tests look for them).
+const ImU32 kCentre = IM_COL32(255, 230, 0, 255);
+const ImU32 kArrowU = IM_COL32(235, 50, 50, 255);
+const ImU32 kArrowV = IM_COL32(50, 205, 50, 255);
+const ImU32 kRing = IM_COL32(0, 200, 255, 255);
+const ImU32 kPin = IM_COL32(255, 0, 255, 255);
+const ImU32 kOutline = IM_COL32(0, 200, 255, 200);
+const ImU32 kSelected = IM_COL32(255, 255, 255, 255);
+const ImU32 kFieldU = IM_COL32(15, 15, 15, 230);
+const ImU32 kFieldV = IM_COL32(90, 160, 230, 230);
+
+ImVec2 im(const Vec2& p) { return ImVec2(static_cast<float>(p.x()), static_cast<float>(p.y())); }
+
+const char* status_name(DeformStatus s) { return to_string(s); }
+
+}  // namespace
+
+void App::draw_scene() {
+  gl_->clear(window_w_, window_h_);
+  if (!source_) return;
+  const double w = editor_.width(), h = editor_.height();
+  const float edges[4] = {0.1f, 0.1f, 0.1f, 0.55f};
+  if (mode_ != ViewMode::warped) {
+    const Viewport v = source_pane();
+    gl_->draw_image(v, window_w_, window_h_, w, h);
+    if (show_mesh_) gl_->draw_edges(0, v, window_w_, window_h_, edges);
+  }
+  if (mode_ != ViewMode::source) {
+    const Viewport v = warped_pane();
+    gl_->draw_warp(1, v, window_w_, window_h_);
+    if (show_error_) gl_->draw_colours(1, v, window_w_, window_h_, 0.55f);
+    if (show_mesh_) gl_->draw_edges(1, v, window_w_, window_h_, edges);
+  }
+}
+
+void App::draw_overlays() {
+  ImDrawList* d = ImGui::GetBackgroundDrawList();
+  const double cw = std::max(1.0, window_w_ - 340.0);
+  if (mode_ == ViewMode::both)
+    d->AddLine(ImVec2(float(cw / 2), 0), ImVec2(float(cw / 2), float(window_h_)),
+               IM_COL32(0, 0, 0, 255), 2.0f);
+  if (!source_) {
+    d->AddText(ImVec2(20, 20), IM_COL32(230, 230, 230, 255),
+               "No image: open one in the panel or drop a file on the window.");
+  }
+  // Frame crosses of the field (source) and of the warped field (warped pane).
+  if (show_field_ && shown_ && shown_->mesh && shown_->frame_u.rows() == shown_->mesh->num_faces()) {
+    const TriMesh& m = *shown_->mesh;
+    const double cell = 0.45 * std::max(editor_.width(), editor_.height()) / 28.0;
+    const auto centroid = [&](const MatXd& V, int f) {
+      return Vec2((V.row(m.F(f, 0)) + V.row(m.F(f, 1)) + V.row(m.F(f, 2))).head<2>() / 3.0);
+    };
+    const auto cross = [&](const Viewport& v, const Vec2& c, const Vec2& u, const Vec2& w) {
+      const auto win = [&](const Vec2& p) { return Vec2(v.ox + v.scale * p.x(), v.oy + v.scale * p.y()); };
+      d->PushClipRect(ImVec2(float(v.x0), float(v.y0)), ImVec2(float(v.x0 + v.w), float(v.y0 + v.h)));
+      d->AddLine(im(win(c - cell * u)), im(win(c + cell * u)), kFieldU, 1.6f);
+      d->AddLine(im(win(c - cell * w)), im(win(c + cell * w)), kFieldV, 1.6f);
+      d->PopClipRect();
+    };
+    for (int f : glyph_faces_) {
+      if (f >= m.num_faces()) continue;
+      if (mode_ != ViewMode::warped)
+        cross(source_pane(), centroid(m.V, f), shown_->frame_u.row(f).transpose(),
+              shown_->frame_v.row(f).transpose());
+      if (mode_ != ViewMode::source && shown_->deformed.rows() == m.num_vertices())
+        cross(warped_pane(), centroid(shown_->deformed, f), shown_->warped_u.row(f).transpose(),
+              shown_->warped_v.row(f).transpose());
+    }
+  }
+  if (!source_ || mode_ == ViewMode::warped) return;
+  const Viewport v = source_pane();
+  d->PushClipRect(ImVec2(float(v.x0), float(v.y0)), ImVec2(float(v.x0 + v.w), float(v.y0 + v.h)));
+  const ConstraintSet& set = editor_.set();
+  for (int i = 0; i < static_cast<int>(set.items.size()); ++i) {
+    const ConstraintItem& item = set.items[i];
+    const bool selected = i == editor_.selected();
+    const float thick = selected ? 3.0f : 2.0f;
+    const Vec2 c = Editor::centre(item);
+    if (item.where.kind == ConstraintRegion::Kind::disk) {
+      d->AddCircle(im(to_window(c)), float(item.where.radius * scale_), selected ? kSelected : kRing,
+                   96, thick);
+      for (int axis = 0; axis < 2; ++axis) {
+        const Vec2 tip = to_window(Editor::arrow_tip(item, axis));
+        const ImU32 col = axis == 0 ? kArrowU : kArrowV;
+        d->AddLine(im(to_window(c)), im(tip), col, thick);
+        d->AddCircleFilled(im(tip), 6.0f, col, 16);
+      }
+    } else {
+      std::vector<ImVec2> pts;
+      for (const Vec2& p : item.where.points) pts.push_back(im(to_window(p)));
+      d->AddPolyline(pts.data(), static_cast<int>(pts.size()), selected ? kSelected : kOutline,
+                     item.where.kind == ConstraintRegion::Kind::polygon ? ImDrawFlags_Closed : 0,
+                     item.where.kind == ConstraintRegion::Kind::stroke
+                         ? std::max(thick, float(item.where.width * scale_))
+                         : thick);
+    }
+    d->AddCircleFilled(im(to_window(c)), 6.0f, kCentre, 16);
+    if (selected) d->AddCircle(im(to_window(c)), 8.0f, kSelected, 16, 1.5f);
+  }
+  for (int k = 0; k < static_cast<int>(set.pins.size()); ++k) {
+    const Vec2 p = to_window(set.pins[k]);
+    d->AddRectFilled(ImVec2(float(p.x() - 5), float(p.y() - 5)), ImVec2(float(p.x() + 5), float(p.y() + 5)),
+                     kPin);
+    if (k == editor_.selected_pin())
+      d->AddRect(ImVec2(float(p.x() - 7), float(p.y() - 7)), ImVec2(float(p.x() + 7), float(p.y() + 7)),
+                 kSelected);
+  }
+  d->PopClipRect();
+}
+
+void App::draw_item_editor() {
+  const int i = editor_.selected();
+  if (i < 0) return;
+  ConstraintItem item = editor_.set().items[i];
+  bool changed = false, done = false;
+  const auto track = [&](bool edited) {
+    changed = changed || edited;
+    done = done || ImGui::IsItemDeactivatedAfterEdit();
+  };
+  ImGui::Text("constraint %d (%s)", i,
+              item.where.kind == ConstraintRegion::Kind::disk      ? "point"
+              : item.where.kind == ConstraintRegion::Kind::polygon ? "polygon"
+                                                                  : "stroke");
+  if (item.where.kind == ConstraintRegion::Kind::disk) {
+    float r = float(item.where.radius);
+    track(ImGui::SliderFloat("radius", &r, 2.0f, float(std::max(editor_.width(), editor_.height())), "%.1f px"));
+    item.where.radius = r;
+  }
+  if (item.form == ConstraintItem::Form::scale) {
+    float s[2] = {float(item.scale.x()), float(item.scale.y())};
+    float a = float(item.angle_deg), sh = float(item.shear);
+    track(ImGui::SliderFloat2("scale", s, float(kMinEditScale), 5.0f, "%.3f"));
+    track(ImGui::SliderFloat("angle", &a, -180.0f, 180.0f, "%.1f deg"));
+    track(ImGui::SliderFloat("shear", &sh, -2.0f, 2.0f, "%.3f"));
+    if (changed) {
+      item.scale = Vec2(std::max<double>(s[0], kMinEditScale), std::max<double>(s[1], kMinEditScale));
+      item.angle_deg = a;
+      item.shear = sh;
+    }
+    if (item.where.kind == ConstraintRegion::Kind::stroke) {
+      bool end = item.has_scale_end;
+      track(ImGui::Checkbox("scale_end", &end));
+      item.has_scale_end = end;
+      if (end) {
+        float e[2] = {float(item.scale_end.x()), float(item.scale_end.y())};
+        track(ImGui::SliderFloat2("end scale", e, float(kMinEditScale), 5.0f, "%.3f"));
+        if (changed) item.scale_end = Vec2(std::max<double>(e[0], kMinEditScale), std::max<double>(e[1], kMinEditScale));
+      }
+    }
+    item.stretch = stretch_from_scale(item.scale, item.angle_deg, item.shear);
+  } else {
+    const Mat2 S = item.form == ConstraintItem::Form::frame ? Mat2(item.frame.inverse()) : item.stretch;
+    ImGui::Text("stretch [[%.3f, %.3f], [%.3f, %.3f]]", S(0, 0), S(0, 1), S(1, 0), S(1, 1));
+    if (ImGui::Button("edit as scale")) {
+      editor_.set_scale(i, Vec2(1.0, 1.0));
+      edited(LiveEdit::commit);
+      return;
+    }
+  }
+  if (changed) {
+    editor_.replace_item(i, item, false);
+    edited(LiveEdit::drag);
+  }
+  if (done && editor_.commit()) edited(LiveEdit::commit);
+  if (shown_ && i < static_cast<int>(shown_->item_error.size()))
+    ImGui::Text("error %.1f%% in the worst direction (%d faces)", 100.0 * shown_->item_error[i],
+                shown_->item_faces[i]);
+  if (ImGui::Button("delete")) key("delete");
+  ImGui::SameLine();
+  if (ImGui::Button("duplicate")) key("ctrl+d");
+}
+
+void App::draw_panel() {
+  const float pw = 340.0f;
+  ImGui::SetNextWindowPos(ImVec2(float(window_w_) - pw, 0.0f));
+  ImGui::SetNextWindowSize(ImVec2(pw, float(window_h_)));
+  ImGui::Begin("frameview", nullptr,
+               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  if (!message_.empty()) {
+    ImGui::PushStyleColor(ImGuiCol_Text, message_error_ ? ImVec4(1.0f, 0.35f, 0.3f, 1.0f)
+                                                        : ImVec4(0.6f, 0.9f, 0.6f, 1.0f));
+    ImGui::TextWrapped("%s", message_.c_str());
+    ImGui::PopStyleColor();
+  }
+  ImGui::Separator();
+  ImGui::InputText("image", &image_path_);
+  ImGui::SameLine();
+  if (ImGui::Button("open##image")) open(image_path_);
+  ImGui::InputText("constraints", &constraints_path_);
+  if (ImGui::Button("open##constraints")) open(constraints_path_);
+  ImGui::SameLine();
+  if (ImGui::Button("save")) save(constraints_path_);
+  ImGui::InputText("export", &export_path_);
+  ImGui::SameLine();
+  if (ImGui::Button("export")) export_warp(export_path_);
+  ImGui::Separator();
+
+  int mode = static_cast<int>(mode_);
+  ImGui::RadioButton("source", &mode, 0);
+  ImGui::SameLine();
+  ImGui::RadioButton("warped", &mode, 1);
+  ImGui::SameLine();
+  ImGui::RadioButton("both", &mode, 2);
+  if (mode != static_cast<int>(mode_)) {
+    mode_ = static_cast<ViewMode>(mode);
+    fit();
+  }
+  ImGui::Checkbox("triangles", &show_mesh_);
+  ImGui::SameLine();
+  ImGui::Checkbox("frames", &show_field_);
+  ImGui::SameLine();
+  ImGui::Checkbox("E_d map", &show_error_);
+  int tool = pin_tool_ ? 1 : 0;
+  ImGui::RadioButton("add points", &tool, 0);
+  ImGui::SameLine();
+  ImGui::RadioButton("add pins", &tool, 1);
+  pin_tool_ = tool == 1;
+  int border = static_cast<int>(editor_.set().border);
+  if (ImGui::Combo("border", &border, "fixed\0identity\0free\0") &&
+      border != static_cast<int>(editor_.set().border)) {
+    editor_.set_border(static_cast<ConstraintSet::Border>(border));
+    edited(LiveEdit::commit);
+  }
+  ImGui::Separator();
+
+  if (shown_) {
+    const LiveResult& r = *shown_;
+    ImGui::Text("solve %llu of %llu: %s%s", static_cast<unsigned long long>(r.revision),
+                static_cast<unsigned long long>(live_ ? live_->revision() : 0),
+                status_name(r.status), r.complete ? "" : " (preview)");
+    ImGui::Text("%d iterations, %.0f ms, E_d %.4f, %d flipped", r.iterations, 1000.0 * r.seconds,
+                r.E_d, r.flipped_triangles);
+    if (r.mesh) ImGui::Text("%d triangles%s", r.mesh->num_faces(), r.retriangulated ? " (new)" : "");
+    if (!r.error.empty()) {
+      ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.35f, 0.3f, 1.0f));
+      ImGui::TextWrapped("%s", r.error.c_str());
+      ImGui::PopStyleColor();
+    }
+  } else if (live_) {
+    ImGui::Text("solving...");
+  }
+  ImGui::Separator();
+  const ConstraintSet& set = editor_.set();
+  for (int i = 0; i < static_cast<int>(set.items.size()); ++i) {
+    const Vec2 c = Editor::centre(set.items[i]);
+    char label[128];
+    const double err = shown_ && i < static_cast<int>(shown_->item_error.size()) ? shown_->item_error[i] : 0.0;
+    std::snprintf(label, sizeof label, "#%d at (%.0f, %.0f)  error %.1f%%", i, c.x(), c.y(), 100.0 * err);
+    if (ImGui::Selectable(label, i == editor_.selected())) editor_.select(i);
+  }
+  if (!set.pins.empty()) ImGui::Text("%zu pins", set.pins.size());
+  ImGui::Separator();
+  draw_item_editor();
+  ImGui::Separator();
+  ImGui::TextWrapped(
+      "Left click: add a point (or a pin with the pin tool); drag a centre, the ring or "
+      "an arrow tip. Right or middle drag: pan; wheel: zoom. Keys: F fit, V view, T "
+      "triangles, H frames, E E_d map, P pin tool, Del delete, Ctrl+D duplicate, Ctrl+Z / "
+      "Ctrl+Shift+Z undo / redo, Ctrl+S save, Ctrl+E export, Ctrl+Q quit. Drop an image "
+      "or a .json on the window to open it.");
+  ImGui::End();
+}
+
+}  // namespace framefield::view

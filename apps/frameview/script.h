@@ -1,0 +1,40 @@
+#pragma once
+/// \file script.h
+/// frameview's event scripts (--script FILE): one command a line, '#' starts a comment.
+/// Coordinates are image pixels of the source; the viewer replays each command through
+/// the same code as the mouse and the keys, one command per drawn frame (a drag takes
+/// several frames, `wait` as many as the solve needs).
+///
+///   open FILE              an image, or a constraints file (.json)
+///   add-point X Y R        a point constraint (scale 1.5 x 1.5) at (X, Y) with radius R
+///   add-pin X Y            a pin
+///   click X Y              a left click (adds a point on empty ground, selects a handle)
+///   drag X0 Y0 X1 Y1 [N]   press at (X0, Y0), move to (X1, Y1) in N frames (10), release
+///   key NAME               a key binding: f, v, t, h, e, p, delete, ctrl+z, ctrl+shift+z,
+///                          ctrl+d, ctrl+s (see the panel)
+///   set-scale I SX SY      the scale of constraint I
+///   view NAME              source, warped or both
+///   save FILE              the constraints (JSON)
+///   export FILE            the warp at full resolution, as framewarp writes it
+///   screenshot FILE        the window (PNG)
+///   wait                   until the live solve has caught up with every edit
+///   sleep SECONDS          keep drawing and handling events
+///   quit
+
+#include <string>
+#include <vector>
+
+namespace framefield::view {
+
+struct ScriptCommand {
+  std::string name;             ///< the command word
+  std::vector<double> numbers;  ///< its numbers
+  std::string text;             ///< its file or key name
+  int line = 0;                 ///< 1-based line in the script
+};
+
+/// Parses a script. \throw InvalidInput "<source>:<line>: <problem>" for an unknown
+/// command, a missing or extra argument, or a number that is not finite.
+std::vector<ScriptCommand> parse_script(const std::string& text, const std::string& source);
+
+}  // namespace framefield::view
