@@ -169,6 +169,7 @@ void App::mouse_press(double wx, double wy) {
   if (!source_ || mode_ == ViewMode::warped || wx < v.x0 || wx >= v.x0 + v.w) return;
   const Vec2 p = to_image(wx, wy);
   const Handle h = editor_.hit(p, kGrabTolerance / scale_);
+  if (print_view_) std::printf("press %.17g %.17g %s\n", p.x(), p.y(), h.kind == Handle::Kind::none ? "add" : "grab"), std::fflush(stdout);
   if (h.kind != Handle::Kind::none) {
     editor_.begin_drag(h, p);
     return;
@@ -189,6 +190,7 @@ void App::mouse_move(double wx, double wy) {
 }
 
 void App::mouse_release() {
+  if (print_view_ && editor_.dragging()) std::printf("release\n"), std::fflush(stdout);
   if (editor_.end_drag()) edited(LiveEdit::commit);
 }
 

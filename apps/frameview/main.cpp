@@ -67,7 +67,7 @@ int run(const Args& a) {
     throw ff::IoError("cannot open a window with OpenGL 3.3 core");
   }
   glfwMakeContextCurrent(window);
-  glfwSwapInterval(script.empty() ? 1 : 0);
+  glfwSwapInterval(0);  // frames are paced by the event wait (a blocking swap stalls under Xvfb)
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
   ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini beside the user's files
@@ -138,6 +138,6 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100000));
   app.add_flag("--print-view", a.print_view,
                "Print the view (scale, offset: window = offset + scale * image pixel) and "
-               "every screenshot on stdout");
+               "every screenshot, mouse press and release on stdout (for tests)");
   return ff::app::main_guarded(app, argc, argv, "frameview", [] {}, [&] { return run(a); });
 }

@@ -65,22 +65,23 @@ void App::draw_overlays() {
     const auto centroid = [&](const MatXd& V, int f) {
       return Vec2((V.row(m.F(f, 0)) + V.row(m.F(f, 1)) + V.row(m.F(f, 2))).head<2>() / 3.0);
     };
-    const auto cross = [&](const Viewport& v, const Vec2& c, const Vec2& u, const Vec2& w) {
-      const auto win = [&](const Vec2& p) { return Vec2(v.ox + v.scale * p.x(), v.oy + v.scale * p.y()); };
+    // One clip rectangle per pane (each change of it is a draw call).
+    const auto crosses = [&](const Viewport& v, const MatXd& V, const MatXd& U, const MatXd& W) {
+      const auto win = [&](const Vec2& p) {
+        return Vec2(v.ox + v.scale * p.x(), v.oy + v.scale * p.y());
+      };
       d->PushClipRect(ImVec2(float(v.x0), float(v.y0)), ImVec2(float(v.x0 + v.w), float(v.y0 + v.h)));
-      d->AddLine(im(win(c - cell * u)), im(win(c + cell * u)), kFieldU, 1.6f);
-      d->AddLine(im(win(c - cell * w)), im(win(c + cell * w)), kFieldV, 1.6f);
+      for (int f : glyph_faces_) {
+        if (f >= m.num_faces()) continue;
+        const Vec2 c = centroid(V, f), u = U.row(f).transpose(), w = W.row(f).transpose();
+        d->AddLine(im(win(c - cell * u)), im(win(c + cell * u)), kFieldU, 1.6f);
+        d->AddLine(im(win(c - cell * w)), im(win(c + cell * w)), kFieldV, 1.6f);
+      }
       d->PopClipRect();
     };
-    for (int f : glyph_faces_) {
-      if (f >= m.num_faces()) continue;
-      if (mode_ != ViewMode::warped)
-        cross(source_pane(), centroid(m.V, f), shown_->frame_u.row(f).transpose(),
-              shown_->frame_v.row(f).transpose());
-      if (mode_ != ViewMode::source && shown_->deformed.rows() == m.num_vertices())
-        cross(warped_pane(), centroid(shown_->deformed, f), shown_->warped_u.row(f).transpose(),
-              shown_->warped_v.row(f).transpose());
-    }
+    if (mode_ != ViewMode::warped) crosses(source_pane(), m.V, shown_->frame_u, shown_->frame_v);
+    if (mode_ != ViewMode::source && shown_->deformed.rows() == m.num_vertices())
+      crosses(warped_pane(), shown_->deformed, shown_->warped_u, shown_->warped_v);
   }
   if (!source_ || mode_ == ViewMode::warped) return;
   const Viewport v = source_pane();

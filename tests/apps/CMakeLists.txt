@@ -29,3 +29,13 @@ if(TARGET framequad)
   framefield_add_test(framequad_outputs_test SOURCES framequad_outputs_test.cpp)
   add_dependencies(framequad_outputs_test framequad)
 endif()
+
+if(TARGET frameview)
+  # The window under a private Xvfb (skipped where none can be started); the timeout is
+  # a hang detector, not a performance test.
+  framefield_add_test(frameview_test
+    SOURCES frameview_test.cpp
+    LIBS framefield::warp2d framefield::imageio
+    TIMEOUT 600)
+  add_dependencies(frameview_test frameview framewarp)
+endif()
