@@ -15,6 +15,10 @@ packages=(
   libsuitesparse-dev
   libcli11-dev nlohmann-json3-dev
   libgtest-dev
+  # frameview (GLFW + OpenGL 3.3 + Dear ImGui, whose libimgui.a has the GLFW and OpenGL3
+  # backends) and its tests: a private Xvfb with Mesa's software OpenGL, xdotool's mouse.
+  libglfw3-dev libimgui-dev libstb-dev libgl-dev libgl1-mesa-dri libglx-mesa0
+  xvfb xauth xdotool
 )
 packages+=("$@")
 
