@@ -30,6 +30,14 @@ if(TARGET framequad)
   add_dependencies(framequad_outputs_test framequad)
 endif()
 
+# The live-editing object behind frameview (warp2d/live_warp.h); no window needed.
+if(TARGET framefield_warp2d)
+  framefield_add_test(frameview_live_test
+    SOURCES frameview_live_test.cpp
+    LIBS framefield::warp2d
+    TIMEOUT 300)
+endif()
+
 if(TARGET frameview)
   # The window under a private Xvfb (skipped where none can be started); the timeout is
   # a hang detector, not a performance test.

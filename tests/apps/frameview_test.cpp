@@ -80,7 +80,12 @@ class Xvfb {
   bool ok() const { return !display_.empty(); }
   const std::string& why() const { return why_; }
   /// The environment to run a client on this server with software OpenGL.
-  std::string env() const { return "DISPLAY=" + display_ + " LIBGL_ALWAYS_SOFTWARE=1 "; }
+  /// Leak checking stays off for the viewer in sanitized builds: the X and Mesa
+  /// libraries it loads keep allocations to the end (the library's own code is checked
+  /// by every other test).
+  std::string env() const {
+    return "DISPLAY=" + display_ + " LIBGL_ALWAYS_SOFTWARE=1 ASAN_OPTIONS=\"${ASAN_OPTIONS:-}:detect_leaks=0\" ";
+  }
 
  private:
   void stop() {

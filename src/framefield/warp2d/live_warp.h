@@ -33,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "framefield/core/error.h"
 #include "framefield/core/frame_field.h"
 #include "framefield/core/image.h"
 #include "framefield/core/tri_mesh.h"

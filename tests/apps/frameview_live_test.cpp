@@ -1,0 +1,139 @@
+// The live-editing object behind frameview (warp2d/live_warp.h): what it reuses, that a
+// committed solve is framewarp's, that stale requests are dropped and failures reported.
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "framefield/warp2d/live_warp.h"
+
+namespace ff = framefield;
+
+namespace {
+
+constexpr double kW = 240.0, kH = 160.0;
+
+ff::ConstraintSet disk(double x, double y, double r, double sx, double sy) {
+  ff::ConstraintSet set;
+  set.source = "live";
+  ff::ConstraintItem item;
+  item.where.points = {ff::Vec2(x, y)};
+  item.where.radius = r;
+  item.form = ff::ConstraintItem::Form::scale;
+  item.scale = ff::Vec2(sx, sy);
+  item.stretch = ff::stretch_from_scale(item.scale, 0.0, 0.0);
+  set.items.push_back(item);
+  return set;
+}
+
+ff::LiveWarpOptions small_options() {
+  ff::LiveWarpOptions o;
+  o.warp.triangulate.target_triangles = 600;
+  return o;
+}
+
+std::shared_ptr<const ff::LiveResult> solve(ff::LiveWarp& live, const ff::ConstraintSet& set,
+                                            ff::LiveEdit edit) {
+  const std::uint64_t rev = live.submit(set, edit);
+  EXPECT_TRUE(live.wait_idle(120.0));
+  auto r = live.latest();
+  EXPECT_TRUE(r);
+  EXPECT_EQ(r->revision, rev);
+  return r;
+}
+
+}  // namespace
+
+TEST(LiveWarp, ACommitOnAFreshMeshIsFramewarpsSolution) {
+  const ff::LiveWarpOptions o = small_options();
+  ff::LiveWarp live(kW, kH, o);
+  const ff::ConstraintSet set = disk(100, 80, 35, 1.5, 1.2);
+  const auto r = solve(live, set, ff::LiveEdit::commit);
+  ASSERT_TRUE(r->error.empty()) << r->error;
+  EXPECT_TRUE(r->retriangulated);
+  EXPECT_TRUE(r->complete);
+  const ff::WarpSolution s = ff::solve_warp(kW, kH, set, o.warp);
+  ASSERT_EQ(r->mesh->F, s.mesh.F);
+  ASSERT_EQ(r->mesh->V, s.mesh.V);
+  EXPECT_EQ(r->deformed, s.deformation.V);
+  EXPECT_EQ(r->E_d, s.deformation.E_d);
+  EXPECT_EQ(r->iterations, s.deformation.iterations);
+  ASSERT_EQ(r->item_error.size(), 1u);
+  EXPECT_NEAR(r->item_error[0], s.reports[0].direction_error, 1e-12);
+  EXPECT_EQ(r->item_faces[0], s.reports[0].faces);
+}
+
+TEST(LiveWarp, ValuesReuseTheMeshAndTheDeformerAndOutlinesRetriangulateOnCommit) {
+  ff::LiveWarp live(kW, kH, small_options());
+  const auto first = solve(live, disk(100, 80, 35, 1.5, 1.5), ff::LiveEdit::commit);
+  // A new value: same faces, same factorisation, warm start.
+  const auto value = solve(live, disk(100, 80, 35, 1.7, 1.3), ff::LiveEdit::drag);
+  ASSERT_TRUE(value->error.empty()) << value->error;
+  EXPECT_FALSE(value->retriangulated);
+  EXPECT_FALSE(value->refactored);
+  EXPECT_EQ(value->mesh, first->mesh);
+  EXPECT_NE(value->deformed, first->deformed);
+  // A moved centre during a drag: the same mesh, faces re-assigned (a new factorisation).
+  const auto moved = solve(live, disk(130, 90, 35, 1.7, 1.3), ff::LiveEdit::drag);
+  EXPECT_FALSE(moved->retriangulated);
+  EXPECT_TRUE(moved->refactored);
+  EXPECT_EQ(moved->mesh, first->mesh);
+  // Released: the outline moved, so the mesh is rebuilt on it.
+  const auto released = solve(live, disk(130, 90, 35, 1.7, 1.3), ff::LiveEdit::commit);
+  EXPECT_TRUE(released->retriangulated);
+  EXPECT_NE(released->mesh, first->mesh);
+  // A commit that changes nothing rebuilds nothing.
+  const auto again = solve(live, disk(130, 90, 35, 1.7, 1.3), ff::LiveEdit::commit);
+  EXPECT_FALSE(again->retriangulated);
+  EXPECT_FALSE(again->refactored);
+}
+
+TEST(LiveWarp, StaleRequestsAreDroppedAndTheLastOneIsShown) {
+  ff::LiveWarp live(kW, kH, small_options());
+  solve(live, disk(100, 80, 35, 1.5, 1.5), ff::LiveEdit::commit);
+  const std::uint64_t before = live.published();
+  std::uint64_t last = 0;
+  for (int i = 0; i < 40; ++i)
+    last = live.submit(disk(100, 80, 35, 1.5 + 0.01 * i, 1.5), ff::LiveEdit::drag);
+  ASSERT_TRUE(live.wait_idle(120.0));
+  EXPECT_LT(live.published() - before, 40u) << "every request was solved";
+  const auto r = live.latest();
+  EXPECT_EQ(r->revision, last);
+  EXPECT_EQ(live.revision(), last);
+  EXPECT_TRUE(r->complete);
+}
+
+TEST(LiveWarp, AFailureIsAMessageAndTheLastGoodGeometryStays) {
+  ff::LiveWarp live(kW, kH, small_options());
+  const auto good = solve(live, disk(100, 80, 35, 1.5, 1.5), ff::LiveEdit::commit);
+  ff::ConstraintSet bad = disk(100, 80, 35, 1.5, 1.5);
+  bad.items[0].scale = ff::Vec2(-1.0, 1.0);  // refused by the file format
+  const auto r = solve(live, bad, ff::LiveEdit::commit);
+  EXPECT_NE(r->error.find("constraints[0].scale"), std::string::npos) << r->error;
+  EXPECT_EQ(r->mesh, good->mesh);
+  EXPECT_EQ(r->deformed, good->deformed);
+  // And it recovers on the next good request.
+  const auto back = solve(live, disk(100, 80, 35, 1.4, 1.4), ff::LiveEdit::commit);
+  EXPECT_TRUE(back->error.empty()) << back->error;
+}
+
+TEST(LiveWarp, RefusesABadSizeOrOptions) {
+  EXPECT_THROW(ff::LiveWarp(0.0, 10.0), ff::InvalidInput);
+  ff::LiveWarpOptions o;
+  o.preview_iterations = 0;
+  EXPECT_THROW(ff::LiveWarp(10.0, 10.0, o), ff::InvalidInput);
+}
+
+TEST(LiveWarp, RenderConstraintsWarpIsSolveAndRenderWarp) {
+  ff::Image src(48, 32, 3, ff::PixelType::u8);
+  for (std::size_t i = 0; i < src.data.size(); ++i) src.data[i] = static_cast<std::uint8_t>(i * 7);
+  src.icc_profile = {1, 2, 3};
+  ff::WarpOptions o;
+  o.triangulate.target_triangles = 200;
+  const ff::ConstraintSet set = disk(20, 16, 8, 1.4, 1.4);
+  const ff::Image a = ff::render_constraints_warp(src, set, o);
+  ff::WarpSolution s = ff::solve_warp(48, 32, set, o);
+  const ff::Image b = ff::render_warp(src, s, ff::warp_canvas(s, o.canvas), o.resample);
+  EXPECT_EQ(a.data, b.data);
+  EXPECT_EQ(a.icc_profile, src.icc_profile);
+}
