@@ -273,11 +273,15 @@ TEST(Frameview, RealMouseEventsAddAndDragAPoint) {
     EXPECT_EQ(xdo("mousemove --window " + window + " " + at(cx + 8 * k, cy + 5 * k) + " sleep 0.2"), 0);
   EXPECT_EQ(xdo("mouseup 1"), 0);
   ASSERT_TRUE(wait_for(out, "release", 1)) << read_text_file(out);
-  EXPECT_EQ(xdo("key ctrl+s"), 0);
+  // Keys are held until the viewer has acted (a press and release between two frames
+  // would not be seen).
+  EXPECT_EQ(xdo("keydown ctrl+s"), 0);
   ASSERT_TRUE(wait_for(err, "saved", 1)) << read_text_file(err);
-  EXPECT_EQ(xdo("key ctrl+q"), 0);
+  xdo("keyup ctrl+s");
+  EXPECT_EQ(xdo("keydown ctrl+q"), 0);
   int status = 0;
   waitpid(pid, &status, 0);
+  xdo("keyup ctrl+q");
   ASSERT_TRUE(WIFEXITED(status)) << read_text_file(err);
   EXPECT_EQ(WEXITSTATUS(status), 0) << read_text_file(err);
 
