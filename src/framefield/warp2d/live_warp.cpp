@@ -142,29 +142,24 @@ struct LiveWarp::Impl {
 
       // Triangulation: kept during a drag; redone on a commit that changed its input.
       bool fresh = false;
-      if (!mesh || request.edit == LiveEdit::commit) {
-        MeshKey key{constraint_outlines(set, width, height), set.pins};
-        if (!mesh || !mesh_key || !(key == *mesh_key)) {
-          mesh = std::make_shared<const TriMesh>(
-              triangulate_image(width, height, key.outlines, set.pins, options.warp.triangulate));
-          mesh_key = std::move(key);
-          deformer.reset();
-          deformer_key.reset();
-          fresh = true;
-        }
-      }
-      FaceStretch stretch;
-      try {
-        stretch = assign_constraints(*mesh, set, width, height);
-      } catch (const InvalidInput&) {
-        // A pin dragged away from every vertex: only a new mesh can hold it.
-        MeshKey key{constraint_outlines(set, width, height), set.pins};
+      const auto retriangulate = [&](MeshKey key) {
         mesh = std::make_shared<const TriMesh>(
             triangulate_image(width, height, key.outlines, set.pins, options.warp.triangulate));
         mesh_key = std::move(key);
         deformer.reset();
         deformer_key.reset();
         fresh = true;
+      };
+      if (!mesh || request.edit == LiveEdit::commit) {
+        MeshKey key{constraint_outlines(set, width, height), set.pins};
+        if (!mesh || !mesh_key || !(key == *mesh_key)) retriangulate(std::move(key));
+      }
+      FaceStretch stretch;
+      try {
+        stretch = assign_constraints(*mesh, set, width, height);
+      } catch (const InvalidInput&) {
+        // A pin dragged away from every vertex: only a new mesh can hold it.
+        retriangulate(MeshKey{constraint_outlines(set, width, height), set.pins});
         stretch = assign_constraints(*mesh, set, width, height);
       }
       r->retriangulated = fresh;
