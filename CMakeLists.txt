@@ -43,7 +43,7 @@ endif()
 # cmake --install build --prefix DIR: the apps in DIR/bin, the image plugin in DIR/lib
 # (image_io.cpp looks for it beside the program and in ../lib from it).
 include(GNUInstallDirs)
-foreach(app framewarp framequad)
+foreach(app framewarp framequad frameview)
   if(TARGET ${app})
     install(TARGETS ${app} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   endif()
