@@ -159,7 +159,7 @@ TEST(ConstraintJson, ErrorsNameItemAndField) {
   auto parse = [&](const std::string& t) { return parse_face_constraints_json(t, m, "c.json"); };
   EXPECT_EQ(parse(R"({"version":1,"faces":[{"face":3,"u":[1,0,0],"v":[0,1,0]}]})").faces,
             std::vector<int>{3});
-  expect_error<IoError>([&] { parse("{\"version\":1,"); }, {"c.json", "malformed"});
+  expect_error<InvalidInput>([&] { parse("{\"version\":1,"); }, {"c.json", "malformed"});
   expect_error<InvalidInput>([&] { parse("[1]"); }, {"c.json", "object"});
   expect_error<InvalidInput>([&] { parse(R"({"faces":[]})"); }, {"'version'"});
   expect_error<InvalidInput>([&] { parse(R"({"version":2,"faces":[]})"); }, {"unsupported"});
@@ -187,8 +187,8 @@ TEST(ConstraintJson, ErrorsNameItemAndField) {
                              {"faces[1]", "'u'"});
   expect_error<InvalidInput>([&] { parse(items(R"({"face":2,"u":[1,0,0],"v":[0,"a",0]})")); },
                              {"faces[1]", "'v'[1]"});
-  expect_error<IoError>([&] { parse(items(R"({"face":2,"u":[1,0,0],"v":[0,1e999,0]})")); },
-                        {"c.json", "1e999"});
+  expect_error<InvalidInput>([&] { parse(items(R"({"face":2,"u":[1,0,0],"v":[0,1e999,0]})")); },
+                             {"c.json", "faces[1].v[1]", "1e999"});
   // Vector checks on face 2 (normal +z), each with the part of the message that says why.
   const std::pair<const char*, const char*> vector_cases[] = {
       {R"("u":[1,0,0],"v":[3,0,0])", "fields 'u' and 'v' are parallel"},

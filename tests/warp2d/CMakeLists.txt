@@ -2,9 +2,10 @@ if(NOT TARGET framefield_warp2d)
   return()
 endif()
 
-# Constraints file and image triangulation (warp2d/constraints.h, warp2d/triangulate.h).
+# Constraints file and image triangulation (warp2d/constraints.h, warp2d/triangulate.h), and
+# the malformed-JSON errors shared with the surface constraints (core/json_error.h).
 framefield_add_test(warp2d_constraints_test
-  SOURCES constraints_test.cpp triangulate_test.cpp
+  SOURCES constraints_test.cpp triangulate_test.cpp json_errors_test.cpp
   LIBS framefield::warp2d)
 
 # Rasterising and resampling a warp (warp2d/resample.h).

@@ -9,9 +9,14 @@ framefield_add_module(core
     primitives.cpp
     sparse_solver.cpp
     file_io.cpp
+    json_error.cpp
     image.cpp
     storage.cpp
   PUBLIC_DEPS Eigen3::Eigen)
+
+# The JSON error locator (json_error.cpp) parses with nlohmann_json (header-only, private).
+find_package(nlohmann_json REQUIRED)
+target_link_libraries(framefield_core PRIVATE nlohmann_json::nlohmann_json)
 
 find_package(CHOLMOD)
 if(CHOLMOD_FOUND)

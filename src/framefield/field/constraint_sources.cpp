@@ -14,6 +14,7 @@
 #include "framefield/core/error.h"
 #include "framefield/core/file_io.h"
 #include "framefield/core/frame.h"
+#include "framefield/core/json_error.h"
 
 namespace framefield {
 namespace {
@@ -164,8 +165,8 @@ FrameConstraints parse_face_constraints_json(const std::string& text, const TriM
   json doc;
   try {
     doc = json::parse(text);
-  } catch (const json::exception& e) {
-    throw IoError(name + ": malformed JSON: " + e.what());
+  } catch (const json::exception&) {
+    throw InvalidInput(name + ": " + describe_json_error(text));
   }
   if (!doc.is_object()) throw InvalidInput(name + ": top level must be an object");
   if (!doc.contains("version") || !doc["version"].is_number_integer())

@@ -35,10 +35,10 @@ FrameConstraints read_face_constraints_text(const std::string& path, const TriMe
 /// left out. Quads constrain the faces they cover (quad_constraints) unless a `faces`
 /// item names the face.
 /// \param name names the input in error messages (a file name, say).
-/// \throw IoError on malformed JSON; InvalidInput on a missing/unsupported version,
-///   an unknown or mistyped field, an id out of range, a non-finite value, parallel
-///   vectors, a repeated face or a degenerate quad. Messages name the input, `faces[i]`
-///   or `quads[i]`, and the field.
+/// \throw InvalidInput on malformed JSON (core/json_error.h: line, column and the field
+///   being read), a missing/unsupported version, an unknown or mistyped field, an id out
+///   of range, a non-finite value, parallel vectors, a repeated face or a degenerate quad.
+///   Messages name the input, `faces[i]` or `quads[i]`, and the field.
 FrameConstraints parse_face_constraints_json(const std::string& text, const TriMesh& mesh,
                                              const std::string& name = "json");
 

@@ -1,192 +1,35 @@
-#include "framefield/warp2d/constraints.h"
+// Reading the 2D constraints file (JSON, version 1): every field checked, with messages
+// "<source>: <path>: <problem>" (constraints.h); a malformed document is located by
+// core/json_error.h.
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
-#include <map>
-#include <set>
-#include <sstream>
+#include <string>
 #include <utility>
+#include <vector>
 
-#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
 #include "framefield/core/error.h"
 #include "framefield/core/file_io.h"
-#include "framefield/core/frame.h"
+#include "framefield/core/json_error.h"
+#include "framefield/warp2d/constraints.h"
+#include "framefield/warp2d/detail/constraint_items.h"
 #include "framefield/warp2d/region_geometry.h"
 
 namespace framefield {
 namespace {
 
 using Json = nlohmann::json;
-
-// ---------------------------------------------------------------------------
-// Formatting
-
-std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
-
-std::string fmt(const Vec2& p) {
-  return "(" + fmt(p.x()) + ", " + fmt(p.y()) + ")";
-}
-
-// A bound of the file format: a power of ten as "1e6", "1e-6", else as fmt().
-std::string fmt_bound(double v) {
-  const double e = std::round(std::log10(std::abs(v)));
-  if (v != 0.0 && std::abs(e) >= 3 && std::abs(v) == std::pow(10.0, e))
-    return std::string(v < 0 ? "-" : "") + "1e" + std::to_string(static_cast<int>(e));
-  return fmt(v);
-}
-
-std::string index_path(const std::string& path, size_t i) {
-  return path + "[" + std::to_string(i) + "]";
-}
-
-// A disk or a stroke's half width beyond this covers the whole image from any
-// point of it, so larger values are polygonised at this size (the outline is
-// clipped to the image anyway), and no coordinate grows towards infinity.
-double region_reach(double w, double h) {
-  return 2.0 * std::hypot(w, h) + 1.0;
-}
-
-// The polygons whose winding number defines membership, before clipping.
-std::vector<Loop> region_curves(const ConstraintRegion& where, double w, double h) {
-  const double reach = region_reach(w, h);
-  switch (where.kind) {
-    case ConstraintRegion::Kind::disk:
-      return {disk_polygon(where.points.at(0), std::min(where.radius, reach))};
-    case ConstraintRegion::Kind::polygon:
-      return {where.points};
-    case ConstraintRegion::Kind::stroke:
-      return {stroke_curve(simplify_polyline(where.points, kStrokeSimplification),
-                           std::min(0.5 * where.width, reach))};
-  }
-  return {};
-}
-
-// Singular values of a 2 x 2 matrix, computed on the matrix scaled to entries
-// <= 1 so that nothing overflows for entries up to the double range.
-struct Singular {
-  double max = 0.0, min = 0.0;
-  double det_sign = 0.0;  // sign of the determinant
-};
-
-Singular singular_values(const Mat2& M) {
-  Singular out;
-  const double m = M.cwiseAbs().maxCoeff();
-  if (!(m > 0.0) || !std::isfinite(m)) return out;
-  const Mat2 N = M / m;
-  const double a = N(0, 0), b = N(0, 1), c = N(1, 0), d = N(1, 1);
-  const double big = 0.5 * (std::hypot(a + d, c - b) + std::hypot(a - d, b + c));
-  const double det = a * d - b * c;
-  out.det_sign = (det > 0) - (det < 0);
-  out.max = big * m;
-  out.min = big > 0.0 ? std::abs(det) / big * m : 0.0;
-  return out;
-}
-
-// Arc-length data of a stroke for the local stretch.
-struct StrokeFrame {
-  double angle = 0.0;  // tangent angle of the nearest segment
-  double t = 0.0;      // arc-length fraction of the projection
-};
-
-StrokeFrame stroke_frame_at(const std::vector<Vec2>& pts, const std::vector<double>& arc,
-                            const Vec2& p) {
-  double best = std::numeric_limits<double>::infinity();
-  StrokeFrame out;
-  for (size_t i = 0; i + 1 < pts.size(); ++i) {
-    double u = 0.0;
-    const double dist = segment_distance(pts[i], pts[i + 1], p, &u);
-    if (dist < best) {
-      best = dist;
-      const Vec2 d = pts[i + 1] - pts[i];
-      out.angle = std::atan2(d.y(), d.x());
-      out.t = (arc[i] + u * d.norm()) / arc.back();
-    }
-  }
-  return out;
-}
-
-std::vector<double> arc_lengths(const std::vector<Vec2>& pts) {
-  std::vector<double> arc(pts.size(), 0.0);
-  for (size_t i = 1; i < pts.size(); ++i) arc[i] = arc[i - 1] + (pts[i] - pts[i - 1]).norm();
-  return arc;
-}
-
-Mat2 rotate_stretch(const Mat2& S, double angle) {
-  const Mat2 R = rotation(angle);
-  return R * S * R.transpose();
-}
-
-// The stretch at point p in image coordinates (strokes: rotated by the tangent).
-Mat2 stretch_at_point(const ConstraintItem& item, const std::vector<double>& arc, const Vec2& p) {
-  if (item.where.kind != ConstraintRegion::Kind::stroke) return item_stretch(item, 0.0);
-  const StrokeFrame sf = stroke_frame_at(item.where.points, arc, p);
-  return rotate_stretch(item_stretch(item, sf.t), sf.angle);
-}
-
-bool region_contains(const ConstraintRegion& where, const Vec2& p) {
-  switch (where.kind) {
-    case ConstraintRegion::Kind::disk:
-      return (p - where.points[0]).norm() <= where.radius;
-    case ConstraintRegion::Kind::polygon:
-      return inside_polygon_or_on(where.points, p);
-    case ConstraintRegion::Kind::stroke:
-      for (size_t i = 0; i + 1 < where.points.size(); ++i)
-        if (segment_distance(where.points[i], where.points[i + 1], p) <= 0.5 * where.width)
-          return true;
-      return false;
-  }
-  return false;
-}
-
-// The clipped outlines of an item. For a stroke whose outline cannot be made
-// (too many points or crossings, or pieces that do not chain), nothing, and
-// `problem` says why.
-std::vector<Loop> outlines_of(const ConstraintItem& item, double w, double h,
-                              std::string* problem) {
-  problem->clear();
-  // Thinner than the triangulation resolves (it merges points closer than this):
-  // no outline, and no face.
-  const double thin = 1e-6 * std::max(w, h);
-  if ((item.where.kind == ConstraintRegion::Kind::disk && item.where.radius < thin) ||
-      (item.where.kind == ConstraintRegion::Kind::stroke && item.where.width < thin))
-    return {};
-  std::vector<Loop> loops = region_curves(item.where, w, h);
-  if (item.where.kind == ConstraintRegion::Kind::stroke) {
-    if (loops.at(0).size() > kMaxOutlinePoints) {
-      *problem = "its outline needs " + std::to_string(loops[0].size()) + " points (at most " +
-                 std::to_string(kMaxOutlinePoints) + "): use fewer sharp turns or a narrower width";
-      return {};
-    }
-    BoundaryStatus status = BoundaryStatus::ok;
-    loops = region_boundary(loops[0], kMaxOutlinePairs, kMaxOutlineCrossings, &status);
-    if (status == BoundaryStatus::too_complex)
-      *problem = "its outline crosses itself more than " + std::to_string(kMaxOutlineCrossings) +
-                 " times (the stroke doubles back within its own width too often): use fewer "
-                 "points, wider turns or a narrower width";
-    else if (status == BoundaryStatus::unresolved)
-      *problem =
-          "its outline cannot be traced (its sides overlap in a degenerate way where the "
-          "stroke turns sharply within its own width): use fewer points or a narrower width";
-    if (!problem->empty()) return {};
-  }
-  std::vector<Loop> out;
-  for (const Loop& l : loops) {
-    Loop c = clip_to_rect(l, w, h);
-    if (!c.empty()) out.push_back(std::move(c));
-  }
-  return out;
-}
-
-// ---------------------------------------------------------------------------
-// JSON reading with messages "<source>: <path>: <problem>"
+using detail::arc_lengths;
+using detail::fmt;
+using detail::fmt_bound;
+using detail::index_path;
+using detail::outlines_of;
+using detail::region_contains;
+using detail::Singular;
+using detail::singular_values;
+using detail::stretch_at_point;
 
 class Reader {
  public:
@@ -547,150 +390,7 @@ void check_pins(const Reader& rd, const ConstraintSet& set,
   }
 }
 
-// ---------------------------------------------------------------------------
-// JSON writing
-
-Json vec_json(const Vec2& v) {
-  return Json::array({v.x(), v.y()});
-}
-
-Json points_json(const std::vector<Vec2>& pts) {
-  Json a = Json::array();
-  for (const Vec2& p : pts) a.push_back(vec_json(p));
-  return a;
-}
-
-Json rows_json(const Mat2& M) {
-  return Json::array({Json::array({M(0, 0), M(0, 1)}), Json::array({M(1, 0), M(1, 1)})});
-}
-
-// Finds where and why a JSON text fails to parse: "malformed JSON at line L,
-// column C (in <path>): <reason>". A SAX pass keeps the path of the value being
-// read, so that a number overflow (1e999) names its field.
-class JsonErrorLocator : public nlohmann::json_sax<Json> {
- public:
-  bool null() override { return value(); }
-  bool boolean(bool) override { return value(); }
-  bool number_integer(number_integer_t) override { return value(); }
-  bool number_unsigned(number_unsigned_t) override { return value(); }
-  bool number_float(number_float_t, const string_t&) override { return value(); }
-  bool string(string_t&) override { return value(); }
-  bool binary(binary_t&) override { return value(); }
-  bool start_object(std::size_t) override { return open(false); }
-  bool key(string_t& k) override {
-    frames_.back().key = k;
-    return true;
-  }
-  bool end_object() override { return close(); }
-  bool start_array(std::size_t) override { return open(true); }
-  bool end_array() override { return close(); }
-  bool parse_error(std::size_t position, const std::string& last_token,
-                   const nlohmann::detail::exception& ex) override {
-    position_ = position;
-    overflow_ = ex.id == 406;  // a number literal out of the double range
-    token_ = last_token;
-    reason_ = ex.what();
-    const size_t colon = reason_.find(": ");
-    const size_t bracket = reason_.find("] ");
-    if (reason_.rfind("[json.exception.parse_error", 0) == 0 && colon != std::string::npos)
-      reason_ = reason_.substr(colon + 2);
-    else if (bracket != std::string::npos)
-      reason_ = reason_.substr(bracket + 2);
-    path_ = path();
-    return false;
-  }
-
-  size_t position() const { return position_; }
-  const std::string& reason() const { return reason_; }
-  const std::string& error_path() const { return path_; }
-  bool overflow() const { return overflow_; }
-  const std::string& token() const { return token_; }
-
- private:
-  struct Frame {
-    bool array = false;
-    size_t index = 0;
-    std::string key;
-  };
-  bool value() {
-    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
-    return true;
-  }
-  bool open(bool array) {
-    frames_.push_back({array, 0, ""});
-    return true;
-  }
-  bool close() {
-    frames_.pop_back();
-    return value();
-  }
-  std::string path() const {
-    std::string p;
-    for (const Frame& f : frames_) {
-      if (f.array)
-        p += "[" + std::to_string(f.index) + "]";
-      else if (!f.key.empty())
-        p += (p.empty() ? "" : ".") + f.key;
-    }
-    return p;
-  }
-
-  std::vector<Frame> frames_;
-  size_t position_ = 0;
-  std::string reason_ = "cannot parse";
-  std::string path_;
-  bool overflow_ = false;
-  std::string token_;
-};
-
-std::string locate_json_error(const std::string& text) {
-  JsonErrorLocator locator;
-  Json::sax_parse(text, &locator);
-  // `position` counts the characters read; the offending one is the last of them.
-  const size_t end = std::min(locator.position() > 0 ? locator.position() - 1 : 0, text.size());
-  size_t line = 1, column = 1;
-  for (size_t i = 0; i < end; ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      column = 1;
-    } else {
-      ++column;
-    }
-  }
-  const std::string at = "line " + std::to_string(line) + ", column " + std::to_string(column);
-  if (locator.overflow())
-    return (locator.error_path().empty() ? "number" : locator.error_path()) +
-           ": must be finite (got " + locator.token() + " at " + at + ", out of range)";
-  std::string where = "malformed JSON at " + at;
-  if (!locator.error_path().empty()) where += " (in " + locator.error_path() + ")";
-  return where + ": " + locator.reason();
-}
-
 }  // namespace
-
-Mat2 stretch_from_scale(const Vec2& scale, double angle_deg, double shear) {
-  Mat2 U;
-  U << scale.x(), shear, 0.0, scale.y();
-  return rotate_stretch(U, angle_deg * kPi / 180.0);
-}
-
-Mat2 item_stretch(const ConstraintItem& item, double t) {
-  switch (item.form) {
-    case ConstraintItem::Form::stretch:
-      return item.stretch;
-    case ConstraintItem::Form::frame:
-      return item.frame.inverse();
-    case ConstraintItem::Form::scale: {
-      Vec2 s = item.scale;
-      if (item.has_scale_end && item.where.kind == ConstraintRegion::Kind::stroke) {
-        const double u = std::clamp(t, 0.0, 1.0);
-        s = (1.0 - u) * item.scale + u * item.scale_end;
-      }
-      return stretch_from_scale(s, item.angle_deg, item.shear);
-    }
-  }
-  return item.stretch;
-}
 
 ConstraintSet parse_constraints(const std::string& json_text, const std::string& source,
                                 double image_width, double image_height) {
@@ -702,7 +402,7 @@ ConstraintSet parse_constraints(const std::string& json_text, const std::string&
   try {
     root = Json::parse(json_text);
   } catch (const Json::exception&) {
-    throw InvalidInput(source + ": " + locate_json_error(json_text));
+    throw InvalidInput(source + ": " + describe_json_error(json_text));
   }
   Reader rd(source, image_width, image_height);
   if (!root.is_object())
@@ -762,159 +462,6 @@ ConstraintSet parse_constraints(const std::string& json_text, const std::string&
 ConstraintSet read_constraints(const std::string& path, double image_width, double image_height) {
   return parse_constraints(read_file(path, "the constraints file"), path, image_width,
                            image_height);
-}
-
-std::string constraints_to_json(const ConstraintSet& set) {
-  nlohmann::ordered_json root;
-  root["version"] = 1;
-  root["border"] = set.border == ConstraintSet::Border::fixed      ? "fixed"
-                   : set.border == ConstraintSet::Border::identity ? "identity"
-                                                                   : "free";
-  // Top-level pins: the shortest prefix of set.pins after which the items' pins
-  // (in item order, without those already listed) give back the rest in order,
-  // so that parsing the output reproduces set.pins exactly.
-  std::vector<Vec2> item_pins;
-  for (const ConstraintItem& item : set.items)
-    for (const Vec2& q : item.pins)
-      if (std::find(item_pins.begin(), item_pins.end(), q) == item_pins.end())
-        item_pins.push_back(q);
-  std::vector<Vec2> top = set.pins;
-  for (size_t k = 0; k <= set.pins.size(); ++k) {
-    const std::vector<Vec2> prefix(set.pins.begin(), set.pins.begin() + k);
-    std::vector<Vec2> rest;
-    for (const Vec2& q : item_pins)
-      if (std::find(prefix.begin(), prefix.end(), q) == prefix.end()) rest.push_back(q);
-    if (std::equal(rest.begin(), rest.end(), set.pins.begin() + k, set.pins.end())) {
-      top = prefix;
-      break;
-    }
-  }
-  if (!top.empty()) root["pins"] = points_json(top);
-  root["constraints"] = nlohmann::ordered_json::array();
-  for (const ConstraintItem& item : set.items) {
-    nlohmann::ordered_json j;
-    switch (item.where.kind) {
-      case ConstraintRegion::Kind::disk:
-        j["point"] = vec_json(item.where.points.at(0));
-        j["radius"] = item.where.radius;
-        break;
-      case ConstraintRegion::Kind::polygon:
-        j["polygon"] = points_json(item.where.points);
-        break;
-      case ConstraintRegion::Kind::stroke:
-        j["stroke"] = points_json(item.where.points);
-        j["width"] = item.where.width;
-        break;
-    }
-    switch (item.form) {
-      case ConstraintItem::Form::stretch:
-        j["stretch"] = rows_json(item.stretch);
-        break;
-      case ConstraintItem::Form::frame:
-        j["frame"] = rows_json(item.frame.transpose());
-        break;
-      case ConstraintItem::Form::scale:
-        j["scale"] = vec_json(item.scale);
-        if (item.angle_deg != 0.0) j["angle_deg"] = item.angle_deg;
-        if (item.shear != 0.0) j["shear"] = item.shear;
-        if (item.has_scale_end) j["scale_end"] = vec_json(item.scale_end);
-        break;
-    }
-    if (!item.pins.empty()) j["pins"] = points_json(item.pins);
-    root["constraints"].push_back(std::move(j));
-  }
-  return root.dump(2) + "\n";
-}
-
-std::vector<std::vector<Vec2>> item_outlines(const ConstraintItem& item, double image_width,
-                                             double image_height) {
-  std::string problem;
-  std::vector<Loop> out = outlines_of(item, image_width, image_height, &problem);
-  if (!problem.empty()) throw InvalidInput("item_outlines: the stroke: " + problem);
-  return out;
-}
-
-std::vector<std::vector<Vec2>> constraint_outlines(const ConstraintSet& set, double image_width,
-                                                   double image_height) {
-  std::vector<Loop> out;
-  for (const ConstraintItem& item : set.items)
-    for (Loop& l : item_outlines(item, image_width, image_height)) out.push_back(std::move(l));
-  return out;
-}
-
-FaceStretch assign_constraints(const TriMesh& mesh, const ConstraintSet& set, double image_width,
-                               double image_height) {
-  if (!(std::isfinite(image_width) && std::isfinite(image_height) && image_width > 0 &&
-        image_height > 0))
-    throw InvalidInput("assign_constraints: image size must be positive and finite (got " +
-                       fmt(image_width) + " x " + fmt(image_height) + ")");
-  if (mesh.num_vertices() == 0 || mesh.V.cols() < 2)
-    throw InvalidInput("assign_constraints: the mesh has no vertices");
-  const int nf = mesh.num_faces();
-  std::vector<Vec2> centroid(nf);
-  for (int f = 0; f < nf; ++f) {
-    Vec2 c = Vec2::Zero();
-    for (int i = 0; i < 3; ++i) c += mesh.V.row(mesh.F(f, i)).head<2>().transpose();
-    centroid[f] = c / 3.0;
-  }
-  std::vector<int> owner(nf, -2);  // -2: unconstrained, -1: border, k: item
-  std::vector<Mat2> S(nf, Mat2::Identity());
-  FaceStretch out;
-  if (set.border != ConstraintSet::Border::free) {
-    const double tol = 1e-9 * std::max(image_width, image_height);
-    std::vector<char> on_border(static_cast<size_t>(mesh.num_vertices()), 0);
-    for (int v = 0; v < mesh.num_vertices(); ++v) {
-      const double x = mesh.V(v, 0), y = mesh.V(v, 1);
-      on_border[static_cast<size_t>(v)] = std::abs(x) <= tol || std::abs(y) <= tol ||
-                                          std::abs(x - image_width) <= tol ||
-                                          std::abs(y - image_height) <= tol;
-      if (on_border[static_cast<size_t>(v)] && set.border == ConstraintSet::Border::fixed)
-        out.border_vertices.push_back(v);
-    }
-    for (int f = 0; f < nf; ++f)
-      for (int i = 0; i < 3; ++i)
-        if (on_border[static_cast<size_t>(mesh.F(f, i))]) owner[f] = -1;
-  }
-  for (size_t k = 0; k < set.items.size(); ++k) {
-    const ConstraintItem& item = set.items[k];
-    // The outlines the mesh was built on: no face straddles them.
-    const WindingIndex curves(item_outlines(item, image_width, image_height));
-    const Eigen::AlignedBox2d& box = curves.box();
-    const bool stroke = item.where.kind == ConstraintRegion::Kind::stroke;
-    const std::vector<double> arc = stroke ? arc_lengths(item.where.points) : std::vector<double>{};
-    const Mat2 constant = item_stretch(item, 0.0);
-    for (int f = 0; f < nf; ++f) {
-      const Vec2& c = centroid[f];
-      if (!box.contains(c)) continue;
-      if (curves.winding(c) == 0) continue;
-      owner[f] = static_cast<int>(k);
-      S[f] = stroke ? stretch_at_point(item, arc, c) : constant;
-    }
-  }
-  for (int f = 0; f < nf; ++f) {
-    if (owner[f] == -2) continue;
-    out.faces.push_back(f);
-    out.stretch.push_back(S[f]);
-    out.item.push_back(owner[f]);
-  }
-  for (size_t i = 0; i < set.pins.size(); ++i) {
-    const Vec2& p = set.pins[i];
-    int best = -1;
-    double best_d = std::numeric_limits<double>::infinity();
-    for (int v = 0; v < mesh.num_vertices(); ++v) {
-      const double d = (mesh.V.row(v).head<2>().transpose() - p).squaredNorm();
-      if (d < best_d) {
-        best_d = d;
-        best = v;
-      }
-    }
-    if (!(std::sqrt(best_d) <= 0.5))
-      throw InvalidInput("assign_constraints: " + set.source + ": pins[" + std::to_string(i) +
-                         "] " + fmt(p) + " has no mesh vertex within 0.5 px (nearest at " +
-                         fmt(std::sqrt(best_d)) + " px); triangulate with the pins as points");
-    out.pin_vertex.push_back(best);
-  }
-  return out;
 }
 
 }  // namespace framefield
