@@ -41,13 +41,13 @@ Figures measure(const ff::ConstraintSet& set, const ff::WarpOptions& options, in
     if (r > 0) continue;
     std::vector<double> err(set.items.size(), 0.0), area(set.items.size(), 0.0);
     std::vector<char> constrained(s.mesh.num_faces(), 0);
-    for (size_t i = 0; i < s.constraints.faces.size(); ++i) {
-      const int f = s.constraints.faces[i];
+    for (size_t i = 0; i < s.face_stretch.faces.size(); ++i) {
+      const int f = s.face_stretch.faces[i];
       const ff::Mat2 J = ff::image_jacobian(s.mesh, s.deformation.V, f);
-      const ff::Mat2& S = s.constraints.stretch[i];
+      const ff::Mat2& S = s.face_stretch.stretch[i];
       constrained[f] = 1;
       out.min_area_ratio = std::min(out.min_area_ratio, J.determinant() / S.determinant());
-      const int item = s.constraints.item[i];
+      const int item = s.face_stretch.item[i];
       if (item < 0) continue;
       const Eigen::JacobiSVD<ff::Mat2> svd(J * S.inverse());  // 1 iff J = Q S
       const double e = std::max(std::abs(svd.singularValues()(0) - 1.0),

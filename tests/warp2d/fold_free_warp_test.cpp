@@ -20,12 +20,12 @@ namespace {
 /// values of J S^-1 (1 iff the face got the requested stretch up to a rotation).
 double worst_direction_error(const WarpSolution& s, size_t items) {
   std::vector<double> err(items, 0.0), area(items, 0.0);
-  for (size_t i = 0; i < s.constraints.faces.size(); ++i) {
-    const int item = s.constraints.item[i];
+  for (size_t i = 0; i < s.face_stretch.faces.size(); ++i) {
+    const int item = s.face_stretch.item[i];
     if (item < 0) continue;
-    const int f = s.constraints.faces[i];
+    const int f = s.face_stretch.faces[i];
     const Eigen::JacobiSVD<Mat2> svd(image_jacobian(s.mesh, s.deformation.V, f) *
-                                     s.constraints.stretch[i].inverse());
+                                     s.face_stretch.stretch[i].inverse());
     err[item] += s.mesh.area(f) * std::max(std::abs(svd.singularValues()(0) - 1.0),
                                            std::abs(svd.singularValues()(1) - 1.0));
     area[item] += s.mesh.area(f);
@@ -39,8 +39,8 @@ double worst_direction_error(const WarpSolution& s, size_t items) {
 /// Smallest det J relative to the requested det S (1 where nothing is requested).
 double smallest_area_ratio(const WarpSolution& s) {
   std::vector<double> requested(s.mesh.num_faces(), 1.0);
-  for (size_t i = 0; i < s.constraints.faces.size(); ++i)
-    requested[s.constraints.faces[i]] = s.constraints.stretch[i].determinant();
+  for (size_t i = 0; i < s.face_stretch.faces.size(); ++i)
+    requested[s.face_stretch.faces[i]] = s.face_stretch.stretch[i].determinant();
   double smallest = 1e300;
   for (int f = 0; f < s.mesh.num_faces(); ++f)
     smallest = std::min(smallest,

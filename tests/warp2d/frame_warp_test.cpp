@@ -60,7 +60,7 @@ TEST(FrameWarpBorder, FixedKeepsEveryBorderVertexExactlyInPlace) {
     EXPECT_EQ(s.deformation.V(v, 1), s.mesh.V(v, 1)) << v;
   }
   EXPECT_GT(border, 40);
-  EXPECT_EQ(static_cast<int>(s.constraints.border_vertices.size()), border);
+  EXPECT_EQ(static_cast<int>(s.face_stretch.border_vertices.size()), border);
   EXPECT_EQ(s.border_motion_max, 0.0);
   EXPECT_EQ(s.deformation.flipped_triangles, 0);
   EXPECT_EQ(count_flipped_triangles(s.mesh, s.deformation.V), 0);
@@ -98,7 +98,7 @@ TEST(FrameWarpBorder, FixedWorksWithPinsAndAllowedFlips) {
   WarpOptions o;
   o.deform.prevent_flips = false;
   const WarpSolution s = solve_warp(600, 400, c, o);
-  for (int v : s.constraints.border_vertices) {
+  for (int v : s.face_stretch.border_vertices) {
     EXPECT_EQ(s.deformation.V(v, 0), s.mesh.V(v, 0));
     EXPECT_EQ(s.deformation.V(v, 1), s.mesh.V(v, 1));
   }
@@ -113,7 +113,7 @@ TEST(FrameWarpBorder, IdentityAndFreeLetTheBorderMove) {
                                       "scale": [1.6, 1.6]}]})",
                                   512, 512);
     const WarpSolution s = solve_warp(512, 512, c);
-    EXPECT_TRUE(s.constraints.border_vertices.empty()) << mode;
+    EXPECT_TRUE(s.face_stretch.border_vertices.empty()) << mode;
     EXPECT_GT(s.border_motion_median, 1.0) << mode;
     EXPECT_GE(s.border_motion_max, s.border_motion_median) << mode;
     const Canvas bbox = warp_canvas(s, WarpOptions::CanvasMode::bbox);
@@ -132,11 +132,11 @@ TEST(FrameWarpReport, DirectionErrorIsTheAreaWeightedWorstSingularValue) {
                                 600, 400);
   const WarpSolution s = solve_warp(600, 400, c);
   std::vector<double> area(2, 0.0), sum(2, 0.0);
-  for (size_t i = 0; i < s.constraints.faces.size(); ++i) {
-    const int k = s.constraints.item[i];
+  for (size_t i = 0; i < s.face_stretch.faces.size(); ++i) {
+    const int k = s.face_stretch.item[i];
     if (k < 0) continue;
-    const int f = s.constraints.faces[i];
-    const Mat2 M = image_jacobian(s.mesh, s.deformation.V, f) * s.constraints.stretch[i].inverse();
+    const int f = s.face_stretch.faces[i];
+    const Mat2 M = image_jacobian(s.mesh, s.deformation.V, f) * s.face_stretch.stretch[i].inverse();
     const Eigen::JacobiSVD<Mat2> svd(M);
     const double sign = M.determinant() < 0 ? -1.0 : 1.0;
     const double e = std::max(std::abs(svd.singularValues()(0) - 1.0),

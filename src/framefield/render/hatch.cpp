@@ -1,17 +1,13 @@
 #include "framefield/render/hatch.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdint>
-#include <exception>
-#include <functional>
-#include <mutex>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "framefield/core/error.h"
+#include "framefield/core/triangle_raster.h"
 #include "framefield/render/hatch_shading.h"
 #include "framefield/render/hatch_uv.h"
 
@@ -83,37 +79,6 @@ void composite_pixel(const HatchShader& shader, const double rgba[4], double thi
 }
 
 constexpr std::int64_t kBandRows = 64;  // picture rows shaded together by one thread
-
-int thread_count(int threads, std::int64_t bands) {
-  std::int64_t n = threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency());
-  return static_cast<int>(std::clamp<std::int64_t>(n, 1, std::max<std::int64_t>(1, bands)));
-}
-
-// Calls shade(band) for every band on `threads` threads (the caller's among them);
-// the first exception is rethrown on the caller once all have stopped.
-void run_bands(std::int64_t bands, int threads, const std::function<void(std::int64_t)>& shade) {
-  std::atomic<std::int64_t> next{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto worker = [&] {
-    try {
-      while (true) {
-        const std::int64_t b = next++;
-        if (b >= bands) break;
-        shade(b);
-      }
-    } catch (...) {
-      const std::lock_guard<std::mutex> lock(error_mutex);
-      if (!error) error = std::current_exception();
-      next = bands;
-    }
-  };
-  std::vector<std::thread> helpers;
-  for (int t = 1; t < thread_count(threads, bands); ++t) helpers.emplace_back(worker);
-  worker();
-  for (std::thread& t : helpers) t.join();
-  if (error) std::rethrow_exception(error);
-}
 
 // A face ready for shading: its corners in pixels, the inverse edge matrix and the
 // affine hatch coordinates of both layers; rows [y0, y1] and columns [x0, x1] hold
@@ -245,11 +210,11 @@ Image hatch_image(const Image& background, const TriMesh& mesh, const FrameField
   const HatchShader shader(options);
   const std::int64_t W = background.width, H = background.height;
   const std::vector<PlanarFace> faces = planar_faces(mesh, uv, W, H);
-  const std::int64_t bands = (H + kBandRows - 1) / kBandRows;
-  std::vector<std::vector<int>> band_faces(static_cast<size_t>(bands));
-  for (int f = 0; f < static_cast<int>(faces.size()); ++f)
-    for (std::int64_t b = faces[f].y0 / kBandRows; b <= faces[f].y1 / kBandRows; ++b)
-      band_faces[static_cast<size_t>(b)].push_back(f);
+  const raster::BandBins bins = raster::bin_by_band(
+      faces.size(), kBandRows, H, [&](size_t f, std::int64_t& y0, std::int64_t& y1) {
+        y0 = faces[f].y0;
+        y1 = faces[f].y1;
+      });
 
   const bool alpha = background.has_alpha();
   const int n = alpha ? 4 : 3;
@@ -263,15 +228,16 @@ Image hatch_image(const Image& background, const TriMesh& mesh, const FrameField
     thin_rgb[c] = options.thin_color[c] / 255.0;
     thick_rgb[c] = options.thick_color[c] / 255.0;
   }
-  run_bands(bands, options.threads, [&](std::int64_t b) {
+  raster::for_each_band(bins.bands, options.threads, [&](std::int64_t b) {
     const std::int64_t r0 = b * kBandRows, r1 = std::min(H, r0 + kBandRows) - 1;
     // Ink of the band's pixels; where faces overlap the last one wins.
     std::vector<float> thick(static_cast<size_t>((r1 - r0 + 1) * W), 0.0f),
         thin(thick.size(), 0.0f);
     std::vector<float> scratch;
     PixelSpans spans;
-    for (int f : band_faces[static_cast<size_t>(b)]) {
-      const PlanarFace& face = faces[f];
+    for (size_t k = bins.offset[static_cast<size_t>(b)];
+         k < bins.offset[static_cast<size_t>(b) + 1]; ++k) {
+      const PlanarFace& face = faces[bins.item[k]];
       face_spans(face, std::max(r0, face.y0), std::min(r1, face.y1), spans);
       const std::int64_t offset = (spans.y0 - r0) * W;
       shader.shade_region(face.p0, face.uv0, face.A, spans, {thick.data() + offset, W, 0},

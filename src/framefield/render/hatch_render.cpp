@@ -9,6 +9,7 @@
 
 #include "framefield/core/error.h"
 #include "framefield/core/frame.h"
+#include "framefield/core/triangle_raster.h"
 #include "framefield/render/hatch_shading.h"
 #include "framefield/render/hatch_uv.h"
 
@@ -224,19 +225,19 @@ Image render_hatched_mesh(const TriMesh& mesh, const FrameField& field,
   const MatXd VN = vertex_normals(mesh);
 
   // Faces sorted into the bands their screen bounding boxes touch.
-  const int num_bands = (W + kBandRows - 1) / kBandRows;
-  std::vector<std::vector<int>> band_faces(num_bands);
-  for (int f = 0; f < nf; ++f) {
-    double ymin = std::numeric_limits<double>::infinity(), ymax = -ymin;
-    for (int i = 0; i < 3; ++i) {
-      ymin = std::min(ymin, screen[mesh.F(f, i)](1));
-      ymax = std::max(ymax, screen[mesh.F(f, i)](1));
-    }
-    if (ymax < 0.0 || ymin > W) continue;
-    const int b0 = std::max(0, static_cast<int>(std::floor(ymin)) / kBandRows);
-    const int b1 = std::min(num_bands - 1, static_cast<int>(std::floor(ymax)) / kBandRows);
-    for (int b = b0; b <= b1; ++b) band_faces[b].push_back(f);
-  }
+  // Rows [floor(ymin), floor(ymax)] of the screen bounding box, clipped to the picture.
+  const raster::BandBins bins = raster::bin_by_band(
+      static_cast<size_t>(nf), kBandRows, W, [&](size_t f, std::int64_t& y0, std::int64_t& y1) {
+        double ymin = std::numeric_limits<double>::infinity(), ymax = -ymin;
+        for (int i = 0; i < 3; ++i) {
+          ymin = std::min(ymin, screen[mesh.F(static_cast<int>(f), i)](1));
+          ymax = std::max(ymax, screen[mesh.F(static_cast<int>(f), i)](1));
+        }
+        if (ymax < 0.0 || ymin > W) return;  // y0 > y1: in no band
+        y0 = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor(ymin)));
+        y1 = std::min<std::int64_t>(W - 1, static_cast<std::int64_t>(std::floor(ymax)));
+      });
+  const int num_bands = static_cast<int>(bins.bands);
 
   const double base[3] = {o.base_color[0] / 255.0, o.base_color[1] / 255.0,
                           o.base_color[2] / 255.0};
@@ -254,7 +255,9 @@ Image render_hatched_mesh(const TriMesh& mesh, const FrameField& field,
     band.inv_depth.assign(band.face.size(), 0.0f);
     // Rasterise: sample (i, j) of the band sits at picture point
     // ((i + 0.5) / n, row0 + (j + 0.5) / n); larger 1 / z is nearer.
-    for (int f : band_faces[b]) {
+    for (size_t k = bins.offset[static_cast<size_t>(b)];
+         k < bins.offset[static_cast<size_t>(b) + 1]; ++k) {
+      const int f = static_cast<int>(bins.item[k]);
       const Vec2 p[3] = {screen[mesh.F(f, 0)], screen[mesh.F(f, 1)], screen[mesh.F(f, 2)]};
       const double area2 =
           (p[1] - p[0]).x() * (p[2] - p[0]).y() - (p[1] - p[0]).y() * (p[2] - p[0]).x();

@@ -147,18 +147,18 @@ WarpSolution solve_warp(double width, double height, const ConstraintSet& constr
   auto t0 = Clock::now();
   s.mesh = triangulate_image(width, height, constraint_outlines(constraints, width, height),
                              constraints.pins, options.triangulate);
-  s.constraints = assign_constraints(s.mesh, constraints, width, height);
+  s.face_stretch = assign_constraints(s.mesh, constraints, width, height);
   s.timings.triangulate = seconds_since(t0);
   report(options, "triangulate", 1.0);
 
   report(options, "interpolate", 0.0);
   t0 = Clock::now();
   try {
-    if (s.constraints.faces.empty())
+    if (s.face_stretch.faces.empty())
       s.field = identity_frame_field(s.mesh.num_faces());
     else
       s.field = interpolate_frame_field(
-          s.mesh, frame_constraints_from_stretch(s.mesh, s.constraints), options.interpolation);
+          s.mesh, frame_constraints_from_stretch(s.mesh, s.face_stretch), options.interpolation);
   } catch (const Error& e) {
     // Its only inputs are the mesh and the validated constraints.
     throw_stage_failure(constraints, "interpolation", e.what());
@@ -171,8 +171,8 @@ WarpSolution solve_warp(double width, double height, const ConstraintSet& constr
   report(options, "deform", 0.0);
   t0 = Clock::now();
   std::vector<int> weighted;
-  for (size_t i = 0; i < s.constraints.faces.size(); ++i)
-    if (s.constraints.item[i] >= 0) weighted.push_back(s.constraints.faces[i]);
+  for (size_t i = 0; i < s.face_stretch.faces.size(); ++i)
+    if (s.face_stretch.item[i] >= 0) weighted.push_back(s.face_stretch.faces[i]);
   std::vector<Pin> pins;
   auto add_pin = [&](int v) {
     if (std::any_of(pins.begin(), pins.end(), [v](const Pin& p) { return p.vertex == v; }))
@@ -180,9 +180,9 @@ WarpSolution solve_warp(double width, double height, const ConstraintSet& constr
     pins.push_back({v, s.mesh.V.row(v).transpose()});
     return true;
   };
-  for (int v : s.constraints.pin_vertex) add_pin(v);
+  for (int v : s.face_stretch.pin_vertex) add_pin(v);
   const size_t user_pins = pins.size();
-  for (int v : s.constraints.border_vertices) add_pin(v);
+  for (int v : s.face_stretch.border_vertices) add_pin(v);
   DeformOptions deform = options.deform;
   if (!deform.progress && options.progress) {
     deform.progress = options.progress;
@@ -199,11 +199,11 @@ WarpSolution solve_warp(double width, double height, const ConstraintSet& constr
   // Requested against achieved stretch, per item.
   s.reports.resize(constraints.items.size());
   for (size_t k = 0; k < s.reports.size(); ++k) s.reports[k].item = static_cast<int>(k);
-  for (size_t i = 0; i < s.constraints.faces.size(); ++i) {
-    const int item = s.constraints.item[i];
+  for (size_t i = 0; i < s.face_stretch.faces.size(); ++i) {
+    const int item = s.face_stretch.item[i];
     if (item < 0) continue;
-    const int f = s.constraints.faces[i];
-    const Mat2& S = s.constraints.stretch[i];
+    const int f = s.face_stretch.faces[i];
+    const Mat2& S = s.face_stretch.stretch[i];
     const Mat2 J = image_jacobian(s.mesh, s.deformation.V, f);
     const Mat2 want = stretch_part(S);
     const Mat2 got = stretch_part(J);
@@ -325,7 +325,7 @@ void write_warp_stats(const std::string& path, const WarpSolution& s, const Canv
   nlohmann::json j;
   j["triangles"] = s.mesh.num_faces();
   j["vertices"] = s.mesh.num_vertices();
-  j["constrained_faces"] = s.constraints.faces.size();
+  j["constrained_faces"] = s.face_stretch.faces.size();
   j["E_d"] = s.deformation.E_d;
   j["flipped_triangles"] = s.deformation.flipped_triangles;
   j["iterations"] = s.deformation.iterations;

@@ -79,11 +79,11 @@ struct WarpTimings {
 
 /// The geometric solution of a warp: everything but the pixels.
 struct WarpSolution {
-  double width = 0.0, height = 0.0;       ///< source image size (pixels)
-  TriMesh mesh;                           ///< the triangulated source domain (pixels, z = 0)
-  FaceStretch constraints;                ///< per-face requested stretch, pins as vertices
-  FrameField field;                       ///< interpolated frame field on `mesh`
-  DeformResult deformation;               ///< deformed positions (source pixel frame) and E_d
+  double width = 0.0, height = 0.0;  ///< source image size (pixels)
+  TriMesh mesh;                      ///< the triangulated source domain (pixels, z = 0)
+  FaceStretch face_stretch;  ///< per-face requested stretch (assign_constraints), pins as vertices
+  FrameField field;          ///< interpolated frame field on `mesh`
+  DeformResult deformation;  ///< deformed positions (source pixel frame) and E_d
   std::vector<ConstraintReport> reports;  ///< one per constraint item
   std::vector<double> pin_error;          ///< pixels, one per pin (distinct vertex)
   ConstraintSet::Border border = ConstraintSet::Border::fixed;  ///< the file's mode
