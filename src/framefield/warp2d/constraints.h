@@ -1,7 +1,8 @@
 #pragma once
 /// \file constraints.h
 /// The 2D constraints file (JSON, "version": 1) of framewarp and frameview, and
-/// the assignment of its items to the faces of an image mesh (DESIGN §4).
+/// the assignment of its items to the faces of an image mesh (DESIGN §4). Which file
+/// does what, and how errors are located: docs/constraints.md.
 ///
 /// Coordinates are pixels: x right, y down, origin at the top-left corner of the
 /// image; the image is the rectangle [0, width] x [0, height]. Angles are measured

@@ -3,7 +3,8 @@
 /// Turning a deformed image mesh into an output image: rasterise the mesh into a
 /// map from output pixels to source positions (barycentric), then sample the
 /// source with a filter whose footprint follows each triangle's Jacobian, in
-/// premultiplied alpha, on all cores.
+/// premultiplied alpha, on all cores. How (the rasteriser, the outline coverage, the
+/// filters, the 8-bit paths) and the benchmark log: docs/resampling.md.
 
 #include <cstdint>
 #include <vector>

@@ -84,11 +84,7 @@ inline __m128 bilinear_alpha_tap(const Source<std::uint8_t, C>& s, i64 X, i64 Y)
     p10 = p00 + s.w * C;
     p11 = p10 + C;
   } else {
-    const i64 x0 = s.cx(xi), x1 = s.cx(xi + 1), y0 = s.cy(yi), y1 = s.cy(yi + 1);
-    p00 = s.at(x0, y0);
-    p01 = s.at(x1, y0);
-    p10 = s.at(x0, y1);
-    p11 = s.at(x1, y1);
+    s.clamped_quad(xi, yi, p00, p01, p10, p11);
   }
   auto load = [](const std::uint8_t* p) {
     std::int32_t q;

@@ -74,11 +74,7 @@ inline void bilinear_u8_fixed(const Source<std::uint8_t, C>& s, i64 X, i64 Y, st
     }
 #endif
   } else {
-    const i64 x0 = s.cx(xi), x1 = s.cx(xi + 1), y0 = s.cy(yi), y1 = s.cy(yi + 1);
-    p00 = s.at(x0, y0);
-    p01 = s.at(x1, y0);
-    p10 = s.at(x0, y1);
-    p11 = s.at(x1, y1);
+    s.clamped_quad(xi, yi, p00, p01, p10, p11);
   }
   for (int c = 0; c < C; ++c) v[c] = p00[c] * w00 + p01[c] * w01 + p10[c] * w10 + p11[c] * w11;
 }

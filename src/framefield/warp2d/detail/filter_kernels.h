@@ -95,6 +95,15 @@ struct Source {
   const T* at(i64 x, i64 y) const { return px + (y * w + x) * C; }
   i64 cx(i64 x) const { return x < 0 ? 0 : (x >= w ? w - 1 : x); }
   i64 cy(i64 y) const { return y < 0 ? 0 : (y >= h ? h - 1 : y); }
+  /// The pixels (x, y), (x + 1, y), (x, y + 1), (x + 1, y + 1), each clamped to the image.
+  void clamped_quad(i64 x, i64 y, const T*& p00, const T*& p01, const T*& p10,
+                    const T*& p11) const {
+    const i64 x0 = cx(x), x1 = cx(x + 1), y0 = cy(y), y1 = cy(y + 1);
+    p00 = at(x0, y0);
+    p01 = at(x1, y0);
+    p10 = at(x0, y1);
+    p11 = at(x1, y1);
+  }
 
   /// Premultiplied colour and alpha of one stored pixel.
   static void load(const T* p, float* v) {
