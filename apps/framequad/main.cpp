@@ -89,7 +89,7 @@ void add_flags(CLI::App& app, Args& a) {
 ff::TriMesh load_mesh(const Args& a, ff::MeshReport& report) {
   ff::MeshReadOptions options;
   options.components =
-      a.keep_largest ? ff::ComponentMode::kKeepLargest : ff::ComponentMode::kKeepAll;
+      a.keep_largest ? ff::ComponentMode::keep_largest : ff::ComponentMode::keep_all;
   ff::TriMesh mesh = ff::read_mesh(a.mesh, options, &report);
   if (!a.keep_largest && report.num_components > 1) {
     std::string sizes;

@@ -167,7 +167,7 @@ int main(int argc, char** argv) {
       const std::string stem = path.stem().string();
       try {
         MeshReadOptions options;
-        options.components = ComponentMode::kKeepAll;
+        options.components = ComponentMode::keep_all;
         const TriMesh mesh = read_mesh(path.string(), options);
         const fs::path cons_file = path.parent_path() / (stem + "_frame_constraints.txt");
         const bool from_file = fs::exists(cons_file);

@@ -147,7 +147,7 @@ TEST(Framequad, ErrorsNameTheUsersFlagsNotInternalNames) {
       << r.err;
   EXPECT_NE(r.err.find("--keep-largest-component"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("ComponentMode"), std::string::npos) << r.err;
-  EXPECT_EQ(r.err.find("kKeep"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("keep_largest"), std::string::npos) << r.err;
 }
 
 TEST(Framequad, AnEmptyConstraintFileIsReportedAgainstItself) {

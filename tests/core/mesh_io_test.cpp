@@ -173,12 +173,12 @@ TEST(MeshIo, TextureCoordinatesOfObjPlyAndStOff) {
 
 TEST(MeshIo, QuadsAreTriangulatedOrRefused) {
   MeshReadOptions refuse;
-  refuse.polygons = PolygonMode::kRefuse;
+  refuse.polygons = PolygonMode::refuse;
   expect_read_error_io("cube_quads.off", {"cube_quads.off:11:", "face 0", "4 vertices"}, refuse);
   expect_read_error_io("cube_quads.obj", {"cube_quads.obj:10:", "face 0", "4 vertices"}, refuse);
   expect_read_error_io("cube_quads_binary_le.ply",
                        {"cube_quads_binary_le.ply", "face 0", "4 vertices"}, refuse);
-  // Triangles pass with kRefuse.
+  // Triangles pass with PolygonMode::refuse.
   EXPECT_EQ(read_mesh(data("cube.off"), refuse).num_faces(), 12);
 }
 
@@ -327,9 +327,9 @@ TEST(MeshIo, UnusedVerticesAreRemovedAndCounted) {
 
 TEST(MeshIo, SeveralComponentsAreRefusedOrTheLargestKept) {
   expect_read_error_invalid("two_components.off", {"two_components.off", "2 connected components",
-                                                   "2, 1", "face 2 (line 12)", "kKeepLargest"});
+                                                   "2, 1", "face 2 (line 12)", "keep_largest"});
   MeshReadOptions largest;
-  largest.components = ComponentMode::kKeepLargest;
+  largest.components = ComponentMode::keep_largest;
   MeshReport rep;
   const TriMesh m = read_mesh(data("two_components.off"), largest, &rep);
   EXPECT_EQ(m.num_faces(), 2);
@@ -342,7 +342,7 @@ TEST(MeshIo, SeveralComponentsAreRefusedOrTheLargestKept) {
   EXPECT_EQ(rep.num_unused_vertices_removed, 0);
   EXPECT_EQ(rep.face_source, (VecXi(2) << 0, 1).finished());
   MeshReadOptions all;
-  all.components = ComponentMode::kKeepAll;
+  all.components = ComponentMode::keep_all;
   const TriMesh both = read_mesh(data("two_components.off"), all);
   EXPECT_EQ(both.num_faces(), 3);
   EXPECT_EQ(count_components(both), 2);

@@ -41,7 +41,7 @@ double signed_area(const std::vector<Vec2>& Q) {
 // every outline edge used once in its own direction and every other edge used once in
 // each direction (so they tile a disc bounded by the outline).
 void expect_triangulates(const std::vector<Vec2>& Q, const PolygonTriangulation& t) {
-  ASSERT_EQ(t.status, Status::kOk);
+  ASSERT_EQ(t.status, Status::ok);
   const int n = static_cast<int>(Q.size());
   ASSERT_EQ(static_cast<int>(t.triangles.size()), n - 2);
   std::map<std::pair<int, int>, int> directed;
@@ -139,7 +139,7 @@ TEST(PolygonTriangulation, ClockwiseAndTiltedPolygonsFollowTheirNewellNormal) {
   std::vector<Vec3> P;
   for (const Vec2& q : R) P.emplace_back(q(0), q(1), 0.5 * q(0) - 2.0 * q(1));  // a tilted plane
   const PolygonTriangulation t = triangulate_polygon(P);
-  ASSERT_EQ(t.status, Status::kOk);
+  ASSERT_EQ(t.status, Status::ok);
   ASSERT_EQ(t.triangles.size(), R.size() - 2);
   // Every triangle's normal agrees with the polygon's (Newell) normal.
   Vec3 newell = Vec3::Zero();
@@ -156,14 +156,14 @@ TEST(PolygonTriangulation, ClockwiseAndTiltedPolygonsFollowTheirNewellNormal) {
 TEST(PolygonTriangulation, AnyScaleOfCoordinatesGivesTheSameTriangles) {
   const std::vector<Vec2> Q = random_star(300, 9u);
   const PolygonTriangulation ref = triangulate_polygon(lift(Q));
-  ASSERT_EQ(ref.status, Status::kOk);
+  ASSERT_EQ(ref.status, Status::ok);
   // Powers of two from about 1e-301 to 1e301, so that the scaled corners are exact.
   for (int e : {-1000, -500, 500, 1000}) {
     const double scale = std::ldexp(1.0, e);
     std::vector<Vec3> P = lift(Q);
     for (Vec3& p : P) p *= scale;
     const PolygonTriangulation t = triangulate_polygon(P);
-    ASSERT_EQ(t.status, Status::kOk) << e;
+    ASSERT_EQ(t.status, Status::ok) << e;
     EXPECT_EQ(t.triangles, ref.triangles) << e;
   }
 }
@@ -186,7 +186,7 @@ TEST(PolygonTriangulation, HoleJoinedByABridgeTouchesItselfAndClips) {
   const std::vector<Vec2> Q = {{0, 0}, {4, 0}, {4, 4}, {0, 4}, {0, 0},   // outer, back to start
                                {1, 1}, {1, 3}, {3, 3}, {3, 1}, {1, 1}};  // bridge, inner (cw)
   const PolygonTriangulation t = triangulate_polygon(lift(Q));
-  ASSERT_EQ(t.status, Status::kOk);
+  ASSERT_EQ(t.status, Status::ok);
   double area = 0.0;
   for (const auto& tri : t.triangles) {
     const double a = triangle_area(Q, tri);
@@ -204,7 +204,7 @@ TEST(PolygonTriangulation, RandomCornerOrderIsSelfIntersecting) {
     std::vector<Vec3> P;
     for (int i = 0; i < n; ++i) P.emplace_back(u(rng), u(rng), u(rng));
     const PolygonTriangulation t = triangulate_polygon(P);
-    ASSERT_EQ(t.status, Status::kSelfIntersecting);
+    ASSERT_EQ(t.status, Status::self_intersecting);
     EXPECT_TRUE(t.triangles.empty());
     ASSERT_GE(t.edge_a, 0);
     ASSERT_LT(t.edge_b, n);
@@ -216,7 +216,7 @@ TEST(PolygonTriangulation, PentagramNamesTwoEdgesThatReallyCross) {
   std::vector<Vec2> Q;
   for (int i = 0; i < 5; ++i) Q.emplace_back(std::cos(4 * kPi * i / 5), std::sin(4 * kPi * i / 5));
   const PolygonTriangulation t = triangulate_polygon(lift(Q));
-  ASSERT_EQ(t.status, Status::kSelfIntersecting);
+  ASSERT_EQ(t.status, Status::self_intersecting);
   // Independent check: the two edges' end points lie on opposite sides of each other.
   auto side = [](const Vec2& a, const Vec2& b, const Vec2& c) {
     return (b(0) - a(0)) * (c(1) - a(1)) - (b(1) - a(1)) * (c(0) - a(0));
@@ -229,12 +229,12 @@ TEST(PolygonTriangulation, PentagramNamesTwoEdgesThatReallyCross) {
 
 TEST(PolygonTriangulation, DegenerateAndOversizedPolygonsAreNamed) {
   EXPECT_EQ(triangulate_polygon({{0, 0, 0}, {1, 1, 1}, {2, 2, 2}, {3, 3, 3}}).status,
-            Status::kDegenerate);
+            Status::degenerate);
   // A symmetric bow tie has zero vector area.
   EXPECT_EQ(triangulate_polygon({{0, 0, 0}, {1, 1, 0}, {1, 0, 0}, {0, 1, 0}}).status,
-            Status::kDegenerate);
+            Status::degenerate);
   const std::vector<Vec2> big = random_star(kMaxPolygonCorners + 1, 5u);
-  EXPECT_EQ(triangulate_polygon(lift(big)).status, Status::kTooManyCorners);
+  EXPECT_EQ(triangulate_polygon(lift(big)).status, Status::too_many_corners);
 }
 
 TEST(PolygonTriangulation, ShapesThatDefeatTheGridAreRefusedInBoundedWork) {
@@ -248,7 +248,7 @@ TEST(PolygonTriangulation, ShapesThatDefeatTheGridAreRefusedInBoundedWork) {
     Q.emplace_back(std::cos(a + kPi / rays), std::sin(a + kPi / rays));
   }
   const PolygonTriangulation t = triangulate_polygon(lift(Q));
-  EXPECT_EQ(t.status, Status::kTooIntricate);
+  EXPECT_EQ(t.status, Status::too_intricate);
   EXPECT_TRUE(t.triangles.empty());
   // The same shape with few rays is triangulated.
   std::vector<Vec2> small;

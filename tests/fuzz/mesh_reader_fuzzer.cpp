@@ -15,7 +15,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   try {
     framefield::MeshReadOptions options;
-    options.components = framefield::ComponentMode::kKeepLargest;
+    options.components = framefield::ComponentMode::keep_largest;
     framefield::MeshReport report;
     framefield::read_mesh(path, options, &report);
   } catch (const framefield::Error&) {

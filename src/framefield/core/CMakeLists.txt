@@ -4,7 +4,13 @@ framefield_add_module(core
     laplacian.cpp
     frame.cpp
     frame_field.cpp
-    mesh_io.cpp
+    mesh_parse.cpp
+    mesh_read_off.cpp
+    mesh_read_obj.cpp
+    mesh_read_ply.cpp
+    mesh_read.cpp
+    mesh_write.cpp
+    topology.cpp
     polygon_triangulation.cpp
     primitives.cpp
     sparse_solver.cpp

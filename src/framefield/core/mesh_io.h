@@ -29,27 +29,27 @@ enum class PolygonMode {
   /// the file, the face (and line) and the reason: zero area in that plane, two edges
   /// that cross there (naming them by their corners), an overlap that leaves no ear, or
   /// more than kMaxPolygonCorners (100000) corners.
-  kTriangulate,
+  triangulate,
   /// Refuse the file with an IoError naming the first such face and its vertex count.
-  kRefuse,
+  refuse,
 };
 
 /// What read_mesh() does when the faces form several edge-connected components.
 enum class ComponentMode {
   /// Throw InvalidInput naming the number of components and their sizes in faces.
-  kRefuse,
+  refuse,
   /// Keep only the component with the most faces (the first one in file order on a tie);
   /// the others are dropped and counted in MeshReport. Their vertices become unused and
   /// are removed.
-  kKeepLargest,
+  keep_largest,
   /// Keep every component.
-  kKeepAll,
+  keep_all,
 };
 
 /// Options of read_mesh_data() and read_mesh().
 struct MeshReadOptions {
-  PolygonMode polygons = PolygonMode::kTriangulate;   ///< faces with > 3 vertices
-  ComponentMode components = ComponentMode::kRefuse;  ///< several components (read_mesh only)
+  PolygonMode polygons = PolygonMode::triangulate;   ///< faces with > 3 vertices
+  ComponentMode components = ComponentMode::refuse;  ///< several components (read_mesh only)
   /// read_mesh only. true: vertices referenced by no face are removed (a safe repair: no
   /// face changes; vertex ids are compacted in file order, see MeshReport::vertex_source).
   /// false: the first unused vertex is refused with InvalidInput.
@@ -77,7 +77,7 @@ struct MeshReport {
   int num_unused_vertices_removed = 0;  ///< vertices referenced by no face in the file, removed
   int num_components = 0;               ///< edge-connected components in the file
   std::vector<int> component_sizes;     ///< triangles of each component, by first triangle
-  int num_components_dropped = 0;       ///< removed by ComponentMode::kKeepLargest
+  int num_components_dropped = 0;       ///< removed by ComponentMode::keep_largest
   int num_faces_dropped = 0;            ///< triangles of the dropped components
   int num_vertices_dropped = 0;         ///< vertices used only by the dropped components
   VecXi vertex_source;                  ///< #V (of the result) index of each vertex in the file
@@ -100,7 +100,7 @@ struct MeshReport {
 /// allocation.
 /// \throw IoError if the file cannot be opened or parsed, is truncated, has a count that
 ///   exceeds the data, an index out of range, a face with fewer than three vertices, or
-///   (PolygonMode::kRefuse) a face with more than three. The message names the file and
+///   (PolygonMode::refuse) a face with more than three. The message names the file and
 ///   the line or element index and the field.
 MeshData read_mesh_data(const std::string& path, const MeshReadOptions& options = {});
 

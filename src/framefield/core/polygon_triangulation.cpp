@@ -171,7 +171,7 @@ class Grid {
 // refused as too intricate: about a second on one core, whatever the shape.
 constexpr long long kWorkBudget = 60'000'000;
 
-enum class Outcome { kDone, kFailed, kOutOfBudget };
+enum class Outcome { done, failed, out_of_budget };
 
 // Segments p1-p2 and q1-q2 cross at a point inside both (touching and collinear overlaps
 // do not count). `tol` is the orientation below which a corner counts as on the line.
@@ -182,7 +182,7 @@ bool cross_properly(const Vec2& p1, const Vec2& p2, const Vec2& q1, const Vec2& 
   return (d3 > tol && d4 < -tol) || (d3 < -tol && d4 > tol);
 }
 
-// The first pair of crossing edges (edge i joins Q[i] and Q[i + 1]): kDone when found.
+// The first pair of crossing edges (edge i joins Q[i] and Q[i + 1]): done when found.
 // Edges are added to the grid one by one, each tested against those already in its cells.
 // `round` is the rounding error of a coordinate difference (length units).
 Outcome find_crossing(const std::vector<Vec2>& Q, double round, long long& work, int& ea, int& eb) {
@@ -212,12 +212,12 @@ Outcome find_crossing(const std::vector<Vec2>& Q, double round, long long& work,
     if (hit >= 0) {
       ea = hit;
       eb = i;
-      return Outcome::kDone;
+      return Outcome::done;
     }
-    if (work < 0) return Outcome::kOutOfBudget;
+    if (work < 0) return Outcome::out_of_budget;
     for (int c : cells) grid.cell(c).push_back(i);
   }
-  return Outcome::kFailed;
+  return Outcome::failed;
 }
 
 // Ear clipping of a counter-clockwise polygon without crossing edges. An ear is a
@@ -306,16 +306,16 @@ Outcome clip_ears(const std::vector<Vec2>& Q, double round, long long& work,
       head = 0;
     }
   }
-  if (work < 0) return Outcome::kOutOfBudget;
+  if (work < 0) return Outcome::out_of_budget;
   if (remaining > 3) {
     out.triangles_done = static_cast<int>(out.triangles.size());
     out.triangles.clear();
-    return Outcome::kFailed;
+    return Outcome::failed;
   }
   int b = 0;
   while (!alive[b]) ++b;
   out.triangles.push_back({prev[b], b, next[b]});
-  return Outcome::kDone;
+  return Outcome::done;
 }
 
 }  // namespace
@@ -325,7 +325,7 @@ PolygonTriangulation triangulate_polygon(const std::vector<Vec3>& P) {
   PolygonTriangulation out;
   const int n = static_cast<int>(P.size());
   if (n > kMaxPolygonCorners) {
-    out.status = Status::kTooManyCorners;
+    out.status = Status::too_many_corners;
     return out;
   }
   if (n == 3) {
@@ -351,7 +351,7 @@ PolygonTriangulation triangulate_polygon(const std::vector<Vec3>& P) {
   }
   const double eps = 1e-14 * scale * scale;
   if (!(normal.norm() > eps)) {
-    out.status = Status::kDegenerate;
+    out.status = Status::degenerate;
     return out;
   }
   normal.normalize();
@@ -379,13 +379,13 @@ PolygonTriangulation triangulate_polygon(const std::vector<Vec3>& P) {
   }
   long long work = kWorkBudget;
   Outcome o = find_crossing(Q, round, work, out.edge_a, out.edge_b);
-  if (o == Outcome::kDone) out.status = Status::kSelfIntersecting;
-  if (o == Outcome::kFailed) {
+  if (o == Outcome::done) out.status = Status::self_intersecting;
+  if (o == Outcome::failed) {
     o = clip_ears(Q, round, work, out);
-    if (o == Outcome::kFailed) out.status = Status::kNoEar;
+    if (o == Outcome::failed) out.status = Status::no_ear;
   }
-  if (o == Outcome::kOutOfBudget) {
-    out.status = Status::kTooIntricate;
+  if (o == Outcome::out_of_budget) {
+    out.status = Status::too_intricate;
     out.triangles.clear();
   }
   return out;

@@ -22,26 +22,26 @@
 namespace framefield {
 
 /// Faces with more corners than this are refused (PolygonTriangulation::Status::
-/// kTooManyCorners).
+/// too_many_corners).
 constexpr int kMaxPolygonCorners = 100000;
 
 /// The result of triangulate_polygon().
 struct PolygonTriangulation {
   enum class Status {
-    kOk,                ///< `triangles` covers the polygon
-    kTooManyCorners,    ///< more than kMaxPolygonCorners corners
-    kDegenerate,        ///< zero area in the best-fit plane (all corners collinear, or a sliver)
-    kSelfIntersecting,  ///< edges `edge_a` and `edge_b` cross in the best-fit plane
-    kNoEar,             ///< ear clipping found no ear (overlapping or folded polygon)
-    kTooIntricate,      ///< the work limit was reached (many long edges crowd together)
+    ok,                ///< `triangles` covers the polygon
+    too_many_corners,    ///< more than kMaxPolygonCorners corners
+    degenerate,        ///< zero area in the best-fit plane (all corners collinear, or a sliver)
+    self_intersecting,  ///< edges `edge_a` and `edge_b` cross in the best-fit plane
+    no_ear,             ///< ear clipping found no ear (overlapping or folded polygon)
+    too_intricate,      ///< the work limit was reached (many long edges crowd together)
   };
-  Status status = Status::kOk;
+  Status status = Status::ok;
   /// #P - 2 triangles as local corner ids (0 .. #P-1), counter-clockwise about the Newell
-  /// normal; empty unless status is kOk.
+  /// normal; empty unless status is ok.
   std::vector<std::array<int, 3>> triangles;
-  /// kSelfIntersecting: two crossing edges; edge i joins corner i and corner (i + 1) % #P.
+  /// self_intersecting: two crossing edges; edge i joins corner i and corner (i + 1) % #P.
   int edge_a = -1, edge_b = -1;
-  /// kNoEar: how many triangles had been cut off when no ear was left.
+  /// no_ear: how many triangles had been cut off when no ear was left.
   int triangles_done = 0;
 };
 

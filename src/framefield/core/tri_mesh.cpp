@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "framefield/core/error.h"
+#include "framefield/core/topology.h"
 
 namespace framefield {
 namespace {
@@ -248,13 +249,7 @@ TriMesh make_tri_mesh(const MatXd& V, const MatXi& F, const std::string& name,
 }
 
 int count_components(const TriMesh& m) {
-  UnionFind uf(m.num_faces());
-  for (int e = 0; e < m.num_edges(); ++e)
-    if (m.EF(e, 1) >= 0) uf.unite(m.EF(e, 0), m.EF(e, 1));
-  int n = 0;
-  for (int f = 0; f < m.num_faces(); ++f)
-    if (uf.find(f) == f) ++n;
-  return n;
+  return face_components(m).count();
 }
 
 int euler_characteristic(const TriMesh& m) {

@@ -18,6 +18,7 @@
 #include "framefield/core/frame.h"
 #include "framefield/core/laplacian.h"
 #include "framefield/core/sparse_solver.h"
+#include "framefield/core/topology.h"
 #include "framefield/deform/anderson.h"
 #include "framefield/deform/barrier.h"
 #include "framefield/deform/injectivity.h"
@@ -144,15 +145,6 @@ void place_rigidly(MatXd& P, const MatXd& P0, const VecXd& m, bool planar) {
   for (int v = 0; v < P.rows(); ++v) P.row(v) = (R * (P.row(v).transpose() - c) + c0).transpose();
   if (planar) P.col(2).setZero();
 }
-
-struct UnionFind {
-  std::vector<int> parent;
-  explicit UnionFind(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int find(int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-};
 
 }  // namespace
 
@@ -706,22 +698,17 @@ FrameDeformer::FrameDeformer(const TriMesh& mesh, const FrameField& field,
     m.Pstart = m.P0;
     if (!o.soft_pins)
       for (const Pin& p : pins) m.Pstart.row(p.vertex) = p.position.transpose();
-    UnionFind uf(m.nv);
-    std::vector<char> used(m.nv, 0);
-    for (int t = 0; t < m.nf; ++t)
-      for (int i = 0; i < 3; ++i) {
-        used[mesh.F(t, i)] = 1;
-        uf.parent[uf.find(mesh.F(t, i))] = uf.find(mesh.F(t, (i + 1) % 3));
-      }
+    const std::vector<int> comp = vertex_components(mesh);  // -1: a vertex of no face
     std::vector<char> anchored(m.nv, 0);
-    for (const Pin& p : pins) anchored[uf.find(p.vertex)] = 1;
-    std::vector<int> anchor_vertex(m.nv, -1);  // per root
+    for (const Pin& p : pins)
+      if (comp[p.vertex] >= 0) anchored[comp[p.vertex]] = 1;
+    std::vector<int> anchor_vertex(m.nv, -1);  // per component
     for (int v = 0; v < m.nv; ++v) {
-      if (!used[v]) {
+      if (comp[v] < 0) {
         fixed[v] = 1;
         continue;
       }
-      const int r = uf.find(v);
+      const int r = comp[v];
       if (!anchored[r]) {
         anchored[r] = 1;
         fixed[v] = 1;
@@ -730,7 +717,7 @@ FrameDeformer::FrameDeformer(const TriMesh& mesh, const FrameField& field,
     }
     m.anchor_of.assign(m.nv, -1);
     for (int v = 0; v < m.nv; ++v)
-      if (used[v]) m.anchor_of[v] = anchor_vertex[uf.find(v)];
+      if (comp[v] >= 0) m.anchor_of[v] = anchor_vertex[comp[v]];
 
     m.free_id.assign(m.nv, -1);
     for (int v = 0; v < m.nv; ++v)

@@ -6,11 +6,13 @@
 #include <cmath>
 #include <complex>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "framefield/core/error.h"
 #include "framefield/core/frame.h"
 #include "framefield/core/sparse_solver.h"
+#include "framefield/core/topology.h"
 
 namespace framefield {
 namespace {
@@ -38,31 +40,6 @@ std::vector<int> constraint_slots(const char* fn, const TriMesh& mesh,
   return slot;
 }
 
-// Connected components of the face graph: label per face, number of components.
-std::vector<int> face_components(const TriMesh& mesh, int& count) {
-  const int nf = mesh.num_faces();
-  std::vector<int> label(nf, -1), stack;
-  count = 0;
-  for (int s = 0; s < nf; ++s) {
-    if (label[s] >= 0) continue;
-    label[s] = count;
-    stack.push_back(s);
-    while (!stack.empty()) {
-      const int f = stack.back();
-      stack.pop_back();
-      for (int i = 0; i < 3; ++i) {
-        const int g = mesh.TT(f, i);
-        if (g >= 0 && label[g] < 0) {
-          label[g] = count;
-          stack.push_back(g);
-        }
-      }
-    }
-    ++count;
-  }
-  return label;
-}
-
 // The unknowns of a constrained problem: the unconstrained faces of the components that
 // hold a constraint. They are numbered in a fill-reducing (AMD) elimination order of
 // their face graph; every energy below lives on that graph with the same sparsity, so
@@ -86,7 +63,9 @@ FreeFaces free_faces(const TriMesh& mesh, const std::vector<int>& slot,
   const int nf = mesh.num_faces();
   FreeFaces ff;
   ff.w = face_edge_weights(mesh, options.weights);
-  ff.comp = face_components(mesh, ff.num_comps);
+  FaceComponents components = face_components(mesh);
+  ff.comp = std::move(components.label);
+  ff.num_comps = components.count();
   ff.constrained_comp.assign(ff.num_comps, 0);
   for (int f : faces) ff.constrained_comp[ff.comp[f]] = 1;
   std::vector<int> natural(nf, -1);
