@@ -1,4 +1,4 @@
 framefield_add_test(core_test
   SOURCES tri_mesh_test.cpp frame_test.cpp laplacian_test.cpp mesh_io_test.cpp spd_solver_test.cpp
-    polygon_triangulation_test.cpp
+    polygon_triangulation_test.cpp topology_test.cpp file_io_test.cpp
   LIBS framefield::core)

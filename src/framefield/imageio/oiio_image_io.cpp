@@ -340,14 +340,12 @@ void oiio_write_image(const std::string& path, const Image& image) {
     spec.attribute("png:filter", 0x10 | 0x20);  // PNG_FILTER_SUB | PNG_FILTER_UP
   }
 
-  const fs::path tmp = fs::path(temporary_sibling(path));
+  StagedFile staged(path);
   auto fail = [&](const std::string& why) {
-    out.reset();
-    std::error_code ec;
-    fs::remove(tmp, ec);
+    out.reset();  // closes the temporary file; ~StagedFile removes it
     throw IoError("cannot write '" + path + "': " + one_line(why));
   };
-  if (!out->open(tmp.string(), spec)) fail(out->geterror());
+  if (!out->open(staged.path(), spec)) fail(out->geterror());
   // Integer pixels are display-encoded, float pixels linear (core/image.h): convert where the
   // file's type (as the writer settled it) differs.
   const bool file_float = out->spec().format.is_floating_point();
@@ -366,9 +364,7 @@ void oiio_write_image(const std::string& path, const Image& image) {
   if (!out->write_image(type_desc(pixels->type), pixels->data.data())) fail(out->geterror());
   if (!out->close()) fail(out->geterror());
   out.reset();
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) fail(ec.message());
+  staged.commit();
 }
 
 }  // namespace framefield

@@ -59,20 +59,16 @@ void oiio_write_warp_map(const std::string& path, const WarpMap& map) {
   spec.attribute(kSourceWidth, static_cast<int>(map.source_width));
   spec.attribute(kSourceHeight, static_cast<int>(map.source_height));
 
-  const fs::path tmp = temporary_sibling(path);
+  StagedFile staged(path);
   auto fail = [&](const std::string& why) {
-    out.reset();
-    std::error_code ec;
-    fs::remove(tmp, ec);
+    out.reset();  // closes the temporary file; ~StagedFile removes it
     throw IoError("cannot write '" + path + "': " + why);
   };
-  if (!out->open(tmp.string(), spec)) fail(out->geterror());
+  if (!out->open(staged.path(), spec)) fail(out->geterror());
   if (!out->write_image(OIIO::TypeDesc::FLOAT, map.xy.data())) fail(out->geterror());
   if (!out->close()) fail(out->geterror());
   out.reset();
-  std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) fail(ec.message());
+  staged.commit();
 }
 
 WarpMap oiio_read_warp_map(const std::string& path, const ImageReadOptions& options) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "framefield/core/error.h"
+#include "framefield/core/file_io.h"
 
 namespace framefield {
 namespace {
@@ -49,12 +50,12 @@ void write_png(const std::string& path, const Image& image) {
     data = swapped.data();
   }
 
-  const std::string tmp = path + ".tmp";
+  StagedFile staged(path);
   volatile bool ok = false;
   {
     PngWriter w;
-    w.file = std::fopen(tmp.c_str(), "wb");
-    if (!w.file) throw IoError("write_png: cannot open " + tmp + " for writing");
+    w.file = std::fopen(staged.path().c_str(), "wb");
+    if (!w.file) throw IoError("write_png: cannot open " + path + " for writing");
     w.png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, on_png_error, on_png_warning);
     if (w.png) w.info = png_create_info_struct(w.png);
     if (w.png && w.info && setjmp(png_jmpbuf(w.png)) == 0) {
@@ -72,10 +73,8 @@ void write_png(const std::string& path, const Image& image) {
     }
     if (ok && std::fflush(w.file) != 0) ok = false;
   }
-  if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw IoError("write_png: failed to write " + path);
-  }
+  if (!ok) throw IoError("write_png: failed to write " + path);  // ~StagedFile removes it
+  staged.commit();
 }
 
 }  // namespace framefield

@@ -143,16 +143,15 @@ std::optional<Image> read_pnm(const std::string& path, const ImageReadOptions& o
 
 bool write_pnm(const std::string& path, const Image& image) {
   if (image.type == PixelType::f32) return false;
-  const std::string tmp = temporary_sibling(path);
+  StagedFile staged(path);
   const int colour = image.channels >= 3 ? 3 : 1;
   const int bpc = bytes_per_channel(image.type);
   const std::uint32_t max = image.type == PixelType::u8 ? 255u : 65535u;
-  File f(std::fopen(tmp.c_str(), "wb"));
+  File f(std::fopen(staged.path().c_str(), "wb"));
   if (!f) throw IoError("cannot write '" + path + "': " + std::strerror(errno));
   auto fail = [&]() {
     const int err = errno;
-    f.reset();
-    std::remove(tmp.c_str());
+    f.reset();  // ~StagedFile removes the temporary file
     throw IoError("cannot write '" + path + "': " + std::strerror(err));
   };
   const std::string header = std::string(colour == 3 ? "P6" : "P5") + "\n" +
@@ -192,11 +191,9 @@ bool write_pnm(const std::string& path, const Image& image) {
       if (std::fwrite(row.data(), 1, row.size(), f.get()) != row.size()) fail();
     }
   }
-  if (std::fclose(f.release()) != 0 || std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    std::remove(tmp.c_str());
-    throw IoError("cannot write '" + path + "': " + std::strerror(err));
-  }
+  if (std::fclose(f.release()) != 0)
+    throw IoError("cannot write '" + path + "': " + std::strerror(errno));
+  staged.commit();
   return true;
 }
 
