@@ -110,8 +110,7 @@ bool parse_int(const std::string& token, long& value) {
 }  // namespace
 
 FrameConstraints read_face_constraints_text(const std::string& path, const TriMesh& mesh) {
-  std::ifstream in(path);
-  if (!in) throw IoError(path + ": cannot open constraint file");
+  std::istringstream in(read_file(path, "constraint file"));
   static const char* kFields[7] = {"face", "v1x", "v1y", "v1z", "v2x", "v2y", "v2z"};
   const int nf = mesh.num_faces();
   std::vector<int> line_of_face(nf, 0);
