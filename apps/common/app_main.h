@@ -80,26 +80,49 @@ CLI::Validator choice(const std::map<std::string, Enum>& choices) {
       "", "choice");
 }
 
+/// Runs `validate` (the validate() of the options the flags were written into) after
+/// parsing, so that a command line refuses exactly what the library refuses: an
+/// InvalidOption becomes the usage error of the flag that sets the field (`flags` maps
+/// field names, as InvalidOption::field() gives them, to flags), e.g.
+/// "--min-angle: must be in [0, 20.7], got 25". A field without a flag keeps its name.
+template <class Validate>
+void validate_options(const std::map<std::string, std::string>& flags, Validate&& validate) {
+  try {
+    validate();
+  } catch (const InvalidOption& e) {
+    const auto it = flags.find(e.field());
+    throw CLI::ValidationError(it == flags.end() ? "options." + e.field() : it->second,
+                               e.requirement() + ", got " + e.got());
+  }
+}
+
 /// The flags of the frame-driven deformation that every app offers, written
-/// straight into the library's options (the defaults shown are the struct's).
+/// straight into the library's options (the defaults shown are the struct's). Their
+/// ranges are DeformOptions::validate()'s (see validate_options and deform_flag_names).
 inline void add_deform_flags(CLI::App& app, DeformOptions& o) {
-  app.add_option("--lambda", o.lambda, "Weight of the smoothness regulariser (paper Eq. 8)")
-      ->check(finite_range(0.0, 1e6));
-  app.add_option("--iterations", o.max_iterations, "Iteration cap of the deformation")
-      ->check(CLI::Range(0, 1000000));
+  app.add_option("--lambda", o.lambda, "Weight of the smoothness regulariser (paper Eq. 8)");
+  app.add_option("--iterations", o.max_iterations, "Iteration cap of the deformation");
   app.add_option("--tolerance", o.tolerance,
-                 "Stop when the relative energy decrease falls below this")
-      ->check(finite_range(0.0, 1.0));
+                 "Stop when the relative energy decrease falls below this");
   app.add_option("--perturbation", o.perturbation,
-                 "Seeded perturbation of the initial rotations, radians")
-      ->check(finite_range(0.0, 3.2));
+                 "Seeded perturbation of the initial rotations, radians");
   app.add_option("--seed", o.seed, "Seed of the initial rotation perturbation");
   app.add_option("--barrier-threshold", o.barrier_threshold,
-                 "Fold-free deformation: size fraction below which a face is pushed back")
-      ->check(finite_range(1e-6, 1.0));
+                 "Fold-free deformation: size fraction below which a face is pushed back");
   app.add_option("--barrier-weight", o.barrier_weight,
-                 "Fold-free deformation: weight of the barrier against the data term")
-      ->check(finite_range(1e-9, 1e9));
+                 "Fold-free deformation: weight of the barrier against the data term");
+}
+
+/// DeformOptions field -> the flag of add_deform_flags (and --fidelity, which the apps
+/// that offer it add themselves), each prefixed by `prefix` ("deform." inside WarpOptions).
+inline std::map<std::string, std::string> deform_flag_names(const std::string& prefix = "") {
+  return {{prefix + "lambda", "--lambda"},
+          {prefix + "max_iterations", "--iterations"},
+          {prefix + "tolerance", "--tolerance"},
+          {prefix + "perturbation", "--perturbation"},
+          {prefix + "barrier_threshold", "--barrier-threshold"},
+          {prefix + "barrier_weight", "--barrier-weight"},
+          {prefix + "fidelity", "--fidelity"}};
 }
 
 /// "dir/name.png" + "_warped" -> "dir/name_warped.png" (suffix appended when

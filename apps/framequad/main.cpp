@@ -255,6 +255,7 @@ int main(int argc, char** argv) {
         if (!args.field_only)
           throw CLI::ValidationError(
               "--field-only", "quad extraction is not part of this version; pass --field-only");
+        ff::app::validate_options(ff::app::deform_flag_names(), [&] { args.deform.validate(); });
       },
       [&] { return run(args); });
 }

@@ -96,11 +96,9 @@ void add_flags(CLI::App& app, Args& a) {
   app.add_option("--map-in", a.map_in,
                  "Apply a saved warp instead of solving (no constraints needed)");
   app.add_option("--triangles", o.triangulate.target_triangles,
-                 "Target number of triangles (0: from the image size)")
-      ->check(CLI::Range(0, 5000000));
+                 "Target number of triangles (0: from the image size)");
   app.add_option("--min-angle", o.triangulate.min_angle_deg,
-                 "Minimum triangle angle of the refinement, degrees")
-      ->check(ff::app::finite_range(1.0, 20.7));
+                 "Minimum triangle angle of the refinement, degrees (0 to 20.7)");
   const std::map<std::string, ff::Interpolation> interp = {{"nearest", ff::Interpolation::nearest},
                                                            {"linear", ff::Interpolation::linear},
                                                            {"cubic", ff::Interpolation::cubic},
@@ -118,14 +116,12 @@ void add_flags(CLI::App& app, Args& a) {
                "Do not filter shrunk regions (faster, aliases)");
   ff::app::add_deform_flags(app, o.deform);
   app.add_option("--fidelity", o.deform.fidelity,
-                 "Weight of the constrained faces in the deformation (1: the paper's energy)")
-      ->check(ff::app::finite_range(1e-3, 1e6));
+                 "Weight of the constrained faces in the deformation (1: the paper's energy)");
   app.add_flag("--soft-pins", o.deform.soft_pins,
                "Pull pins towards their place instead of holding them exactly");
   app.add_flag("!--allow-flips", o.deform.prevent_flips,
                "Do not limit the deformation steps that would invert triangles");
-  app.add_option("--threads", o.resample.threads, "Resampling threads (0: all cores)")
-      ->check(CLI::Range(0, 1024));
+  app.add_option("--threads", o.resample.threads, "Resampling threads (0: all cores)");
   app.add_option("--max-pixels", a.max_pixels,
                  "Refuse images above this many pixels (input, --map-in map, output canvas)")
       ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 40));
@@ -327,6 +323,11 @@ int main(int argc, char** argv) {
               throw CLI::ValidationError(
                   flag, std::string("has no effect with --map-in, which applies a saved warp "
                                     "without solving"));
+        std::map<std::string, std::string> flags = ff::app::deform_flag_names("deform.");
+        flags.insert({{"triangulate.target_triangles", "--triangles"},
+                      {"triangulate.min_angle_deg", "--min-angle"},
+                      {"resample.threads", "--threads"}});
+        ff::app::validate_options(flags, [&] { args.options.validate(); });
       },
       [&] { return run(args); });
 }

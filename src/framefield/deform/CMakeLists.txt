@@ -1,6 +1,7 @@
 framefield_add_module(deform
   SOURCES
     frame_deformer.cpp
+    deform_options.cpp
     anderson.cpp
     barrier.cpp
     injectivity.cpp

@@ -558,27 +558,7 @@ FrameDeformer::FrameDeformer(const TriMesh& mesh, const FrameField& field,
     const char* fn = "FrameDeformer";
     check_mesh(mesh, fn);
     const DeformOptions& o = options;
-    if (!std::isfinite(o.lambda) || o.lambda < 0.0)
-      throw InvalidInput("FrameDeformer: options.lambda must be finite and >= 0, got " +
-                         std::to_string(o.lambda));
-    if (o.max_iterations < 0)
-      throw InvalidInput("FrameDeformer: options.max_iterations must be >= 0, got " +
-                         str(o.max_iterations));
-    if (!std::isfinite(o.tolerance) || o.tolerance < 0.0)
-      throw InvalidInput("FrameDeformer: options.tolerance must be finite and >= 0");
-    if (!std::isfinite(o.fidelity) || !(o.fidelity > 0.0))
-      throw InvalidInput("FrameDeformer: options.fidelity must be finite and > 0, got " +
-                         std::to_string(o.fidelity));
-    if (!std::isfinite(o.perturbation) || o.perturbation < 0.0)
-      throw InvalidInput("FrameDeformer: options.perturbation must be finite and >= 0");
-    if (o.anderson_depth < 1)
-      throw InvalidInput("FrameDeformer: options.anderson_depth must be >= 1, got " +
-                         str(o.anderson_depth));
-    if (!std::isfinite(o.pin_weight) || !(o.pin_weight > 0.0))
-      throw InvalidInput("FrameDeformer: options.pin_weight must be finite and > 0");
-    if (o.global_solver != GlobalSolver::augmented && o.global_solver != GlobalSolver::direct &&
-        o.global_solver != GlobalSolver::direct_simplicial)
-      throw InvalidInput("FrameDeformer: options.global_solver is not a GlobalSolver value");
+    o.validate();
 
     m.mesh = mesh;
     m.opt = options;
@@ -586,16 +566,6 @@ FrameDeformer::FrameDeformer(const TriMesh& mesh, const FrameField& field,
     m.nf = mesh.num_faces();
     m.planar = is_planar(mesh);
     m.dim = m.planar ? 2 : 3;
-    if (!std::isfinite(o.barrier_threshold) || !(o.barrier_threshold > 0.0) ||
-        o.barrier_threshold > 1.0)
-      throw InvalidInput("FrameDeformer: options.barrier_threshold must be in (0, 1], got " +
-                         std::to_string(o.barrier_threshold));
-    if (!std::isfinite(o.barrier_weight) || !(o.barrier_weight > 0.0))
-      throw InvalidInput("FrameDeformer: options.barrier_weight must be finite and > 0, got " +
-                         std::to_string(o.barrier_weight));
-    if (o.lbfgs_memory < 1)
-      throw InvalidInput("FrameDeformer: options.lbfgs_memory must be >= 1, got " +
-                         str(o.lbfgs_memory));
     m.set_targets(field);
 
     std::vector<char> weighted(m.nf, 0);

@@ -76,7 +76,7 @@ enum class GlobalSolver {
 /// Options of the deformation. Every value is checked by the FrameDeformer constructor.
 struct DeformOptions {
   double lambda = 0.1;       ///< weight of the regulariser R (Eq. 8), >= 0
-  int max_iterations = 500;  ///< iteration cap, >= 0 (0 returns the start shape)
+  int max_iterations = 500;  ///< iteration cap, in [0, 1e6] (0 returns the start shape)
   double tolerance = 1e-6;   ///< stop when the relative energy decrease is below this, >= 0
   double fidelity =
       1.0;  ///< extra weight of the faces flagged in `weighted_faces` (1 = paper), > 0
@@ -114,6 +114,11 @@ struct DeformOptions {
   /// Optional progress report ("deform", fraction of max_iterations) after every iteration.
   ProgressCallback progress = nullptr;
   void* progress_user = nullptr;  ///< passed to `progress`
+
+  /// Checks every value against the range documented above (the library calls it at
+  /// entry, the command lines after parsing their flags).
+  /// \throw InvalidOption naming the first field out of range.
+  void validate() const;
 };
 
 /// Why a deformation stopped.

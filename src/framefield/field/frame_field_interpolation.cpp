@@ -60,6 +60,7 @@ bool couples(const TriMesh& mesh, const VecXd& w, int e) {
 
 FreeFaces free_faces(const TriMesh& mesh, const std::vector<int>& slot,
                      const std::vector<int>& faces, const InterpolationOptions& options) {
+  options.validate();
   const int nf = mesh.num_faces();
   FreeFaces ff;
   ff.w = face_edge_weights(mesh, options.weights);

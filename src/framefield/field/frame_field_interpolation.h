@@ -21,6 +21,11 @@ struct FrameConstraints {
 
 struct InterpolationOptions {
   FaceWeights weights = FaceWeights::geometric;  ///< edge weights of both energies
+
+  /// Checks every value against the range documented above (a FaceWeights value) (the library calls it at
+  /// entry, the command lines after parsing their flags).
+  /// \throw InvalidOption naming the first field out of range.
+  void validate() const;
 };
 
 /// Smooth 4-RoSy field with hard constraints: minimises

@@ -136,6 +136,7 @@ void report(const WarpOptions& o, const char* stage, double fraction) {
 
 WarpSolution solve_warp(double width, double height, const ConstraintSet& constraints,
                         const WarpOptions& options) {
+  options.validate();
   if (!(width >= 1.0) || !(height >= 1.0))
     throw InvalidInput("solve_warp: image size must be at least 1 x 1 pixels");
   WarpSolution s;
@@ -262,6 +263,7 @@ Canvas warp_canvas(const WarpSolution& s, WarpOptions::CanvasMode mode) {
 
 Image render_warp(const Image& source, WarpSolution& s, const Canvas& canvas,
                   const ResampleOptions& options, ProgressCallback progress, void* progress_user) {
+  options.validate();
   if (static_cast<double>(source.width) != s.width ||
       static_cast<double>(source.height) != s.height)
     throw InvalidInput("render_warp: image is " + std::to_string(source.width) + " x " +

@@ -39,6 +39,12 @@ struct WarpOptions {
   /// set, the deformation reports through this callback.
   ProgressCallback progress = nullptr;
   void* progress_user = nullptr;  ///< passed to `progress`
+
+  /// Checks every value against the range documented above (the nested options too;
+  /// their fields are named "deform.lambda", "triangulate.min_angle_deg", ...) (the library calls it at
+  /// entry, the command lines after parsing their flags).
+  /// \throw InvalidOption naming the first field out of range.
+  void validate() const;
 };
 
 /// A constraint whose per-direction error (ConstraintReport::direction_error)

@@ -1713,6 +1713,7 @@ void warp_image_into(const Image& source, const MatXd& source_pos, const MatXd& 
                      const MatXi& F, const Canvas& canvas, const ResampleOptions& options,
                      Image& out) {
   constexpr const char* fn = "warp_image";
+  options.validate();
   check_source(fn, source);
   if (&out == &source) throw InvalidInput("warp_image: the output cannot be the source");
   const MeshInput mesh{source_pos, deformed_pos, F};
@@ -1793,6 +1794,7 @@ Image apply_warp_map(const Image& source, const WarpMap& map, const ResampleOpti
 void apply_warp_map_into(const Image& source, const WarpMap& map, const ResampleOptions& options,
                          Image& out) {
   constexpr const char* fn = "apply_warp_map";
+  options.validate();
   check_source(fn, source);
   if (&out == &source) throw InvalidInput("apply_warp_map: the output cannot be the source");
   if (source.width != map.source_width || source.height != map.source_height) {

@@ -35,7 +35,12 @@ struct ResampleOptions {
   /// centre and 0 elsewhere (stair-stepped). Pixels the outline does not cross are shaded as
   /// before, bit for bit.
   bool coverage_alpha = true;
-  int threads = 0;  ///< worker threads over bands of output rows; 0: all cores
+  int threads = 0;  ///< worker threads over bands of output rows, in [0, 1024]; 0: all cores
+
+  /// Checks every value against the range documented above (the library calls it at
+  /// entry, the command lines after parsing their flags).
+  /// \throw InvalidOption naming the first field out of range.
+  void validate() const;
 };
 
 /// Placement of the output raster in deformed coordinates: output pixel (i, j)

@@ -32,7 +32,6 @@ using Criteria = CGAL::Delaunay_mesh_size_criteria_2<Cdt>;
 using Mesher = CGAL::Delaunay_mesher_2<Cdt, Criteria>;
 using Point = Kernel::Point_2;
 
-constexpr double kMaxAngleDeg = 20.7;
 constexpr double kPiLocal = 3.14159265358979323846;
 
 std::string fmt(double v) {
@@ -282,12 +281,7 @@ TriMesh triangulate_image(double width, double height,
   if (!(std::isfinite(width) && std::isfinite(height) && width > 0.0 && height > 0.0))
     throw InvalidInput("triangulate_image: image size must be positive and finite (got " +
                        fmt(width) + " x " + fmt(height) + ")");
-  if (options.target_triangles < 0)
-    throw InvalidInput("triangulate_image: options.target_triangles must be >= 0 (got " +
-                       std::to_string(options.target_triangles) + ")");
-  if (!(options.min_angle_deg >= 0.0 && options.min_angle_deg <= kMaxAngleDeg))
-    throw InvalidInput("triangulate_image: options.min_angle_deg must be in [0, 20.7] (got " +
-                       fmt(options.min_angle_deg) + ")");
+  options.validate();
 
   const int target = options.target_triangles > 0 ? options.target_triangles
                                                   : default_triangle_count(width, height);

@@ -12,7 +12,7 @@ namespace framefield {
 
 /// Options of triangulate_image().
 struct TriangulateOptions {
-  /// Wanted number of triangles; 0 means default_triangle_count(width, height).
+  /// Wanted number of triangles, in [0, 5e6]; 0 means default_triangle_count(width, height).
   /// The result is within about 25% of it unless the outlines alone force more
   /// triangles (many short outline edges) or the image is too small for it.
   int target_triangles = 0;
@@ -21,6 +21,11 @@ struct TriangulateOptions {
   /// outline and the image border) that are smaller than it. It is mapped to the
   /// CGAL shape bound B = sin^2(min_angle) (20.7 deg <-> B = 0.125).
   double min_angle_deg = 20.0;
+
+  /// Checks every value against the range documented above (the library calls it at
+  /// entry, the command lines after parsing their flags).
+  /// \throw InvalidOption naming the first field out of range.
+  void validate() const;
 };
 
 /// Default number of triangles for an image of the given size (pixels):
