@@ -100,7 +100,7 @@ int main(int argc, char** argv) {
     std::printf("%-26s %7s %13s %21s %7s\n", "", "", "before", "after (interpolated)", "after");
     for (const std::string& p : paths) {
       MeshReadOptions options;
-      options.components = ComponentMode::kKeepLargest;
+      options.components = ComponentMode::keep_largest;
       const TriMesh m = read_mesh(p, options);
       const std::string name = p.substr(p.find_last_of('/') + 1);
       row(name, m);

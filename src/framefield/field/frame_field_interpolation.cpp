@@ -4,11 +4,13 @@
 #include <cmath>
 #include <complex>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "framefield/core/error.h"
 #include "framefield/core/frame.h"
 #include "framefield/core/sparse_solver.h"
+#include "framefield/core/topology.h"
 #include "framefield/field/detail/face_systems.h"
 
 namespace framefield {
@@ -22,31 +24,6 @@ using detail::assemble;
 using detail::constraint_slots;
 using detail::PreorderedCholesky;
 
-// Connected components of the face graph: label per face, number of components.
-std::vector<int> face_components(const TriMesh& mesh, int& count) {
-  const int nf = mesh.num_faces();
-  std::vector<int> label(nf, -1), stack;
-  count = 0;
-  for (int s = 0; s < nf; ++s) {
-    if (label[s] >= 0) continue;
-    label[s] = count;
-    stack.push_back(s);
-    while (!stack.empty()) {
-      const int f = stack.back();
-      stack.pop_back();
-      for (int i = 0; i < 3; ++i) {
-        const int g = mesh.TT(f, i);
-        if (g >= 0 && label[g] < 0) {
-          label[g] = count;
-          stack.push_back(g);
-        }
-      }
-    }
-    ++count;
-  }
-  return label;
-}
-
 // The unknowns of a constrained problem: the unconstrained faces of the components that
 // hold a constraint (detail::FreeFaces), plus the components for the unconstrained ones.
 struct FreeFaces : detail::FreeFaces {
@@ -57,9 +34,12 @@ struct FreeFaces : detail::FreeFaces {
 
 FreeFaces free_faces(const TriMesh& mesh, const std::vector<int>& slot,
                      const std::vector<int>& faces, const InterpolationOptions& options) {
+  options.validate();
   const int nf = mesh.num_faces();
   FreeFaces ff;
-  ff.comp = face_components(mesh, ff.num_comps);
+  FaceComponents components = face_components(mesh);
+  ff.comp = std::move(components.label);
+  ff.num_comps = components.count();
   ff.constrained_comp.assign(ff.num_comps, 0);
   for (int f : faces) ff.constrained_comp[ff.comp[f]] = 1;
   std::vector<char> free(nf, 0);

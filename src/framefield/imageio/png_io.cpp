@@ -182,12 +182,12 @@ bool write_png(const std::string& path, const Image& image) {
   if (image.data.size() != row_bytes * static_cast<std::size_t>(image.height))
     throw InvalidInput("write_png: image data size does not match its header ('" + path + "')");
 
-  const std::string tmp = temporary_sibling(path);
+  StagedFile staged(path);
   ErrorSink sink;
   volatile bool ok = false;
   {
     File file;
-    file.f = std::fopen(tmp.c_str(), "wb");
+    file.f = std::fopen(staged.path().c_str(), "wb");
     if (!file.f) {
       throw IoError("cannot write '" + path + "': the folder does not exist or is not writable");
     }
@@ -222,10 +222,9 @@ bool write_png(const std::string& path, const Image& image) {
     if (std::fclose(file.f) != 0) ok = false;
     file.f = nullptr;
   }
-  if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
+  if (!ok)  // ~StagedFile removes the temporary file
     throw IoError("cannot write '" + path + "'" + (sink.message.empty() ? "" : ": " + sink.message));
-  }
+  staged.commit();
   return true;
 }
 

@@ -153,6 +153,7 @@ Image apply_warp_map(const Image& source, const WarpMap& map, const ResampleOpti
 void apply_warp_map_into(const Image& source, const WarpMap& map, const ResampleOptions& options,
                          Image& out) {
   constexpr const char* fn = "apply_warp_map";
+  options.validate();
   check_source(fn, source);
   if (&out == &source) throw InvalidInput("apply_warp_map: the output cannot be the source");
   if (source.width != map.source_width || source.height != map.source_height) {

@@ -207,6 +207,7 @@ void warp_image_into(const Image& source, const MatXd& source_pos, const MatXd& 
                      const MatXi& F, const Canvas& canvas, const ResampleOptions& options,
                      Image& out) {
   constexpr const char* fn = "warp_image";
+  options.validate();
   check_source(fn, source);
   if (&out == &source) throw InvalidInput("warp_image: the output cannot be the source");
   const MeshInput mesh{source_pos, deformed_pos, F};
