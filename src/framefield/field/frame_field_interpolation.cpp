@@ -1,7 +1,5 @@
 #include "framefield/field/frame_field_interpolation.h"
 
-#include <Eigen/OrderingMethods>
-#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -11,6 +9,7 @@
 #include "framefield/core/error.h"
 #include "framefield/core/frame.h"
 #include "framefield/core/sparse_solver.h"
+#include "framefield/field/detail/face_systems.h"
 
 namespace framefield {
 namespace {
@@ -19,24 +18,9 @@ using Complex = std::complex<double>;
 using SpMatC = Eigen::SparseMatrix<Complex>;
 using VecXc = Eigen::VectorXcd;
 
-// Checks ids are in range and unique. Returns a per-face map: constraint index or -1.
-std::vector<int> constraint_slots(const char* fn, const TriMesh& mesh,
-                                  const std::vector<int>& faces, const char* arg) {
-  const int nf = mesh.num_faces();
-  std::vector<int> slot(nf, -1);
-  for (size_t i = 0; i < faces.size(); ++i) {
-    const int f = faces[i];
-    if (f < 0 || f >= nf)
-      throw InvalidInput(std::string(fn) + ": " + arg + "[" + std::to_string(i) + "] = " +
-                         std::to_string(f) + " is out of range [0, " + std::to_string(nf) + ")");
-    if (slot[f] >= 0)
-      throw InvalidInput(std::string(fn) + ": " + arg + "[" + std::to_string(i) +
-                         "] = " + std::to_string(f) + " repeats " + arg + "[" +
-                         std::to_string(slot[f]) + "]");
-    slot[f] = static_cast<int>(i);
-  }
-  return slot;
-}
+using detail::assemble;
+using detail::constraint_slots;
+using detail::PreorderedCholesky;
 
 // Connected components of the face graph: label per face, number of components.
 std::vector<int> face_components(const TriMesh& mesh, int& count) {
@@ -64,127 +48,26 @@ std::vector<int> face_components(const TriMesh& mesh, int& count) {
 }
 
 // The unknowns of a constrained problem: the unconstrained faces of the components that
-// hold a constraint. They are numbered in a fill-reducing (AMD) elimination order of
-// their face graph; every energy below lives on that graph with the same sparsity, so
-// the ordering is computed once and the systems are assembled already permuted.
-struct FreeFaces {
-  VecXd w;                             // #E edge weights
+// hold a constraint (detail::FreeFaces), plus the components for the unconstrained ones.
+struct FreeFaces : detail::FreeFaces {
   std::vector<int> comp;               // #F component label
   int num_comps = 0;                   // number of components
   std::vector<char> constrained_comp;  // per component: 1 if it holds a constraint
-  std::vector<int> index;              // #F unknown id (elimination order) or -1
-  int count = 0;                       // number of unknowns
 };
-
-// True when edge e couples its two faces in the energies.
-bool couples(const TriMesh& mesh, const VecXd& w, int e) {
-  return mesh.EF(e, 1) >= 0 && w(e) > 0.0;
-}
 
 FreeFaces free_faces(const TriMesh& mesh, const std::vector<int>& slot,
                      const std::vector<int>& faces, const InterpolationOptions& options) {
   const int nf = mesh.num_faces();
   FreeFaces ff;
-  ff.w = face_edge_weights(mesh, options.weights);
   ff.comp = face_components(mesh, ff.num_comps);
   ff.constrained_comp.assign(ff.num_comps, 0);
   for (int f : faces) ff.constrained_comp[ff.comp[f]] = 1;
-  std::vector<int> natural(nf, -1);
-  int n = 0;
-  for (int f = 0; f < nf; ++f)
-    if (slot[f] < 0 && ff.constrained_comp[ff.comp[f]]) natural[f] = n++;
-  ff.count = n;
-  ff.index.assign(nf, -1);
-  if (n == 0) return ff;
-
-  // Symmetric pattern of the free-face graph, then its AMD ordering.
-  std::vector<Triplet> t;
-  t.reserve(static_cast<size_t>(n) + 2 * static_cast<size_t>(mesh.num_edges()));
-  for (int i = 0; i < n; ++i) t.emplace_back(i, i, 1.0);
-  for (int e = 0; e < mesh.num_edges(); ++e) {
-    if (!couples(mesh, ff.w, e)) continue;
-    const int i0 = natural[mesh.EF(e, 0)], i1 = natural[mesh.EF(e, 1)];
-    if (i0 < 0 || i1 < 0) continue;
-    t.emplace_back(i0, i1, 1.0);
-    t.emplace_back(i1, i0, 1.0);
-  }
-  SpMat pattern(n, n);
-  pattern.setFromTriplets(t.begin(), t.end());
-  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> order;
-  Eigen::AMDOrdering<int>()(pattern, order);
-  // order.indices()(k) is the natural id of the k-th unknown to eliminate.
-  std::vector<int> position(n);
-  for (int k = 0; k < n; ++k) position[order.indices()(k)] = k;
-  for (int f = 0; f < nf; ++f)
-    if (natural[f] >= 0) ff.index[f] = position[natural[f]];
+  std::vector<char> free(nf, 0);
+  for (int f = 0; f < nf; ++f) free[f] = slot[f] < 0 && ff.constrained_comp[ff.comp[f]];
+  static_cast<detail::FreeFaces&>(ff) =
+      detail::order_free_faces(mesh, free, face_edge_weights(mesh, options.weights));
   return ff;
 }
-
-// Lower triangle A and right-hand side b of the Hermitian positive definite system of
-//   min sum_e w_e |x_f0 - r(k_e) x_f1|^2,  |r| = 1 (r = 1 for a scalar energy),
-// over the free faces, the other faces fixed at `fixed` (#F values). Every free face
-// gets a diagonal entry, so all systems on `ff` share one sparsity pattern.
-template <class Scalar, class RotationFn>
-void assemble(const TriMesh& mesh, const FreeFaces& ff,
-              const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& fixed, RotationFn r,
-              Eigen::SparseMatrix<Scalar>& A, Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& b) {
-  using Eigen::numext::conj;
-  std::vector<Eigen::Triplet<Scalar>> t;
-  t.reserve(static_cast<size_t>(ff.count) + 3 * static_cast<size_t>(mesh.num_edges()));
-  for (int i = 0; i < ff.count; ++i) t.emplace_back(i, i, Scalar(0));
-  b.setZero(ff.count);
-  for (int e = 0; e < mesh.num_edges(); ++e) {
-    if (!couples(mesh, ff.w, e)) continue;
-    const int f0 = mesh.EF(e, 0), f1 = mesh.EF(e, 1);
-    const int i0 = ff.index[f0], i1 = ff.index[f1];
-    if (i0 < 0 && i1 < 0) continue;
-    const double we = ff.w(e);
-    const Scalar re = r(mesh.transport(e));
-    if (i0 >= 0) t.emplace_back(i0, i0, Scalar(we));
-    if (i1 >= 0) t.emplace_back(i1, i1, Scalar(we));
-    if (i0 >= 0 && i1 >= 0) {
-      // A(i0, i1) = -w r and A(i1, i0) = -w conj(r); keep the one below the diagonal.
-      if (i0 > i1)
-        t.emplace_back(i0, i1, -we * re);
-      else
-        t.emplace_back(i1, i0, -we * conj(re));
-    } else if (i0 >= 0) {
-      b(i0) += we * re * fixed(f1);
-    } else {
-      b(i1) += we * conj(re) * fixed(f0);
-    }
-  }
-  A.resize(ff.count, ff.count);
-  A.setFromTriplets(t.begin(), t.end());
-}
-
-// Sparse Cholesky of systems assembled by `assemble` (already in elimination order).
-// The symbolic analysis of the first system is reused for the later ones, which must
-// come from the same FreeFaces (hence have the same pattern).
-template <class Scalar>
-class PreorderedCholesky {
- public:
-  using Vec = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
-  using Mat = Eigen::SparseMatrix<Scalar>;
-
-  Vec solve(const Mat& A, const Vec& b, const std::string& what) {
-    if (!analysed_) {
-      llt_.analyzePattern(A);
-      analysed_ = true;
-    }
-    llt_.factorize(A);
-    if (llt_.info() != Eigen::Success)
-      throw SolverError(what + ": Cholesky factorisation failed (matrix not positive definite)");
-    Vec x = llt_.solve(b);
-    if (llt_.info() != Eigen::Success || !x.allFinite())
-      throw SolverError(what + ": triangular solve failed");
-    return x;
-  }
-
- private:
-  Eigen::SimplicialLLT<Mat, Eigen::Lower, Eigen::NaturalOrdering<int>> llt_;
-  bool analysed_ = false;
-};
 
 Mat2 cross_block(double k) {
   return rotation(4.0 * k);
@@ -227,29 +110,11 @@ std::vector<int> check_tensor_input(const char* fn, const TriMesh& mesh,
   return slot;
 }
 
-// smooth_cross_field on checked input. u = exp(4 i theta) is solved for as one complex
-// unknown per face: the energy is the Hermitian form of the connection Laplacian with
-// rotation exp(4 i k_e), an n x n complex system instead of the real 2n x 2n one.
-VecXd cross_angles(const TriMesh& mesh, const FreeFaces& ff, const std::vector<int>& slot,
-                   const std::vector<int>& faces, const std::vector<double>& theta,
-                   PreorderedCholesky<Complex>& solver, const char* fn) {
+// Faces of components without a constraint get the smoothest field, i.e. the eigenvector
+// of the smallest eigenvalue of the (PSD) energy matrix, by inverse iteration with a tiny
+// shift; written into U (#F), the other faces untouched.
+void smoothest_unconstrained(const TriMesh& mesh, const FreeFaces& ff, VecXc& U, const char* fn) {
   const int nf = mesh.num_faces();
-  VecXc U = VecXc::Zero(nf);
-  for (size_t i = 0; i < faces.size(); ++i) U(faces[i]) = std::polar(1.0, 4.0 * theta[i]);
-
-  // Free faces of constrained components: one linear solve with the constraints eliminated.
-  if (ff.count > 0) {
-    SpMatC A;
-    VecXc b;
-    assemble(
-        mesh, ff, U, [](double k) { return std::polar(1.0, 4.0 * k); }, A, b);
-    const VecXc x = solver.solve(A, b, std::string(fn) + " system");
-    for (int f = 0; f < nf; ++f)
-      if (ff.index[f] >= 0) U(f) = x(ff.index[f]);
-  }
-
-  // Components without a constraint: the smoothest field, i.e. the eigenvector of the
-  // smallest eigenvalue of the (PSD) energy matrix, by inverse iteration with a tiny shift.
   const VecXd& w = ff.w;
   std::vector<int> index(nf, -1);
   for (int c = 0; c < ff.num_comps; ++c) {
@@ -298,6 +163,31 @@ VecXd cross_angles(const TriMesh& mesh, const FreeFaces& ff, const std::vector<i
     for (int f = 0; f < nf; ++f)
       if (index[f] >= 0) U(f) = Complex(x(2 * index[f]), x(2 * index[f] + 1));
   }
+
+}
+
+// smooth_cross_field on checked input. u = exp(4 i theta) is solved for as one complex
+// unknown per face: the energy is the Hermitian form of the connection Laplacian with
+// rotation exp(4 i k_e), an n x n complex system instead of the real 2n x 2n one.
+VecXd cross_angles(const TriMesh& mesh, const FreeFaces& ff, const std::vector<int>& slot,
+                   const std::vector<int>& faces, const std::vector<double>& theta,
+                   PreorderedCholesky<Complex>& solver, const char* fn) {
+  const int nf = mesh.num_faces();
+  VecXc U = VecXc::Zero(nf);
+  for (size_t i = 0; i < faces.size(); ++i) U(faces[i]) = std::polar(1.0, 4.0 * theta[i]);
+
+  // Free faces of constrained components: one linear solve with the constraints eliminated.
+  if (ff.count > 0) {
+    SpMatC A;
+    VecXc b;
+    assemble(
+        mesh, ff, U, [](double k) { return std::polar(1.0, 4.0 * k); }, A, b);
+    const VecXc x = solver.solve(A, b, std::string(fn) + " system");
+    for (int f = 0; f < nf; ++f)
+      if (ff.index[f] >= 0) U(f) = x(ff.index[f]);
+  }
+
+  smoothest_unconstrained(mesh, ff, U, fn);
 
   VecXd result(nf);
   for (int f = 0; f < nf; ++f) {
@@ -353,6 +243,16 @@ MatXd tensor_entries(const TriMesh& mesh, const FreeFaces& ff, const std::vector
   return result;
 }
 
+// Decomposes constraint i (Lemma 3.1) with interpolate_frame_field's message on failure.
+CrossTensor decompose_checked(const char* fn, const FrameConstraints& constraints, size_t i) {
+  try {
+    return decompose_frame(constraints.frames[i]);
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(std::string(fn) + ": constraint " + std::to_string(i) + " (face " +
+                       std::to_string(constraints.faces[i]) + "): " + e.what());
+  }
+}
+
 }  // namespace
 
 VecXd smooth_cross_field(const TriMesh& mesh, const std::vector<int>& faces,
@@ -383,33 +283,135 @@ FrameField interpolate_frame_field(const TriMesh& mesh, const FrameConstraints& 
                        " entries but constraints.frames has " +
                        std::to_string(constraints.frames.size()));
   if (nc == 0) throw InvalidInput(std::string(fn) + ": no constraint");
-  const std::vector<int> slot = constraint_slots(fn, mesh, constraints.faces, "constraints.faces");
-  std::vector<double> theta(nc);
-  MatXd W(static_cast<Eigen::Index>(nc), 3);
+  constraint_slots(fn, mesh, constraints.faces, "constraints.faces");
+  for (size_t i = 0; i < nc; ++i) decompose_checked(fn, constraints, i);
+  return FrameFieldInterpolator(mesh, constraints.faces, options).interpolate(constraints.frames);
+}
+
+// The right-hand sides of the systems on the free faces depend on the constraint values
+// through the edges between a free and a constrained face only: b(i) += w r x_fixed, with
+// r = exp(i n k) (or its conjugate, by the side the free face is on).
+struct Coupling {
+  int free;       // unknown id
+  int slot;       // constraint index of the fixed face
+  double weight;  // w_e
+  double angle;   // transport k_e as seen from the free face (sign folded in)
+};
+
+struct FrameFieldInterpolator::Impl {
+  std::vector<int> faces;
+  FreeFaces ff;
+  std::vector<Coupling> couplings;
+  PreorderedCholesky<Complex> cross;       // rotation exp(4 i k)
+  PreorderedCholesky<Complex> connection;  // rotation exp(2 i k), tensor anisotropy
+  PreorderedCholesky<double> scalar;       // tensor trace
+  VecXc smoothest;                         // #F u on the faces of unconstrained components
+  int num_faces = 0;
+
+  template <class Scalar, class R>
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> rhs(const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& x,
+                                               R r) const {
+    Eigen::Matrix<Scalar, Eigen::Dynamic, 1> b =
+        Eigen::Matrix<Scalar, Eigen::Dynamic, 1>::Zero(ff.count);
+    for (const Coupling& c : couplings) b(c.free) += c.weight * r(c.angle) * x(c.slot);
+    return b;
+  }
+};
+
+FrameFieldInterpolator::FrameFieldInterpolator(const TriMesh& mesh, const std::vector<int>& faces,
+                                               const InterpolationOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  const char* fn = "FrameFieldInterpolator";
+  if (faces.empty()) throw InvalidInput(std::string(fn) + ": no constrained face");
+  const std::vector<int> slot = constraint_slots(fn, mesh, faces, "faces");
+  Impl& m = *impl_;
+  m.faces = faces;
+  m.num_faces = mesh.num_faces();
+  m.ff = free_faces(mesh, slot, faces, options);
+  for (int e = 0; e < mesh.num_edges(); ++e) {
+    if (!detail::couples(mesh, m.ff.w, e)) continue;
+    const int f0 = mesh.EF(e, 0), f1 = mesh.EF(e, 1);
+    const int i0 = m.ff.index[f0], i1 = m.ff.index[f1];
+    // As in detail::assemble: b(i0) += w r(k) x_f1, b(i1) += w conj(r(k)) x_f0 = w r(-k) x_f0.
+    if (i0 >= 0 && i1 < 0 && slot[f1] >= 0)
+      m.couplings.push_back({i0, slot[f1], m.ff.w(e), mesh.transport(e)});
+    if (i1 >= 0 && i0 < 0 && slot[f0] >= 0)
+      m.couplings.push_back({i1, slot[f0], m.ff.w(e), -mesh.transport(e)});
+  }
+  if (m.ff.count > 0) {
+    const VecXc zc = VecXc::Zero(m.num_faces);
+    const VecXd zr = VecXd::Zero(m.num_faces);
+    SpMatC A;
+    VecXc b;
+    assemble(
+        mesh, m.ff, zc, [](double k) { return std::polar(1.0, 4.0 * k); }, A, b);
+    m.cross.factor(A, "smooth_cross_field system");
+    assemble(
+        mesh, m.ff, zc, [](double k) { return std::polar(1.0, 2.0 * k); }, A, b);
+    m.connection.factor(A, "harmonic_tensor_field system");
+    SpMat As;
+    VecXd bs;
+    assemble(
+        mesh, m.ff, zr, [](double) { return 1.0; }, As, bs);
+    m.scalar.factor(As, "harmonic_tensor_field system");
+  }
+  m.smoothest = VecXc::Zero(m.num_faces);
+  smoothest_unconstrained(mesh, m.ff, m.smoothest, "smooth_cross_field");
+}
+
+FrameFieldInterpolator::~FrameFieldInterpolator() = default;
+FrameFieldInterpolator::FrameFieldInterpolator(FrameFieldInterpolator&&) noexcept = default;
+FrameFieldInterpolator& FrameFieldInterpolator::operator=(FrameFieldInterpolator&&) noexcept =
+    default;
+
+const std::vector<int>& FrameFieldInterpolator::faces() const { return impl_->faces; }
+
+FrameField FrameFieldInterpolator::interpolate(const std::vector<Mat2>& frames) const {
+  const char* fn = "FrameFieldInterpolator::interpolate";
+  const Impl& m = *impl_;
+  const size_t nc = m.faces.size();
+  if (frames.size() != nc)
+    throw InvalidInput(std::string(fn) + ": " + std::to_string(frames.size()) +
+                       " frames for " + std::to_string(nc) + " constrained faces");
+  const int nf = m.num_faces;
+  const double r2 = std::sqrt(2.0);
+  VecXc u(nc), z(nc);
+  VecXd t(nc);
+  FrameField field;
+  field.theta.resize(nf);
+  field.W.resize(nf, 3);
+  field.W.col(0).setOnes();  // faces of unconstrained components: W = I
+  field.W.col(1).setZero();
+  field.W.col(2).setOnes();
   for (size_t i = 0; i < nc; ++i) {
     CrossTensor ct;
     try {
-      ct = decompose_frame(constraints.frames[i]);
+      ct = decompose_frame(frames[i]);
     } catch (const InvalidInput& e) {
-      throw InvalidInput(std::string(fn) + ": constraint " + std::to_string(i) + " (face " +
-                         std::to_string(constraints.faces[i]) + "): " + e.what());
+      throw InvalidInput(std::string(fn) + ": frame " + std::to_string(i) + " (face " +
+                         std::to_string(m.faces[i]) + "): " + e.what());
     }
-    theta[i] = ct.theta;
-    W.row(static_cast<Eigen::Index>(i)) << ct.W(0, 0), ct.W(0, 1), ct.W(1, 1);
+    const int f = m.faces[i];
+    const double a = ct.W(0, 0), b = ct.W(0, 1), c = ct.W(1, 1);
+    field.theta(f) = wrap_positive(ct.theta, 0.5 * kPi);
+    field.W.row(f) << a, b, c;
+    u(i) = std::polar(1.0, 4.0 * ct.theta);
+    t(i) = (a + c) / r2;
+    z(i) = Complex((a - c) / r2, r2 * b);
   }
-  check_cross_input("smooth_cross_field", mesh, constraints.faces, theta);
-  check_tensor_input("harmonic_tensor_field", mesh, constraints.faces, W);
-
-  // Both parts live on the same free faces: one ordering and, for the two complex
-  // connection Laplacians (rotations exp(4 i k) and exp(2 i k)), one symbolic analysis.
-  const FreeFaces ff = free_faces(mesh, slot, constraints.faces, options);
-  PreorderedCholesky<double> scalar_solver;
-  PreorderedCholesky<Complex> connection_solver;
-  FrameField field;
-  field.theta = cross_angles(mesh, ff, slot, constraints.faces, theta, connection_solver,
-                             "smooth_cross_field");
-  field.W = tensor_entries(mesh, ff, constraints.faces, W, scalar_solver, connection_solver,
-                           "harmonic_tensor_field");
+  for (int f = 0; f < nf; ++f)
+    if (m.ff.index[f] < 0 && !m.ff.constrained_comp[m.ff.comp[f]])
+      field.theta(f) = wrap_positive(0.25 * std::arg(m.smoothest(f)), 0.5 * kPi);
+  if (m.ff.count == 0) return field;
+  const VecXc x = m.cross.solve(m.rhs(u, [](double k) { return std::polar(1.0, 4.0 * k); }));
+  const VecXd tt = m.scalar.solve(m.rhs(t, [](double) { return 1.0; }));
+  const VecXc zz = m.connection.solve(m.rhs(z, [](double k) { return std::polar(1.0, 2.0 * k); }));
+  for (int f = 0; f < nf; ++f) {
+    const int i = m.ff.index[f];
+    if (i < 0) continue;
+    field.theta(f) = wrap_positive(0.25 * std::arg(x(i)), 0.5 * kPi);
+    field.W.row(f) << (tt(i) + zz(i).real()) / r2, zz(i).imag() / r2, (tt(i) - zz(i).real()) / r2;
+  }
   return field;
 }
 
