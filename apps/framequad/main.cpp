@@ -1,28 +1,36 @@
-// framequad: frame fields on triangle meshes. This version computes the field,
-// its frame-driven deformation and the pictures (--field-only); quad extraction
-// builds on it. Flags -> library options (SurfaceOptions) -> run (solve_surface,
-// surface/surface_pipeline.h) -> report. Reading the mesh and choosing the constraint
+// framequad: anisotropic, non-uniform, skewed pure-quad remeshing of surfaces (paper §7):
+// the frame field, its frame-driven deformation, the integer-grid map of the deformed
+// mesh, its quads carried back to the input surface, their metrics and pictures
+// (--field-only stops after the deformation). Flags -> library options (SurfaceOptions,
+// RemeshOptions) -> run (solve_surface, remesh_surface: surface/) -> report. Reading the mesh and choosing the constraint
 // source stay here: their messages name this program's flags.
 // Exit codes: 0 ok, 1 usage, 2 bad input or I/O error, 3 solver failure.
 
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <ctime>
 #include <string>
 
 #include "app_main.h"
+#include "stage_log.h"
 #include "framefield/core/error.h"
 #include "framefield/core/mesh_io.h"
 #include "framefield/field/constraint_sources.h"
 #include "framefield/imageio/image_io.h"
 #include "framefield/surface/surface_pipeline.h"
+#include "framefield/surface/quad_render.h"
+#include "framefield/surface/surface_remesh.h"
 
 namespace ff = framefield;
 
 namespace {
 
 struct Args {
-  std::string mesh, constraints, deformed_out, field_out, hatch, stats;
+  std::string mesh, constraints, deformed_out, field_out, hatch, stats, output, render;
   bool curvature = false, uv_jacobian = false, field_only = false;
+  ff::RemeshOptions remesh;
   bool keep_largest = false, quiet = false, verbose = false;
   double uv_scale = 1.0 / 32.0;
   ff::CurvatureConstraintOptions curvature_options;
@@ -46,13 +54,30 @@ void add_flags(CLI::App& app, Args& a) {
   k->excludes(u);
   app.add_flag("--field-only", a.field_only,
                "Compute the field, its deformation and pictures; no quad extraction");
+  app.add_option("-o,--output", a.output,
+                 "Write the quad mesh (OBJ) on the input surface");
+  auto* nq = app.add_option("--quads", a.remesh.target_quads,
+                            "About this many quads (measured on the deformed mesh; default 3000)")
+                 ->check(ff::app::finite_range(1.0, 1e8));
+  auto* el = app.add_option("--edge-length", a.remesh.edge_length,
+                            "Quad edge length in frames (deformed-mesh units; with --uniform, "
+                            "input-mesh units)")
+                 ->check(ff::app::finite_range(1e-12, 1e12));
+  nq->excludes(el);
+  app.add_flag("--uniform", a.remesh.uniform,
+               "No deformation: quads of one global size along the nearest cross field "
+               "(the MIQ comparison)");
+  app.add_option("--render", a.render,
+                 "Write a picture of the quads over the surface (faces coloured by area, "
+                 "irregular vertices marked)");
   app.add_option("--deformed-out", a.deformed_out, "Write the deformed mesh (same connectivity)");
   app.add_option("--field-out", a.field_out,
                  "Write the input frame field, one line per face: v1x v1y v1z v2x v2y v2z");
   app.add_option("--hatch", a.hatch,
                  "Write cross-hatching pictures: the input field (FILE) and the deformed mesh "
                  "with its cross field (FILE with _deformed before the extension)");
-  app.add_option("--stats", a.stats, "Write sizes, E_d, singularities and timings as JSON");
+  app.add_option("--stats", a.stats,
+                 "Write sizes, E_d, singularities, the quad metrics and timings as JSON");
   ff::app::add_deform_flags(app, a.options.deform);
   app.add_flag("--prevent-flips", a.options.deform.prevent_flips,
                "Fold-free deformation with the injectivity barrier (experimental on surfaces)");
@@ -131,14 +156,27 @@ ff::FrameConstraints load_constraints(const Args& a, const ff::TriMesh& mesh,
   return c;
 }
 
+double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
 int run(const Args& a) {
+  const double wall0 = ff::app::StageLog::now(), cpu0 = cpu_seconds();
   if (!a.hatch.empty()) {  // a picture format the name asks for, checked before any work
     ff::app::naming_flag("--hatch", [&] { ff::check_image_format(a.hatch); });
   }
+  if (!a.render.empty()) ff::app::naming_flag("--render", [&] { ff::check_image_format(a.render); });
+  ff::app::StageLog log;
+  log.app = "framequad";
+  log.verbose = a.verbose;
+  log.bar = !a.quiet && isatty(STDERR_FILENO);
+  ff::SurfaceOptions options = a.options;
+  options.progress = &ff::app::StageLog::callback;
+  options.progress_user = &log;
+  options.skip_deform = a.remesh.uniform;
+
   ff::MeshReport report;
   const ff::TriMesh mesh = load_mesh(a, report);
   const ff::FrameConstraints constraints = load_constraints(a, mesh, report);
-  ff::SurfaceSolution s = ff::solve_surface(mesh, constraints, a.options);
+  ff::SurfaceSolution s = ff::solve_surface(mesh, constraints, options);
 
   if (!a.deformed_out.empty()) ff::write_surface_deformed_mesh(a.deformed_out, s);
   if (!a.field_out.empty()) ff::write_surface_field(a.field_out, s);
@@ -147,20 +185,60 @@ int run(const Args& a) {
     ff::write_image(a.hatch, pictures.field);
     ff::write_image(ff::app::with_suffix(a.hatch, "_deformed"), pictures.deformed);
   }
-  if (!a.stats.empty()) ff::write_surface_stats(a.stats, s, report);
-
   const ff::DeformResult& d = s.deformation;
+  if (a.field_only) {
+    if (!a.stats.empty()) ff::write_surface_stats(a.stats, s, report);
+    if (!a.quiet)
+      std::fprintf(stderr,
+                   "%s: %d faces, %zu constrained, E_d %.4f, %d flipped, %d+%d singularities "
+                   "(index sum %g, Euler characteristic %d)\n",
+                   a.mesh.c_str(), mesh.num_faces(), constraints.faces.size(), d.E_d,
+                   d.flipped_triangles, s.singularities.positive, s.singularities.negative,
+                   s.singularities.index_sum, s.euler_characteristic);
+    if (a.verbose)
+      std::fprintf(stderr,
+                   "  interpolate %.3f s, deform %.3f s (%d iterations, %s), hatch %.3f s\n",
+                   s.timings.interpolate, s.timings.deform, d.iterations,
+                   ff::to_string(d.status), s.timings.hatch);
+    return 0;
+  }
+
+  ff::RemeshOptions remesh = a.remesh;
+  remesh.progress = &ff::app::StageLog::callback;
+  remesh.progress_user = &log;
+  const ff::RemeshSolution r = ff::remesh_surface(s, remesh);
+  ff::RemeshStatsExtra extra;
+  extra.uniform = a.remesh.uniform;
+  double t = ff::app::StageLog::now();
+  log.update("metrics", 0.0);
+  const ff::QuadMetrics m = ff::measure_quad_mesh(r.quads, mesh, s.field);
+  log.update("metrics", 1.0);
+  extra.metrics_seconds = ff::app::StageLog::now() - t;
+  if (!a.render.empty()) {
+    t = ff::app::StageLog::now();
+    log.update("render", 0.0);
+    ff::write_image(a.render, ff::render_quad_mesh(r.quads, mesh, a.options.render));
+    log.update("render", 1.0);
+    extra.render_seconds = ff::app::StageLog::now() - t;
+  }
+  ff::write_quad_obj(a.output, r.quads);
+  extra.total_seconds = ff::app::StageLog::now() - wall0;
+  extra.cpu_seconds = cpu_seconds() - cpu0;
+  if (!a.stats.empty()) ff::write_remesh_stats(a.stats, s, report, r, m, extra);
   if (!a.quiet)
     std::fprintf(stderr,
-                 "%s: %d faces, %zu constrained, E_d %.4f, %d flipped, %d+%d singularities "
-                 "(index sum %g, Euler characteristic %d)\n",
-                 a.mesh.c_str(), mesh.num_faces(), constraints.faces.size(), d.E_d,
-                 d.flipped_triangles, s.singularities.positive, s.singularities.negative,
-                 s.singularities.index_sum, s.euler_characteristic);
+                 "%s: %d quads, %d other faces, %d irregular vertices, E_q %.3f, edge "
+                 "alignment %.2f deg, Hausdorff %.3f%% (mean %.4f%%), %.2f s\n",
+                 a.output.c_str(), m.quads, m.non_quads, m.irregular_vertices,
+                 m.frame_fit_error, m.edge_alignment_deg, m.hausdorff_max_percent,
+                 m.hausdorff_mean_percent, extra.total_seconds);
   if (a.verbose)
-    std::fprintf(stderr, "  interpolate %.3f s, deform %.3f s (%d iterations, %s), hatch %.3f s\n",
-                 s.timings.interpolate, s.timings.deform, d.iterations, ff::to_string(d.status),
-                 s.timings.hatch);
+    std::fprintf(stderr,
+                 "  interpolate %.3f s, deform %.3f s (E_d %.4f), cross %.3f s, parametrize "
+                 "%.3f s, extract %.3f s, metrics %.3f s, CPU %.2f s\n",
+                 s.timings.interpolate, s.timings.deform, d.E_d, r.timings.cross,
+                 r.timings.parametrize, r.timings.extract, extra.metrics_seconds,
+                 extra.cpu_seconds);
   return 0;
 }
 
@@ -168,10 +246,13 @@ int run(const Args& a) {
 
 int main(int argc, char** argv) {
   CLI::App app{"framequad " FRAMEFIELD_VERSION
-               ": frame fields on triangle meshes (interpolation, frame-driven deformation, "
-               "cross-hatching pictures)."};
+               ": pure-quad remeshing of triangle meshes along a frame field (interpolation, "
+               "frame-driven deformation, integer-grid map, quads; cross-hatching pictures)."};
   app.footer(
       "Examples:\n"
+      "  framequad meshes/bumpy_cube.off -c meshes/bumpy_cube_frame_constraints.txt -o cube.obj "
+      "\\\n"
+      "            --quads 3000 --stats cube.json --render cube.png\n"
       "  framequad meshes/bumpy_cube.off -c meshes/bumpy_cube_frame_constraints.txt --field-only "
       "\\\n"
       "            --hatch cube.png --stats cube.json\n"
@@ -187,9 +268,22 @@ int main(int argc, char** argv) {
         if (args.constraints.empty() && !args.curvature && !args.uv_jacobian)
           throw CLI::ValidationError(
               "constraints", "one of -c/--constraints, --curvature or --uv-jacobian is required");
-        if (!args.field_only)
-          throw CLI::ValidationError(
-              "--field-only", "quad extraction is not part of this version; pass --field-only");
+        if (args.field_only) {
+          for (const auto& [flag, given] :
+               {std::pair<const char*, bool>{"-o", !args.output.empty()},
+                {"--render", !args.render.empty()},
+                {"--uniform", args.remesh.uniform},
+                {"--quads", args.remesh.target_quads > 0.0},
+                {"--edge-length", args.remesh.edge_length > 0.0}})
+            if (given)
+              throw CLI::ValidationError(flag, std::string(flag) +
+                                                   " needs the quad stages; drop --field-only");
+        } else if (args.output.empty()) {
+          throw CLI::ValidationError("-o", "-o quads.obj is required (or --field-only)");
+        }
+        if (args.remesh.uniform && !args.deformed_out.empty())
+          throw CLI::ValidationError("--uniform",
+                                     "--uniform does not deform; drop --deformed-out");
         try {  // the library's own check of what the flags wrote
           args.options.validate();
         } catch (const ff::InvalidInput& e) {

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "app_main.h"
+#include "stage_log.h"
 #include "batch.h"
 #include "framefield/core/error.h"
 #include "framefield/deform/frame_deformer.h"
@@ -149,44 +150,7 @@ double now_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-/// Stage reports of the library (WarpOptions::progress) and of the app: with -v a
-/// line as each stage starts; on a terminal a progress bar for a stage that runs
-/// longer than a second, erased when it ends.
-struct StageLog {
-  bool verbose = false, bar = false;
-  std::string stage;
-  double start = 0.0;
-  int drawn = -1;  // percentage on screen, -1: none
-
-  static void callback(const char* stage, double fraction, void* user) {
-    static_cast<StageLog*>(user)->update(stage, fraction);
-  }
-
-  void update(const char* name, double fraction) {
-    if (stage != name) {
-      clear();
-      stage = name;
-      start = now_seconds();
-      if (verbose) std::fprintf(stderr, "framewarp: %s\n", name);
-    }
-    if (fraction >= 1.0) {
-      clear();
-      return;
-    }
-    const int percent = static_cast<int>(100.0 * std::max(0.0, fraction));
-    if (!bar || percent == drawn || now_seconds() - start < 1.0) return;
-    const int filled = percent * 30 / 100;
-    std::fprintf(stderr, "\r  %-11s [%s%s] %3d%%", name, std::string(filled, '#').c_str(),
-                 std::string(30 - filled, ' ').c_str(), percent);
-    std::fflush(stderr);
-    drawn = percent;
-  }
-
-  void clear() {
-    if (drawn >= 0) std::fprintf(stderr, "\r\033[K");
-    drawn = -1;
-  }
-};
+using ff::app::StageLog;
 
 void add_flags(CLI::App& app, Args& a) {
   ff::WarpOptions& o = a.options;
@@ -333,6 +297,7 @@ void check_canvas_size(const ff::Canvas& canvas, std::int64_t max_pixels) {
 /// only with -v); `cache` shares solves between images (may be null).
 int run_one(const Args& args, const Paths& a, bool batch, SolutionCache* cache) {
   StageLog log;
+  log.app = "framewarp";
   log.verbose = args.verbose && !batch;
   log.bar = !args.quiet && !batch && isatty(STDERR_FILENO);
   ff::WarpOptions options = args.options;

@@ -1,6 +1,6 @@
 # One target per module; a module is built once its folder has a CMakeLists.txt.
 add_subdirectory(core)
-foreach(module field deform render surface param quad)
+foreach(module field deform render param quad surface)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -6,5 +6,10 @@ framefield_add_module(surface
   SOURCES
     surface_pipeline.cpp
     surface_outputs.cpp
+    surface_remesh.cpp
+    quad_metrics.cpp
+    surface_distance.cpp
+    quad_render.cpp
   PUBLIC_DEPS framefield::core framefield::field framefield::deform framefield::render
+    framefield::param framefield::quad
   PRIVATE_DEPS nlohmann_json::nlohmann_json)

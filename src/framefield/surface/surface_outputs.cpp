@@ -6,6 +6,7 @@
 
 #include "framefield/core/file_io.h"
 #include "framefield/surface/surface_pipeline.h"
+#include "framefield/surface/surface_remesh.h"
 
 namespace framefield {
 namespace {
@@ -36,8 +37,9 @@ void write_surface_field(const std::string& path, const SurfaceSolution& s) {
   write_file_atomically(path, out.str());
 }
 
-void write_surface_stats(const std::string& path, const SurfaceSolution& s,
-                         const MeshReport& report) {
+namespace {
+
+nlohmann::json surface_stats(const SurfaceSolution& s, const MeshReport& report) {
   const DeformResult& d = s.deformation;
   nlohmann::json j;
   j["faces"] = s.mesh.num_faces();
@@ -61,6 +63,47 @@ void write_surface_stats(const std::string& path, const SurfaceSolution& s,
   j["timings"] = {{"interpolate", s.timings.interpolate},
                   {"deform", s.timings.deform},
                   {"hatch", s.timings.hatch}};
+  return j;
+}
+
+}  // namespace
+
+void write_surface_stats(const std::string& path, const SurfaceSolution& s,
+                         const MeshReport& report) {
+  write_file_atomically(path, surface_stats(s, report).dump(2) + "\n");
+}
+
+void write_remesh_stats(const std::string& path, const SurfaceSolution& s,
+                        const MeshReport& report, const RemeshSolution& r,
+                        const QuadMetrics& m, const RemeshStatsExtra& extra) {
+  nlohmann::json j = surface_stats(s, report);
+  j["uniform"] = extra.uniform;
+  j["edge_length"] = r.edge_length;
+  j["quads"] = m.quads;
+  j["non_quads"] = m.non_quads;
+  j["quad_vertices"] = r.quads.num_vertices();
+  j["irregular_vertices"] = m.irregular_vertices;
+  j["flipped_uv_triangles"] = r.extraction.flipped_uv_triangles;
+  j["hausdorff_percent"] = {{"max", m.hausdorff_max_percent}, {"mean", m.hausdorff_mean_percent}};
+  j["min_angle_deg"] = m.min_angle_deg;
+  j["frame_fit_error"] = m.frame_fit_error;
+  j["frame_fit_scale"] = m.frame_fit_scale;
+  j["edge_alignment_deg"] = m.edge_alignment_deg;
+  j["param"] = {{"singular_vertices", r.map.singular_vertices.size()},
+                {"integer_variables", r.map.num_integer_variables},
+                {"stiffening_rounds", r.map.stiffening_rounds},
+                {"max_distortion", r.map.max_distortion},
+                {"deformed_singularities",
+                 {{"positive", r.cross.singularities.positive},
+                  {"negative", r.cross.singularities.negative}}}};
+  nlohmann::json& t = j["timings"];
+  t["cross"] = r.timings.cross;
+  t["parametrize"] = r.timings.parametrize;
+  t["extract"] = r.timings.extract;
+  t["metrics"] = extra.metrics_seconds;
+  t["render"] = extra.render_seconds;
+  t["total"] = extra.total_seconds;
+  t["cpu"] = extra.cpu_seconds;
   write_file_atomically(path, j.dump(2) + "\n");
 }
 

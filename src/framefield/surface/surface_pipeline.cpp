@@ -47,6 +47,11 @@ SurfaceSolution solve_surface(const TriMesh& mesh, const FrameConstraints& const
   s.boundary_loops = count_boundary_loops(mesh);
   report(options.progress, options.progress_user, "interpolate", 1.0);
 
+  if (options.skip_deform) {
+    s.deformation.V = mesh.V;
+    s.deformation.E_d = deformation_error(mesh, mesh.V, s.field);
+    return s;
+  }
   report(options.progress, options.progress_user, "deform", 0.0);
   DeformOptions deform = options.deform;
   if (!deform.progress && options.progress) {

@@ -41,6 +41,9 @@ struct SurfaceOptions {
   /// reports through this callback.
   ProgressCallback progress = nullptr;
   void* progress_user = nullptr;  ///< passed to `progress`
+  /// Skip the deformation (uniform remeshing, surface_remesh.h): deformation.V is the
+  /// input V, E_d that of the input field on it, no "deform" stage is reported.
+  bool skip_deform = false;
 
   /// Checks the options of the stages: `interpolation.weights` a FaceWeights value,
   /// `render` by check_render_options. solve_surface calls it first. (The deformation's

@@ -1,0 +1,100 @@
+#include "framefield/surface/surface_remesh.h"
+
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "framefield/core/error.h"
+#include "framefield/deform/frame_deformer.h"
+
+namespace framefield {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+void report(const RemeshOptions& o, const char* stage, double fraction) {
+  if (o.progress) o.progress(stage, fraction, o.progress_user);
+}
+
+}  // namespace
+
+void RemeshOptions::validate() const {
+  if (!std::isfinite(target_quads) || target_quads < 0.0)
+    throw InvalidInput("RemeshOptions: target_quads must be finite and >= 0");
+  if (target_quads > 0.0 && target_quads < 1.0)
+    throw InvalidInput("RemeshOptions: target_quads must be at least 1");
+  if (target_quads > 1e8)
+    throw InvalidInput("RemeshOptions: target_quads must be at most 1e8");
+  if (!std::isfinite(edge_length) || edge_length < 0.0)
+    throw InvalidInput("RemeshOptions: edge_length must be finite and >= 0");
+  if (target_quads > 0.0 && edge_length > 0.0)
+    throw InvalidInput("RemeshOptions: give target_quads or edge_length, not both");
+  if (cross.weights != FaceWeights::uniform && cross.weights != FaceWeights::geometric)
+    throw InvalidInput("RemeshOptions: cross.weights is not a FaceWeights value");
+}
+
+RemeshSolution remesh_surface(const SurfaceSolution& s, const RemeshOptions& options) {
+  options.validate();
+  RemeshSolution r;
+
+  report(options, "cross", 0.0);
+  auto t0 = Clock::now();
+  if (options.uniform) {
+    r.param_mesh = s.mesh;
+    r.cross = deformed_cross_field(r.param_mesh, s.field, s.constraints.faces, options.cross);
+  } else {
+    if (s.deformation.V.rows() != s.mesh.num_vertices())
+      throw InvalidInput("remesh_surface: the solution has no deformation (deformation.V is " +
+                         std::to_string(s.deformation.V.rows()) + " x 3 for " +
+                         std::to_string(s.mesh.num_vertices()) + " vertices)");
+    r.param_mesh = s.mesh;
+    r.param_mesh.V = s.deformation.V;
+    update_geometry(r.param_mesh, "deformed mesh");
+    const DeformedField carried = deformed_frame_field(s.mesh, r.param_mesh, s.field);
+    r.cross =
+        deformed_cross_field(r.param_mesh, carried.frames, s.constraints.faces, options.cross);
+  }
+  r.timings.cross = seconds_since(t0);
+  report(options, "cross", 1.0);
+
+  r.edge_length = options.edge_length > 0.0
+                      ? options.edge_length
+                      : edge_length_for_quad_count(
+                            r.param_mesh, options.target_quads > 0.0 ? options.target_quads : 3000.0);
+
+  report(options, "parametrize", 0.0);
+  IntegerGridOptions grid = options.grid;
+  if (options.progress) {
+    grid.progress = options.progress;
+    grid.progress_user = options.progress_user;
+  }
+  t0 = Clock::now();
+  r.map = integer_grid_map(r.param_mesh, r.cross.direction, r.edge_length, grid);
+  r.timings.parametrize = seconds_since(t0);
+  report(options, "parametrize", 1.0);
+
+  report(options, "extract", 0.0);
+  t0 = Clock::now();
+  QuadExtraction extraction;
+  try {
+    extraction = extract_quads(r.param_mesh, r.map.corner_uv, options.extraction);
+  } catch (const InvalidInput& e) {
+    // The map is ours, so a map the extraction refuses is a failure of the solver.
+    throw SolverError(std::string("quad extraction: ") + e.what());
+  }
+  if (extraction.mesh.num_faces() == 0)
+    throw SolverError("quad extraction: the map has no grid cell (edge length " +
+                      std::to_string(r.edge_length) + " is too large for the surface)");
+  r.quads = std::move(extraction.mesh);
+  r.extraction = extraction.stats;
+  r.quads.V = map_to_mesh(r.quads, s.mesh.V, s.mesh.F);
+  r.timings.extract = seconds_since(t0);
+  report(options, "extract", 1.0);
+  return r;
+}
+
+}  // namespace framefield
