@@ -14,6 +14,7 @@
 #include <string>
 
 #include "app_main.h"
+#include "output_files.h"
 #include "stage_log.h"
 #include "framefield/core/error.h"
 #include "framefield/core/mesh_io.h"
@@ -67,6 +68,12 @@ void add_flags(CLI::App& app, Args& a) {
   app.add_flag("--uniform", a.remesh.uniform,
                "No deformation: quads of one global size along the nearest cross field "
                "(the MIQ comparison)");
+  app.add_option("--stiffening-rounds", a.remesh.grid.stiffening_rounds,
+                 "Parametrisation: re-solves with stiffened faces while some flip")
+      ->check(CLI::Range(0, 100));
+  app.add_option("--singular-fan-weight", a.remesh.grid.singular_fan_weight,
+                 "Parametrisation: initial weight of the faces around singular vertices")
+      ->check(ff::app::finite_range(1.0, 1e6));
   app.add_option("--render", a.render,
                  "Write a picture of the quads over the surface (faces coloured by area, "
                  "irregular vertices marked)");
@@ -163,7 +170,17 @@ int run(const Args& a) {
   if (!a.hatch.empty()) {  // a picture format the name asks for, checked before any work
     ff::app::naming_flag("--hatch", [&] { ff::check_image_format(a.hatch); });
   }
-  if (!a.render.empty()) ff::app::naming_flag("--render", [&] { ff::check_image_format(a.render); });
+  // The quad outputs: checked before any work, staged, and moved into place together at
+  // the end, so that a run that fails leaves none of them (apps/common/output_files.h).
+  ff::app::OutputFiles files("framequad");
+  if (!a.field_only) {
+    files.add_input("the input mesh", a.mesh);
+    if (!a.constraints.empty()) files.add_input("-c", a.constraints);
+    files.add("-o", a.output);
+    if (!a.render.empty())
+      files.add("--render", a.render, [](const std::string& p) { ff::check_image_format(p); });
+    if (!a.stats.empty()) files.add("--stats", a.stats);
+  }
   ff::app::StageLog log;
   log.app = "framequad";
   log.verbose = a.verbose;
@@ -217,14 +234,19 @@ int run(const Args& a) {
   if (!a.render.empty()) {
     t = ff::app::StageLog::now();
     log.update("render", 0.0);
-    ff::write_image(a.render, ff::render_quad_mesh(r.quads, mesh, a.options.render));
+    const ff::Image picture = ff::render_quad_mesh(r.quads, mesh, a.options.render);
+    files.write(a.render, [&](const std::string& p) { ff::write_image(p, picture); });
     log.update("render", 1.0);
     extra.render_seconds = ff::app::StageLog::now() - t;
   }
-  ff::write_quad_obj(a.output, r.quads);
+  files.write(a.output, [&](const std::string& p) { ff::write_quad_obj(p, r.quads); });
   extra.total_seconds = ff::app::StageLog::now() - wall0;
   extra.cpu_seconds = cpu_seconds() - cpu0;
-  if (!a.stats.empty()) ff::write_remesh_stats(a.stats, s, report, r, m, extra);
+  if (!a.stats.empty())
+    files.write(a.stats, [&](const std::string& p) {
+      ff::write_remesh_stats(p, s, report, r, m, extra);
+    });
+  files.commit();
   if (!a.quiet)
     std::fprintf(stderr,
                  "%s: %d quads, %d other faces, %d irregular vertices, E_q %.3f, edge "

@@ -35,4 +35,10 @@ if(TARGET framequad)
   # Its pictures go through the image codecs (the format follows the name).
   framefield_add_test(framequad_outputs_test SOURCES framequad_outputs_test.cpp)
   add_dependencies(framequad_outputs_test framequad)
+  # The quad remeshing end to end (several bumpy_cube runs; the timeout is a hang detector).
+  framefield_add_test(framequad_remesh_test
+    SOURCES framequad_remesh_test.cpp
+    LIBS framefield::core nlohmann_json::nlohmann_json
+    TIMEOUT 900)
+  add_dependencies(framequad_remesh_test framequad)
 endif()

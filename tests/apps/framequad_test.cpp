@@ -98,7 +98,7 @@ TEST(Framequad, UsageErrors) {
   EXPECT_EQ(framequad("--help").code, 0);
   EXPECT_EQ(framequad("--version").code, 0);
   EXPECT_EQ(framequad(kMeshes + "/hand.off --field-only").code, 1);  // no source
-  EXPECT_EQ(framequad(kMeshes + "/hand.off --curvature").code, 1);   // no --field-only
+  EXPECT_EQ(framequad(kMeshes + "/hand.off --curvature").code, 1);   // neither -o nor --field-only
   EXPECT_EQ(framequad(kMeshes + "/hand.off --curvature --uv-jacobian --field-only").code, 1);
   EXPECT_EQ(framequad(kMeshes + "/hand.off --curvature --field-only --lambda -1").code, 1);
   EXPECT_EQ(framequad(kMeshes + "/hand.off --curvature --field-only --lambda nan").code, 1);

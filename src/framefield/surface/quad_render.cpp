@@ -126,7 +126,9 @@ Image render_quad_mesh(const QuadMesh& q, const TriMesh& surface,
   std::sort(sorted.begin(), sorted.end());
   const double lo = sorted.empty() ? 0.0 : sorted[sorted.size() * 2 / 100];
   const double hi = sorted.empty() ? 1.0 : sorted[sorted.size() * 98 / 100];
-  const double bias = 1.0 - 1e-3;
+  // Quads are drawn in front of the surface they approximate (it bulges between their
+  // corners); 1% of the depth stays well below the depth of the model.
+  const double bias = 1.0 - 1e-2;
   for (size_t i = 0; i < q.quads.size(); ++i) {
     const auto& quad = q.quads[i];
     const Rgb base = area_color(hi > lo ? (logs[i] - lo) / (hi - lo) : 0.5);
