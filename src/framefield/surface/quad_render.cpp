@@ -56,9 +56,10 @@ void fill(Canvas& c, const RenderCamera& cam, const Vec3& a, const Vec3& b, cons
     }
 }
 
-// Dark pixels along segment a-b where it is not hidden (depth within 1% of the z-buffer).
+// Pixels along segment a-b where it is not hidden: its depth scaled by `bias` (that of the
+// faces it borders) within 0.2% of the z-buffer.
 void line(Canvas& c, const RenderCamera& cam, const Vec3& a, const Vec3& b, const Rgb& color,
-          int radius) {
+          int radius, double bias) {
   double za = 0.0, zb = 0.0;
   const Vec2 pa = cam.project(a, &za), pb = cam.project(b, &zb);
   if (!(za > 0.0 && zb > 0.0)) return;
@@ -74,7 +75,7 @@ void line(Canvas& c, const RenderCamera& cam, const Vec3& a, const Vec3& b, cons
         const int y = static_cast<int>(std::floor(p.y())) + dy;
         if (x < 0 || y < 0 || x >= c.w || y >= c.w) continue;
         const size_t i = static_cast<size_t>(y) * c.w + x;
-        if (z <= c.depth[i] * 1.01) c.color[i] = color;
+        if (bias * z <= c.depth[i] * 1.002) c.color[i] = color;
       }
   }
 }
@@ -145,7 +146,7 @@ Image render_quad_mesh(const QuadMesh& q, const TriMesh& surface,
   const Rgb ink = {40, 40, 40};
   const auto edges_of = [&](const std::vector<int>& face) {
     for (size_t k = 0; k < face.size(); ++k)
-      line(c, cam, q.V.row(face[k]), q.V.row(face[(k + 1) % face.size()]), ink, 0);
+      line(c, cam, q.V.row(face[k]), q.V.row(face[(k + 1) % face.size()]), ink, 0, bias);
   };
   for (const auto& quad : q.quads) edges_of({quad.begin(), quad.end()});
   for (const auto& p : q.polygons) edges_of(p);
@@ -169,7 +170,7 @@ Image render_quad_mesh(const QuadMesh& q, const TriMesh& surface,
   const int dot = std::max(2, o.width / 256);
   for (int v = 0; v < q.num_vertices(); ++v)
     if (!boundary[v] && valence[v] != 4 && valence[v] > 0)
-      line(c, cam, q.V.row(v), q.V.row(v), {220, 20, 20}, dot);
+      line(c, cam, q.V.row(v), q.V.row(v), {220, 20, 20}, dot, bias);
 
   Image image(o.width, o.width, 3, PixelType::u8);
   std::uint8_t* px = image.pixels<std::uint8_t>();
