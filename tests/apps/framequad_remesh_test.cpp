@@ -9,27 +9,17 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "app_runner.h"
+#include "framequad_runner.h"
 #include "framefield/core/mesh_io.h"
 
 namespace fs = std::filesystem;
 
-using framefield::test::Outcome;
-using framefield::test::run_app;
-using framefield::test::unique_name;
+using namespace framefield::test;
 
 namespace {
 
-const std::string kMeshes = std::string(FRAMEFIELD_SOURCE_DIR) + "/meshes";
 const std::string kCube = kMeshes + "/bumpy_cube.off -c " + kMeshes +
                           "/bumpy_cube_frame_constraints.txt";
-
-Outcome framequad(const std::string& args) { return run_app("framequad", args); }
-
-nlohmann::json read_json(const std::string& path) {
-  std::ifstream in(path);
-  return nlohmann::json::parse(in);
-}
 
 // Face lines of an OBJ and their corner counts.
 struct ObjFaces {

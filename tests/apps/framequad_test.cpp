@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "app_runner.h"
+#include "framequad_runner.h"
 
 #include <cmath>
 #include <cstdlib>
@@ -17,23 +17,15 @@
 
 namespace fs = std::filesystem;
 
+using framefield::test::framequad;
+using framefield::test::kMeshes;
 using framefield::test::Outcome;
-using framefield::test::run_app;
+using framefield::test::read_json;
 using framefield::test::unique_name;
 
 namespace {
 
-const std::string kMeshes = std::string(FRAMEFIELD_SOURCE_DIR) + "/meshes";
 const std::string kBad = std::string(FRAMEFIELD_SOURCE_DIR) + "/tests/data/mesh";
-
-Outcome framequad(const std::string& args) {
-  return run_app("framequad", args);
-}
-
-nlohmann::json read_json(const std::string& path) {
-  std::ifstream in(path);
-  return nlohmann::json::parse(in);
-}
 
 }  // namespace
 
