@@ -7,7 +7,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake pkg-config
+  build-essential cmake pkg-config ccache
   libeigen3-dev
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev
   libopenimageio-dev openimageio-tools libpng-dev libjpeg-dev

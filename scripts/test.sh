@@ -28,7 +28,13 @@ if [ "${FRAMEFIELD_SKIP_SANITIZERS:-0}" = 1 ] && [ -z "${CI:-}" ]; then
 fi
 
 start=$SECONDS
+launcher=()
+if command -v ccache > /dev/null; then
+  export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$root}"
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+fi
 cmake -S "$root" -B "$root/build-asan" -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g" \
+  "${launcher[@]}" \
   "-DFRAMEFIELD_SANITIZE=address;undefined;float-cast-overflow" \
   -DFRAMEFIELD_BUILD_TESTS=ON -DFRAMEFIELD_BUILD_BENCH=OFF
 cmake --build "$root/build-asan" -j "$jobs"

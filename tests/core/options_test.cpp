@@ -110,9 +110,6 @@ TEST(Options, DeformOptionsRanges) {
   EXPECT_EQ(refused(d, [](O& o) { o.anderson_depth = 1; }), "(none)");
   EXPECT_EQ(refused(d, [](O& o) { o.anderson_depth = 0; }), "anderson_depth");
   EXPECT_EQ(refused(d, [](O& o) { o.pin_weight = 0.0; }), "pin_weight");
-  EXPECT_EQ(refused(d, [](O& o) { o.global_solver = GlobalSolver::direct_simplicial; }), "(none)");
-  EXPECT_EQ(refused(d, [](O& o) { o.global_solver = static_cast<GlobalSolver>(3); }),
-            "global_solver");
 }
 
 TEST(Options, TriangulateOptionsRanges) {

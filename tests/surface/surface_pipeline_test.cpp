@@ -285,12 +285,15 @@ TEST(SolveSurface, RefusesBadOptionsBeforeAnyWork) {
   expect_invalid([&] { o.validate(); }, "options.light");
   o.render = HatchRenderOptions{};
   o.interpolation.weights = static_cast<FaceWeights>(7);
-  expect_invalid([&] { o.validate(); }, "options.interpolation.weights");
+  expect_invalid([&] { o.validate(); }, "options.weights");
   o.interpolation = InterpolationOptions{};
   EXPECT_NO_THROW(o.validate());
-  // The deformation's options are the deformer's to check, as its stage starts.
+  // The deformation's options are checked up front too, before the first stage.
   o.deform.lambda = -1.0;
+  expect_invalid([&] { o.validate(); }, "lambda");
+  log.calls.clear();
   expect_invalid([&] { solve_surface(m, c, o); }, "lambda");
+  EXPECT_TRUE(log.calls.empty());
 }
 
 TEST(SolveSurface, OutputErrorsAreIoErrors) {

@@ -23,11 +23,8 @@ void report(ProgressCallback progress, void* user, const char* stage, double fra
 }  // namespace
 
 void SurfaceOptions::validate() const {
-  deform.validate();
   interpolation.validate();
-  if (interpolation.weights != FaceWeights::uniform &&
-      interpolation.weights != FaceWeights::geometric)
-    throw InvalidInput("SurfaceOptions: options.interpolation.weights is not a FaceWeights value");
+  deform.validate();
   check_render_options(render, "SurfaceOptions (options.render)");
 }
 

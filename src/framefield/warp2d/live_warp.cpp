@@ -78,6 +78,9 @@ struct LiveWarp::Impl {
   std::optional<MeshKey> mesh_key;
   std::unique_ptr<FrameDeformer> deformer;
   std::optional<DeformerKey> deformer_key;
+  /// The interpolation factored for the constrained faces of the last solve on `mesh`:
+  /// while a drag changes only values, the field costs one back-substitution.
+  std::unique_ptr<FrameFieldInterpolator> interpolator;
   MatXd positions;  // the last deformed positions on `mesh`
   std::uint64_t solving = 0;
   int iterations = 0;
@@ -148,6 +151,7 @@ struct LiveWarp::Impl {
         mesh_key = std::move(key);
         deformer.reset();
         deformer_key.reset();
+        interpolator.reset();
         fresh = true;
       };
       if (!mesh || request.edit == LiveEdit::commit) {
@@ -166,10 +170,15 @@ struct LiveWarp::Impl {
       r->mesh = mesh;
 
       // Field (as solve_warp).
-      r->field = stretch.faces.empty()
-                     ? identity_frame_field(mesh->num_faces())
-                     : interpolate_frame_field(*mesh, frame_constraints_from_stretch(*mesh, stretch),
-                                               options.warp.interpolation);
+      if (stretch.faces.empty()) {
+        r->field = identity_frame_field(mesh->num_faces());
+      } else {
+        const FrameConstraints fc = frame_constraints_from_stretch(*mesh, stretch);
+        if (!interpolator || interpolator->faces() != fc.faces)
+          interpolator =
+              std::make_unique<FrameFieldInterpolator>(*mesh, fc.faces, options.warp.interpolation);
+        r->field = interpolator->interpolate(fc.frames);
+      }
 
       // Deformer (as solve_warp: user pins first, then the border's, each vertex once).
       DeformerKey key;
@@ -185,6 +194,23 @@ struct LiveWarp::Impl {
       for (int v : stretch.pin_vertex) add_pin(v);
       for (int v : stretch.border_vertices) add_pin(v);
       bool from_rest = fresh;
+      if (deformer && deformer_key && !(key == *deformer_key)) {
+        // Same mesh, other weighted faces or pins: the matrices keep their pattern, so the
+        // deformer is refactored numerically rather than built again.
+        try {
+          if (key.pin_vertices != deformer_key->pin_vertices) deformer->set_pins(pins);
+          if (key.weighted != deformer_key->weighted) {
+            VecXd weights = VecXd::Ones(mesh->num_faces());
+            for (int f : key.weighted) weights[f] = options.warp.deform.fidelity;
+            deformer->set_face_weights(weights);
+          }
+          deformer->set_field(r->field);
+          deformer_key = key;
+          r->refactored = true;
+        } catch (const std::exception&) {
+          deformer.reset();  // an unusable deformer is built afresh below
+        }
+      }
       if (!deformer || !deformer_key || !(key == *deformer_key)) {
         DeformOptions o = options.warp.deform;
         o.progress = &Impl::on_iteration;
@@ -192,7 +218,7 @@ struct LiveWarp::Impl {
         deformer = std::make_unique<FrameDeformer>(*mesh, r->field, key.weighted, pins, o);
         deformer_key = std::move(key);
         r->refactored = true;
-      } else {
+      } else if (!r->refactored) {
         deformer->set_field(r->field);
       }
       if (positions.rows() != mesh->num_vertices()) from_rest = true;
