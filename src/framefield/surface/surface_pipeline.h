@@ -45,10 +45,9 @@ struct SurfaceOptions {
   /// input V, E_d that of the input field on it, no "deform" stage is reported.
   bool skip_deform = false;
 
-  /// Checks the options of the stages: `interpolation.weights` a FaceWeights value,
-  /// `render` by check_render_options. solve_surface calls it first. (The deformation's
-  /// options are checked by the FrameDeformer constructor as the "deform" stage starts.)
-  /// \throw InvalidInput naming the option ("SurfaceOptions: options.render...: ...").
+  /// Checks the options of every stage before any runs: InterpolationOptions::validate(),
+  /// DeformOptions::validate() and `render` by check_render_options. solve_surface calls it
+  /// first. \throw InvalidInput (InvalidOption for the first two) naming the option.
   void validate() const;
 };
 
