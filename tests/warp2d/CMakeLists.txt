@@ -34,3 +34,9 @@ framefield_add_test(warp2d_frame_warp_test
   SOURCES frame_warp_test.cpp
   LIBS framefield::warp2d
   TIMEOUT 120)
+
+# The warp of a user's planar mesh: the mesh kept, pins snapped, clean refusals.
+framefield_add_test(warp2d_mesh_warp_test
+  SOURCES mesh_warp_test.cpp
+  LIBS framefield::warp2d
+  TIMEOUT 120)

@@ -129,6 +129,7 @@ struct Parsed {
   std::vector<Vec2> TC;
   std::vector<Tri> F, FTC;
   std::vector<int> tri_source;   // file face of each triangle
+  std::vector<std::vector<int>> faces, face_tc;  // file faces as given (corners, texture ids)
   std::vector<int> vertex_line;  // text formats: line of each vertex
   std::vector<int> face_line;    // text formats: line of each file face
   int num_file_faces = 0;
@@ -152,6 +153,8 @@ void add_face(Parsed& p, const std::vector<int>& ids, const std::vector<int>& tc
   if (line > 0) p.face_line.push_back(line);
   const bool has_tc = static_cast<int>(tc.size()) == n;
   if (!has_tc) p.all_tc = false;
+  p.faces.push_back(ids);
+  p.face_tc.push_back(has_tc ? tc : std::vector<int>());
   auto push = [&](int a, int b, int c) {
     p.F.push_back({ids[a], ids[b], ids[c]});
     if (has_tc) p.FTC.push_back({tc[a], tc[b], tc[c]});
@@ -217,6 +220,8 @@ MeshData to_mesh_data(const Parsed& p) {
   }
   d.face_source.resize(static_cast<int>(p.tri_source.size()));
   for (size_t i = 0; i < p.tri_source.size(); ++i) d.face_source(i) = p.tri_source[i];
+  d.polygons = p.faces;
+  d.polygon_tc = p.face_tc;
   d.num_file_faces = p.num_file_faces;
   d.num_polygons_split = p.num_polygons_split;
   d.format = p.format;

@@ -62,6 +62,10 @@ struct MeshData {
   MatXi F;    ///< #F x 3 triangles (polygons already split, see face_source)
   MatXd TC;   ///< #TC x 2 texture coordinates (OBJ `vt`, PLY `u v` / `s t`, OFF `ST`), may be empty
   MatXi FTC;  ///< #F x 3 texture coordinate ids per corner, empty if not every face has them
+  /// The file's faces as given: corner vertex ids in file order, one entry per file face.
+  std::vector<std::vector<int>> polygons;
+  /// Texture coordinate id per corner of each file face; empty for a face without them.
+  std::vector<std::vector<int>> polygon_tc;
   VecXi face_source;           ///< #F index of the face in the file that each triangle comes from
   int num_file_faces = 0;      ///< faces (polygons) in the file
   int num_polygons_split = 0;  ///< file faces with more than three vertices that were split

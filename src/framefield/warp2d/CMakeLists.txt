@@ -8,5 +8,6 @@ find_package(nlohmann_json REQUIRED)
 
 framefield_add_module(warp2d
   SOURCES constraints.cpp region_geometry.cpp triangulate.cpp resample.cpp frame_warp.cpp
+          mesh_warp.cpp
   PUBLIC_DEPS framefield::core framefield::field framefield::deform
   PRIVATE_DEPS CGAL::CGAL nlohmann_json::nlohmann_json Threads::Threads)

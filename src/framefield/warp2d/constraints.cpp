@@ -918,3 +918,15 @@ FaceStretch assign_constraints(const TriMesh& mesh, const ConstraintSet& set, do
 }
 
 }  // namespace framefield
+
+namespace framefield {
+
+Mat2 stretch_at(const ConstraintItem& item, const Vec2& p) {
+  return stretch_at_point(item, arc_lengths(item.where.points), p);
+}
+
+bool item_contains(const ConstraintItem& item, const Vec2& p) {
+  return region_contains(item.where, p);
+}
+
+}  // namespace framefield

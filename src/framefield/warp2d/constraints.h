@@ -162,6 +162,13 @@ std::vector<std::vector<Vec2>> constraint_outlines(const ConstraintSet& set, dou
 std::vector<std::vector<Vec2>> item_outlines(const ConstraintItem& item, double image_width,
                                              double image_height);
 
+/// The stretch an item asks for at p (strokes: rotated by the nearest segment's tangent,
+/// at the arc-length fraction of p's projection), image coordinates.
+Mat2 stretch_at(const ConstraintItem& item, const Vec2& p);
+
+/// p lies in the item's region (exact: a disk's circle, not its polygon; unclipped).
+bool item_contains(const ConstraintItem& item, const Vec2& p);
+
 /// Per-face constraints on an image mesh (z = 0, pixel coordinates).
 struct FaceStretch {
   std::vector<int> faces;       ///< constrained faces, ascending

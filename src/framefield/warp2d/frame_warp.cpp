@@ -134,25 +134,10 @@ void report(const WarpOptions& o, const char* stage, double fraction) {
 
 }  // namespace
 
-WarpSolution solve_warp(double width, double height, const ConstraintSet& constraints,
-                        const WarpOptions& options) {
-  if (!(width >= 1.0) || !(height >= 1.0))
-    throw InvalidInput("solve_warp: image size must be at least 1 x 1 pixels");
-  WarpSolution s;
-  s.width = width;
-  s.height = height;
-  s.border = constraints.border;
-
-  report(options, "triangulate", 0.0);
-  auto t0 = Clock::now();
-  s.mesh = triangulate_image(width, height, constraint_outlines(constraints, width, height),
-                             constraints.pins, options.triangulate);
-  s.constraints = assign_constraints(s.mesh, constraints, width, height);
-  s.timings.triangulate = seconds_since(t0);
-  report(options, "triangulate", 1.0);
-
+void finish_warp(WarpSolution& s, const ConstraintSet& constraints, const WarpOptions& options,
+                 const std::vector<int>& outline_vertices) {
   report(options, "interpolate", 0.0);
-  t0 = Clock::now();
+  auto t0 = Clock::now();
   try {
     if (s.constraints.faces.empty())
       s.field = identity_frame_field(s.mesh.num_faces());
@@ -239,14 +224,35 @@ WarpSolution solve_warp(double width, double height, const ConstraintSet& constr
     s.pin_error.push_back(
         (s.deformation.V.row(pins[i].vertex).transpose() - pins[i].position).norm());
   std::vector<double> motion;
-  for (int v = 0; v < s.mesh.num_vertices(); ++v)
-    if (on_image_border(s.mesh, v, width, height))
-      motion.push_back((s.deformation.V.row(v) - s.mesh.V.row(v)).norm());
+  for (int v : outline_vertices) motion.push_back((s.deformation.V.row(v) - s.mesh.V.row(v)).norm());
   if (!motion.empty()) {
     std::sort(motion.begin(), motion.end());
     s.border_motion_median = motion[motion.size() / 2];
     s.border_motion_max = motion.back();
   }
+}
+
+WarpSolution solve_warp(double width, double height, const ConstraintSet& constraints,
+                        const WarpOptions& options) {
+  if (!(width >= 1.0) || !(height >= 1.0))
+    throw InvalidInput("solve_warp: image size must be at least 1 x 1 pixels");
+  WarpSolution s;
+  s.width = width;
+  s.height = height;
+  s.border = constraints.border;
+
+  report(options, "triangulate", 0.0);
+  auto t0 = Clock::now();
+  s.mesh = triangulate_image(width, height, constraint_outlines(constraints, width, height),
+                             constraints.pins, options.triangulate);
+  s.constraints = assign_constraints(s.mesh, constraints, width, height);
+  s.timings.triangulate = seconds_since(t0);
+  report(options, "triangulate", 1.0);
+
+  std::vector<int> outline;
+  for (int v = 0; v < s.mesh.num_vertices(); ++v)
+    if (on_image_border(s.mesh, v, width, height)) outline.push_back(v);
+  finish_warp(s, constraints, options, outline);
   return s;
 }
 

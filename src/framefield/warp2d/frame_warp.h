@@ -108,6 +108,14 @@ struct WarpSolution {
 WarpSolution solve_warp(double width, double height, const ConstraintSet& constraints,
                         const WarpOptions& options = {});
 
+/// The stages after triangulation, shared by solve_warp and solve_mesh_warp: with
+/// s.mesh and s.constraints filled, interpolates the field, deforms the mesh and fills
+/// reports, pin_error, warnings, timings and the border motion, measured over
+/// `outline_vertices` (the image border, or a mesh's boundary vertices).
+/// \throw SolverError as solve_warp.
+void finish_warp(WarpSolution& s, const ConstraintSet& constraints, const WarpOptions& options,
+                 const std::vector<int>& outline_vertices);
+
 /// The output canvas of a solution: the source's frame with Border::fixed or mode
 /// source, else the bounding box of the deformed mesh.
 Canvas warp_canvas(const WarpSolution& solution, WarpOptions::CanvasMode mode);

@@ -1,0 +1,214 @@
+// The 2D warp on a user's planar mesh (warp2d/mesh_warp.h): the mesh is kept, the
+// constraints are met, and bad meshes and constraint files get clean errors.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "framefield/core/error.h"
+#include "framefield/core/file_io.h"
+#include "framefield/warp2d/mesh_warp.h"
+
+namespace ff = framefield;
+
+namespace {
+
+std::string temp_path(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / "framefield_mesh_warp_test";
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+
+/// An n x n grid of cells over [x0, x0 + size] x [y0, y0 + size] (y up, faces
+/// counter-clockwise), quads or two triangles per cell; cells whose centre lies in
+/// the square `hole` (x_lo, y_lo, x_hi, y_hi) are left out, and so are their unused
+/// vertices.
+ff::PlanarMesh grid_plate(int n, double size, bool quads, double x0 = 0.0, double y0 = 0.0,
+                          const double* hole = nullptr) {
+  ff::PlanarMesh m;
+  m.source = "grid";
+  std::vector<int> id((n + 1) * (n + 1), -1);
+  std::vector<std::vector<int>> cells;
+  const double h = size / n;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const double cx = x0 + (i + 0.5) * h, cy = y0 + (j + 0.5) * h;
+      if (hole && cx > hole[0] && cx < hole[2] && cy > hole[1] && cy < hole[3]) continue;
+      cells.push_back({j * (n + 1) + i, j * (n + 1) + i + 1, (j + 1) * (n + 1) + i + 1,
+                       (j + 1) * (n + 1) + i});
+    }
+  int nv = 0;
+  for (auto& c : cells)
+    for (int& v : c) {
+      if (id[v] < 0) id[v] = nv++;
+      v = id[v];
+    }
+  m.V.resize(nv, 3);
+  for (int g = 0; g < (n + 1) * (n + 1); ++g)
+    if (id[g] >= 0) m.V.row(id[g]) << x0 + (g % (n + 1)) * h, y0 + (g / (n + 1)) * h, 2.5;
+  for (const auto& c : cells) {
+    if (quads) {
+      m.faces.push_back(c);
+    } else {
+      m.faces.push_back({c[0], c[1], c[2]});
+      m.faces.push_back({c[0], c[2], c[3]});
+    }
+  }
+  m.face_tc.assign(m.faces.size(), {});
+  return m;
+}
+
+std::string disk_json(double x, double y, double r, double s, const char* border = "free",
+                      const std::string& extra = "") {
+  return std::string("{\"version\": 1, \"border\": \"") + border + "\"" + extra +
+         ", \"constraints\": [{\"point\": [" + std::to_string(x) + ", " + std::to_string(y) +
+         "], \"radius\": " + std::to_string(r) + ", \"scale\": [" + std::to_string(s) + ", " +
+         std::to_string(s) + "]}]}";
+}
+
+void expect_same_faces(const ff::PlanarMesh& a, const ff::PlanarMesh& b) {
+  ASSERT_EQ(a.faces.size(), b.faces.size());
+  for (size_t f = 0; f < a.faces.size(); ++f) EXPECT_EQ(a.faces[f], b.faces[f]) << "face " << f;
+  EXPECT_EQ(a.V.rows(), b.V.rows());
+}
+
+TEST(MeshWarp, TrianglePlateDiskStretchWithinSixPercent) {
+  const ff::PlanarMesh m = grid_plate(40, 100.0, false);
+  const ff::ConstraintSet c =
+      ff::parse_mesh_constraints(disk_json(50, 50, 15, 1.5), "c.json", ff::mesh_domain(m));
+  const ff::MeshWarpSolution s = ff::solve_mesh_warp(m, c);
+  expect_same_faces(m, s.deformed);
+  EXPECT_EQ(s.flipped_faces, 0);
+  ASSERT_EQ(s.warp.reports.size(), 1u);
+  EXPECT_GT(s.warp.reports[0].faces, 0);
+  EXPECT_LT(s.warp.reports[0].direction_error, 0.06);
+  // z is kept, and the disk grew: its area about 1.5^2 times.
+  EXPECT_TRUE((s.deformed.V.col(2).array() == 2.5).all());
+  EXPECT_NEAR(s.warp.reports[0].achieved(0, 0), 1.5, 0.09);
+}
+
+TEST(MeshWarp, QuadPlateWithHoleStaysQuadAndMeetsTheDisk) {
+  const double hole[4] = {10.0, 80.0, 35.0, 105.0};  // absolute coordinates
+  const ff::PlanarMesh m = grid_plate(40, 100.0, true, -50.0, 20.0, hole);
+  EXPECT_TRUE(m.V.rows() > 0);
+  // Constraint coordinates are the mesh's own: the disk centre at (-15, 55).
+  const ff::ConstraintSet c =
+      ff::parse_mesh_constraints(disk_json(-15, 55, 15, 1.5, "identity"), "c.json",
+                                 ff::mesh_domain(m));
+  const ff::MeshWarpSolution s = ff::solve_mesh_warp(m, c);
+  EXPECT_EQ(s.boundary_loops, 2);
+  EXPECT_EQ(s.flipped_faces, 0);
+  EXPECT_LT(s.warp.reports[0].direction_error, 0.06);
+  const std::string out = temp_path("quad_plate.obj");
+  ff::write_planar_mesh(out, s.deformed);
+  const ff::PlanarMesh back = ff::read_planar_mesh(out);
+  expect_same_faces(m, back);
+  for (const auto& f : back.faces) EXPECT_EQ(f.size(), 4u);
+  EXPECT_TRUE(back.V.isApprox(s.deformed.V, 1e-12));
+  for (const char* ext : {".off", ".ply"}) {
+    const std::string p = temp_path(std::string("quad_plate") + ext);
+    ff::write_planar_mesh(p, s.deformed);
+    const ff::PlanarMesh r = ff::read_planar_mesh(p);
+    expect_same_faces(m, r);
+    EXPECT_TRUE(r.V.isApprox(s.deformed.V, 1e-9)) << ext;
+  }
+}
+
+TEST(MeshWarp, EveryBorderMode) {
+  const ff::PlanarMesh m = grid_plate(24, 100.0, false);
+  for (const char* mode : {"fixed", "identity", "free"}) {
+    const ff::ConstraintSet c =
+        ff::parse_mesh_constraints(disk_json(50, 50, 18, 1.3, mode), "c.json", ff::mesh_domain(m));
+    const ff::MeshWarpSolution s = ff::solve_mesh_warp(m, c);
+    EXPECT_EQ(s.flipped_faces, 0) << mode;
+    if (std::string(mode) == "fixed") {
+      EXPECT_LT(s.warp.border_motion_max, 1e-6);
+    } else {
+      EXPECT_GT(s.warp.border_motion_max, 1e-3) << mode;  // the grown disk pushes the border
+    }
+  }
+}
+
+TEST(MeshWarp, PinsSnapToTheNearestVertexAndStatsReportTheDistance) {
+  const ff::PlanarMesh m = grid_plate(20, 100.0, false);  // vertices every 5 units
+  const ff::ConstraintSet c = ff::parse_mesh_constraints(
+      disk_json(50, 50, 12, 1.4, "free", ", \"pins\": [[11, 14], [90, 10]]"), "c.json",
+      ff::mesh_domain(m));
+  const ff::MeshWarpSolution s = ff::solve_mesh_warp(m, c);
+  ASSERT_EQ(s.pin_vertex.size(), 2u);
+  EXPECT_DOUBLE_EQ(m.V(s.pin_vertex[0], 0), 10.0);
+  EXPECT_DOUBLE_EQ(m.V(s.pin_vertex[0], 1), 15.0);
+  EXPECT_NEAR(s.pin_snap[0], std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(s.pin_snap[1], 0.0, 1e-12);
+  for (double e : s.warp.pin_error) EXPECT_LT(e, 1e-6);
+  const std::string stats = temp_path("pins_stats.json");
+  ff::write_mesh_warp_stats(stats, s, 0.0);
+  const auto j = nlohmann::json::parse(ff::read_file(stats, "stats"));
+  EXPECT_NEAR(j["pins"][0]["snap_distance"].get<double>(), std::sqrt(2.0), 1e-12);
+  EXPECT_EQ(j["pins"][0]["vertex"].get<int>(), s.pin_vertex[0]);
+  EXPECT_EQ(j["faces"].get<int>(), 800);
+  EXPECT_EQ(j["flipped_faces"].get<int>(), 0);
+}
+
+TEST(MeshWarp, TextureCoordinatesAreCarried) {
+  const std::string in = temp_path("textured.obj");
+  ff::write_file_atomically(in,
+                            "v 0 0 0\nv 10 0 0\nv 10 10 0\nv 0 10 0\nv 5 5 0\n"
+                            "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvt 0.5 0.5\n"
+                            "f 1/1 2/2 5/5\nf 2/2 3/3 5/5\nf 3/3 4/4 5/5\nf 4/4 1/1 5/5\n");
+  const ff::PlanarMesh m = ff::read_planar_mesh(in);
+  const ff::ConstraintSet c =
+      ff::parse_mesh_constraints(disk_json(5, 5, 3, 1.2, "free"), "c.json", ff::mesh_domain(m));
+  const ff::MeshWarpSolution s = ff::solve_mesh_warp(m, c);
+  const std::string out = temp_path("textured_warped.obj");
+  ff::write_planar_mesh(out, s.deformed);
+  const ff::PlanarMesh back = ff::read_planar_mesh(out);
+  expect_same_faces(m, back);
+  ASSERT_EQ(back.TC.rows(), 5);
+  EXPECT_TRUE(back.TC.isApprox(m.TC));
+  EXPECT_EQ(back.face_tc, m.face_tc);
+}
+
+TEST(MeshWarp, CurvedMeshIsRefusedPointingToFramequad) {
+  const std::string in = temp_path("curved.obj");
+  ff::write_file_atomically(in, "v 0 0 0\nv 1 0 0\nv 1 1 0.5\nv 0 1 0\nf 1 2 3\nf 1 3 4\n");
+  try {
+    ff::read_planar_mesh(in);
+    FAIL() << "a curved mesh was accepted";
+  } catch (const ff::InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("not planar"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("framequad"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("curved.obj"), std::string::npos) << e.what();
+  }
+}
+
+TEST(MeshWarp, DegenerateMeshIsRefused) {
+  const std::string in = temp_path("line.obj");
+  ff::write_file_atomically(in, "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n");
+  EXPECT_THROW(ff::read_planar_mesh(in), ff::InvalidInput);
+  const std::string flat = temp_path("zero_area.obj");
+  ff::write_file_atomically(flat, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 2 0 0\nf 1 2 3\nf 1 2 4\n");
+  EXPECT_THROW(ff::read_planar_mesh(flat), ff::Error);
+}
+
+TEST(MeshWarp, ConstraintOutsideTheBoundingBoxIsRefusedInMeshUnits) {
+  const ff::PlanarMesh m = grid_plate(4, 10.0, true, 100.0, 200.0);
+  const ff::MeshDomain d = ff::mesh_domain(m);
+  EXPECT_DOUBLE_EQ(d.x0, 100.0);
+  EXPECT_DOUBLE_EQ(d.height, 10.0);
+  try {
+    ff::parse_mesh_constraints(disk_json(5, 5, 1, 1.2), "c.json", d);  // image-like coordinates
+    FAIL() << "a point outside the mesh was accepted";
+  } catch (const ff::InvalidInput& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("c.json"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("bounding box [100, 110] x [200, 210]"), std::string::npos) << msg;
+  }
+  EXPECT_NO_THROW(ff::parse_mesh_constraints(disk_json(105, 205, 1, 1.2), "c.json", d));
+}
+
+}  // namespace
