@@ -3,7 +3,7 @@ if(NOT TARGET framefield_warp2d OR NOT TARGET framefield_render OR NOT TARGET fr
   return()
 endif()
 find_package(CLI11 REQUIRED)
-add_executable(framewarp main.cpp batch.cpp)
+add_executable(framewarp main.cpp batch.cpp mesh_mode.cpp)
 target_link_libraries(framewarp PRIVATE framefield::warp2d framefield::render framefield::imageio
   CLI11::CLI11)
 target_compile_definitions(framewarp PRIVATE FRAMEFIELD_VERSION="${PROJECT_VERSION}")

@@ -26,7 +26,9 @@
 #include "framefield/imageio/image_io.h"
 #include "framefield/render/deformed_hatch.h"
 #include "framefield/render/hatch.h"
+#include "mesh_mode.h"
 #include "output_files.h"
+#include "framefield/warp2d/mesh_warp.h"
 
 namespace ff = framefield;
 
@@ -34,7 +36,7 @@ namespace {
 
 struct Args {
   std::vector<std::string> inputs;
-  std::string list, constraints, output, mesh_out, stats, hatch, map_out, map_in;
+  std::string list, constraints, output, mesh_out, stats, hatch, map_out, map_in, edges;
   ff::WarpOptions options;
   std::int64_t max_pixels = ff::kDefaultMaxPixels;
   bool quiet = false, verbose = false;
@@ -210,6 +212,9 @@ void add_flags(CLI::App& app, Args& a) {
   app.add_option("--mesh-out", a.mesh_out,
                  "Write the deformed mesh as OBJ (+ .mtl naming the image)");
   app.add_option("--stats", a.stats, "Write sizes, errors and timings as JSON");
+  app.add_option("--edges", a.edges,
+                 "Mesh input only: draw the mesh's edges before (grey) and after (blue) as an "
+                 "image");
   app.add_option("--hatch", a.hatch,
                  "Write the frame field as cross-hatching over the source (FILE) and over the "
                  "warped image (FILE with _warped before the extension)");
@@ -431,6 +436,18 @@ bool outputs_exist(const Paths& p) {
 }
 
 int run(Args& a) {
+  if (a.inputs.size() == 1 && a.list.empty() && ff::is_mesh_path(a.inputs[0])) {
+    ff::app::MeshRun r;
+    r.input = a.inputs[0];
+    r.constraints = a.constraints;
+    r.output = a.output;
+    r.stats = a.stats;
+    r.edges = a.edges;
+    r.options = a.options;
+    r.quiet = a.quiet;
+    r.verbose = a.verbose;
+    return ff::app::run_mesh(r);
+  }
   std::vector<std::string> inputs = a.inputs;
   if (!a.list.empty()) {
     const std::vector<std::string> listed = ff::app::read_list(a.list);
@@ -487,7 +504,8 @@ int main(int argc, char** argv) {
       "Examples:\n"
       "  framewarp images/astronaut.png -c images/astronaut_magnify.json -o warped.png\n"
       "  framewarp photo.jpg -c c.json -o out.png --stats stats.json --hatch field.png -v\n"
-      "  framewarp labels.png --map-in warp.exr --interp nearest -o labels_warped.png\n\n"
+      "  framewarp labels.png --map-in warp.exr --interp nearest -o labels_warped.png\n"
+      "  framewarp plate.obj -c c.json -o plate_warped.obj --stats s.json --edges edges.png\n\n"
       "Exit codes: 0 ok, 1 usage error, 2 bad input or I/O error, 3 solver failure.");
   app.option_defaults()->always_capture_default();
   app.set_version_flag("--version", "framewarp " FRAMEFIELD_VERSION);
@@ -501,6 +519,18 @@ int main(int argc, char** argv) {
         if (args.constraints.empty() && args.map_in.empty())
           throw CLI::ValidationError("--constraints",
                                      "one of --constraints or --map-in is required");
+        bool mesh = false;
+        for (const std::string& in : args.inputs) mesh = mesh || ff::is_mesh_path(in);
+        if (mesh && (args.inputs.size() > 1 || !args.list.empty()))
+          throw CLI::ValidationError("images", "a mesh (.obj, .off, .ply) is warped on its own; "
+                                               "batch mode takes images only");
+        if (mesh)
+          for (const char* flag : {"--map-in", "--map-out", "--mesh-out", "--hatch"})
+            if (app.count(flag) > 0)
+              throw CLI::ValidationError(flag, "is for images; a mesh input takes -c, -o "
+                                               "(.obj/.off/.ply), --stats and --edges");
+        if (!mesh && !args.edges.empty())
+          throw CLI::ValidationError("--edges", "is for mesh inputs (.obj, .off, .ply)");
         if (!args.map_in.empty())
           for (const char* flag : kSolveOnlyFlags)
             if (app.count(flag) > 0)
