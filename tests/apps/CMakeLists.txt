@@ -25,6 +25,13 @@ if(TARGET framewarp)
     LIBS framefield::imageio
     TIMEOUT 300)
   add_dependencies(framewarp_batch_test framewarp)
+
+  # Planar meshes as input: the mesh kept, its format, clean refusals.
+  framefield_add_test(framewarp_mesh_test
+    SOURCES framewarp_mesh_test.cpp
+    LIBS framefield::warp2d nlohmann_json::nlohmann_json
+    TIMEOUT 120)
+  add_dependencies(framewarp_mesh_test framewarp)
 endif()
 
 if(TARGET framequad)

@@ -1,0 +1,84 @@
+// framewarp on planar meshes: the kind from the extension, the output format from
+// -o's, the mesh kept, and clean refusals (exit 1 for usage, 2 for bad input).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "app_runner.h"
+#include "framefield/warp2d/mesh_warp.h"
+
+namespace ff = framefield;
+namespace ft = framefield::test;
+using ft::run_app;
+using ft::unique_name;
+
+namespace {
+
+const std::string kImages = FRAMEFIELD_SOURCE_DIR "/images";
+
+const char* kDisk =
+    R"({"version": 1, "border": "identity", "pins": [[55, 5]],
+        "constraints": [{"point": [22, 24], "radius": 12, "scale": [1.5, 1.5]}]})";
+
+TEST(FramewarpMesh, QuadObjInQuadOffOutSameFacesAndStats) {
+  const std::string c = ft::write_text_file(unique_name("c.json"), kDisk);
+  const std::string out = unique_name("plate.off"), stats = unique_name("s.json");
+  const ft::Outcome r = run_app("framewarp", kImages + "/plate.obj -c " + c + " -o " + out +
+                                                 " --stats " + stats + " -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const ff::PlanarMesh in = ff::read_planar_mesh(kImages + "/plate.obj");
+  const ff::PlanarMesh got = ff::read_planar_mesh(out);
+  EXPECT_EQ(got.faces, in.faces);
+  EXPECT_EQ(got.V.rows(), in.V.rows());
+  const auto j = nlohmann::json::parse(ft::read_text_file(stats));
+  EXPECT_EQ(j["flipped_faces"].get<int>(), 0);
+  EXPECT_EQ(j["boundary_loops"].get<int>(), 2);
+  EXPECT_LT(j["constraints"][0]["direction_error"].get<double>(), 0.06);
+  // (55, 5) lies in the middle of a 2 x 2 cell: sqrt(2) from its corners.
+  EXPECT_NEAR(j["pins"][0]["snap_distance"].get<double>(), std::sqrt(2.0), 1e-9);
+}
+
+TEST(FramewarpMesh, ObjOutKeepsTextureCoordinates) {
+  const std::string c = ft::write_text_file(unique_name("c.json"), kDisk);
+  const std::string out = unique_name("plate.obj");
+  const ft::Outcome r = run_app("framewarp", kImages + "/plate.obj -c " + c + " -o " + out + " -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const ff::PlanarMesh in = ff::read_planar_mesh(kImages + "/plate.obj");
+  const ff::PlanarMesh got = ff::read_planar_mesh(out);
+  EXPECT_TRUE(got.TC.isApprox(in.TC));
+  EXPECT_EQ(got.face_tc, in.face_tc);
+}
+
+TEST(FramewarpMesh, CleanRefusals) {
+  const std::string c = ft::write_text_file(unique_name("c.json"), kDisk);
+  const std::string curved = ft::write_text_file(
+      unique_name("curved.obj"), "v 0 0 0\nv 1 0 0\nv 1 1 0.5\nv 0 1 0\nf 1 2 3\nf 1 3 4\n");
+  ft::Outcome r = run_app("framewarp", curved + " -c " + c + " -o " + unique_name("o.obj"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("framequad"), std::string::npos) << r.err;
+  // A constraint outside the mesh's bounding box.
+  const std::string far = ft::write_text_file(
+      unique_name("far.json"),
+      R"({"version": 1, "constraints": [{"point": [500, 24], "radius": 2, "scale": [2, 2]}]})");
+  r = run_app("framewarp", kImages + "/plate.obj -c " + far + " -o " + unique_name("o.obj"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("bounding box"), std::string::npos) << r.err;
+  // A mesh written as an image, a mesh in batch mode, an image-only flag.
+  r = run_app("framewarp", kImages + "/plate.obj -c " + c + " -o " + unique_name("o.png"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(".obj, .off or .ply"), std::string::npos) << r.err;
+  r = run_app("framewarp", kImages + "/plate.obj " + kImages + "/plate.obj -c " + c + " -o " +
+                               unique_name("{stem}.obj"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("batch mode takes images only"), std::string::npos) << r.err;
+  r = run_app("framewarp", kImages + "/plate.obj -c " + c + " -o " + unique_name("o.obj") +
+                               " --hatch " + unique_name("h.png"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("is for images"), std::string::npos) << r.err;
+}
+
+}  // namespace
