@@ -78,7 +78,7 @@ void add_flags(CLI::App& app, Args& a) {
 ff::TriMesh load_mesh(const Args& a, ff::MeshReport& report) {
   ff::MeshReadOptions options;
   options.components =
-      a.keep_largest ? ff::ComponentMode::kKeepLargest : ff::ComponentMode::kKeepAll;
+      a.keep_largest ? ff::ComponentMode::keep_largest : ff::ComponentMode::keep_all;
   ff::TriMesh mesh = ff::read_mesh(a.mesh, options, &report);
   if (!a.keep_largest && report.num_components > 1) {
     std::string sizes;
@@ -190,11 +190,8 @@ int main(int argc, char** argv) {
         if (!args.field_only)
           throw CLI::ValidationError(
               "--field-only", "quad extraction is not part of this version; pass --field-only");
-        try {  // the library's own check of what the flags wrote
-          args.options.validate();
-        } catch (const ff::InvalidInput& e) {
-          throw CLI::ValidationError("options", e.what());
-        }
+        // The library's own checks of what the flags wrote, named by their flags.
+        ff::app::validate_options(ff::app::deform_flag_names(), [&] { args.options.validate(); });
       },
       [&] { return run(args); });
 }

@@ -19,7 +19,7 @@ framefield_add_fuzzer(fuzz_constraints_3d_text SOURCES constraints_3d_fuzzer.cpp
   LIBS framefield::field DEFINES FUZZ_TEXT=1)
 framefield_add_fuzzer(fuzz_constraints_3d_json SOURCES constraints_3d_fuzzer.cpp
   LIBS framefield::field DEFINES FUZZ_TEXT=0)
-# The image harnesses build only the readers they test (constraints.cpp, pnm_io.cpp and
+# The image harnesses build only the readers they test (the constraints reader, pnm_io.cpp and
 # image_io.cpp, which loads the OpenImageIO plugin), not the whole warp2d module: its
 # resampler and triangulation need not compile with the fuzzing compiler.
 if(TARGET framefield_oiio)
@@ -27,7 +27,8 @@ if(TARGET framefield_oiio)
   set(imageio_src ${PROJECT_SOURCE_DIR}/src/framefield/imageio)
   find_package(nlohmann_json REQUIRED)
   add_library(framefield_fuzz_readers STATIC
-    ${warp2d_src}/constraints.cpp ${warp2d_src}/region_geometry.cpp
+    ${warp2d_src}/constraints_json_read.cpp ${warp2d_src}/constraints_json_write.cpp
+    ${warp2d_src}/constraint_items.cpp ${warp2d_src}/region_geometry.cpp
     ${imageio_src}/pnm_io.cpp ${imageio_src}/image_io.cpp)
   target_link_libraries(framefield_fuzz_readers PUBLIC framefield::core
     PRIVATE nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})

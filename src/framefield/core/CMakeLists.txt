@@ -4,14 +4,25 @@ framefield_add_module(core
     laplacian.cpp
     frame.cpp
     frame_field.cpp
-    mesh_io.cpp
+    mesh_parse.cpp
+    mesh_read_off.cpp
+    mesh_read_obj.cpp
+    mesh_read_ply.cpp
+    mesh_read.cpp
+    mesh_write.cpp
+    topology.cpp
     polygon_triangulation.cpp
     primitives.cpp
     sparse_solver.cpp
     file_io.cpp
+    json_error.cpp
     image.cpp
     storage.cpp
   PUBLIC_DEPS Eigen3::Eigen)
+
+# The JSON error locator (json_error.cpp) parses with nlohmann_json (header-only, private).
+find_package(nlohmann_json REQUIRED)
+target_link_libraries(framefield_core PRIVATE nlohmann_json::nlohmann_json)
 
 find_package(CHOLMOD)
 if(CHOLMOD_FOUND)

@@ -10,6 +10,7 @@ framefield_add_module(deform
     deform_checks.cpp
     deformation_measures.cpp
     deformed_field.cpp
+    deform_options.cpp
     anderson.cpp
     barrier.cpp
     injectivity.cpp

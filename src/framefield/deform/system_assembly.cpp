@@ -12,6 +12,7 @@
 
 #include "framefield/core/error.h"
 #include "framefield/core/laplacian.h"
+#include "framefield/core/topology.h"
 #include "framefield/deform/detail/deform_checks.h"
 #include "framefield/deform/detail/deformer_state.h"
 
@@ -29,47 +30,9 @@ Mat32 gradient_operator(const TriMesh& mesh, int f) {
   return G;
 }
 
-struct UnionFind {
-  std::vector<int> parent;
-  explicit UnionFind(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int find(int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-};
-
 }  // namespace
 
-void DeformerState::validate(const DeformOptions& o) {
-  if (!std::isfinite(o.lambda) || o.lambda < 0.0)
-    throw InvalidInput("FrameDeformer: options.lambda must be finite and >= 0, got " +
-                       std::to_string(o.lambda));
-  if (o.max_iterations < 0)
-    throw InvalidInput("FrameDeformer: options.max_iterations must be >= 0, got " +
-                       str(o.max_iterations));
-  if (!std::isfinite(o.tolerance) || o.tolerance < 0.0)
-    throw InvalidInput("FrameDeformer: options.tolerance must be finite and >= 0");
-  if (!std::isfinite(o.fidelity) || !(o.fidelity > 0.0))
-    throw InvalidInput("FrameDeformer: options.fidelity must be finite and > 0, got " +
-                       std::to_string(o.fidelity));
-  if (!std::isfinite(o.perturbation) || o.perturbation < 0.0)
-    throw InvalidInput("FrameDeformer: options.perturbation must be finite and >= 0");
-  if (o.anderson_depth < 1)
-    throw InvalidInput("FrameDeformer: options.anderson_depth must be >= 1, got " +
-                       str(o.anderson_depth));
-  if (!std::isfinite(o.pin_weight) || !(o.pin_weight > 0.0))
-    throw InvalidInput("FrameDeformer: options.pin_weight must be finite and > 0");
-  if (!std::isfinite(o.barrier_threshold) || !(o.barrier_threshold > 0.0) ||
-      o.barrier_threshold > 1.0)
-    throw InvalidInput("FrameDeformer: options.barrier_threshold must be in (0, 1], got " +
-                       std::to_string(o.barrier_threshold));
-  if (!std::isfinite(o.barrier_weight) || !(o.barrier_weight > 0.0))
-    throw InvalidInput("FrameDeformer: options.barrier_weight must be finite and > 0, got " +
-                       std::to_string(o.barrier_weight));
-  if (o.lbfgs_memory < 1)
-    throw InvalidInput("FrameDeformer: options.lbfgs_memory must be >= 1, got " +
-                       str(o.lbfgs_memory));
-}
+void DeformerState::validate(const DeformOptions& o) { o.validate(); }
 
 void DeformerState::set_targets(const FrameField& f) {
   check_field(mesh, f, "FrameDeformer");
@@ -196,22 +159,17 @@ void DeformerState::choose_unknowns() {
     for (const Pin& p : pins) fixed[p.vertex] = 1;
   // Start shape; vertices of no face and one vertex per unpinned component are fixed.
   Pstart = start_shape(pins);
-  UnionFind uf(nv);
-  std::vector<char> used(nv, 0);
-  for (int t = 0; t < nf; ++t)
-    for (int i = 0; i < 3; ++i) {
-      used[mesh.F(t, i)] = 1;
-      uf.parent[uf.find(mesh.F(t, i))] = uf.find(mesh.F(t, (i + 1) % 3));
-    }
+  const std::vector<int> comp = vertex_components(mesh);  // -1: a vertex of no face
   std::vector<char> anchored(nv, 0);
-  for (const Pin& p : pins) anchored[uf.find(p.vertex)] = 1;
-  std::vector<int> anchor_vertex(nv, -1);  // per root
+  for (const Pin& p : pins)
+    if (comp[p.vertex] >= 0) anchored[comp[p.vertex]] = 1;
+  std::vector<int> anchor_vertex(nv, -1);  // per component
   for (int v = 0; v < nv; ++v) {
-    if (!used[v]) {
+    if (comp[v] < 0) {
       fixed[v] = 1;
       continue;
     }
-    const int r = uf.find(v);
+    const int r = comp[v];
     if (!anchored[r]) {
       anchored[r] = 1;
       fixed[v] = 1;
@@ -220,7 +178,7 @@ void DeformerState::choose_unknowns() {
   }
   anchor_of.assign(nv, -1);
   for (int v = 0; v < nv; ++v)
-    if (used[v]) anchor_of[v] = anchor_vertex[uf.find(v)];
+    if (comp[v] >= 0) anchor_of[v] = anchor_vertex[comp[v]];
   free_id.assign(nv, -1);
   free_vertices.clear();
   for (int v = 0; v < nv; ++v)

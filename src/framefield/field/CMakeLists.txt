@@ -4,6 +4,7 @@ framefield_add_module(field
   SOURCES
     frame_field_interpolation.cpp
     detail/face_systems.cpp
+    interpolation_options.cpp
     singularities.cpp
     constraint_sources.cpp
     curvature_field.cpp

@@ -13,6 +13,7 @@
 #include "framefield/core/error.h"
 #include "framefield/core/file_io.h"
 #include "framefield/core/frame.h"
+#include "framefield/core/json_error.h"
 
 namespace framefield {
 namespace {
@@ -109,8 +110,7 @@ bool parse_int(const std::string& token, long& value) {
 }  // namespace
 
 FrameConstraints read_face_constraints_text(const std::string& path, const TriMesh& mesh) {
-  std::ifstream in(path);
-  if (!in) throw IoError(path + ": cannot open constraint file");
+  std::istringstream in(read_file(path, "constraint file"));
   static const char* kFields[7] = {"face", "v1x", "v1y", "v1z", "v2x", "v2y", "v2z"};
   const int nf = mesh.num_faces();
   std::vector<int> line_of_face(nf, 0);
@@ -163,8 +163,8 @@ FrameConstraints parse_face_constraints_json(const std::string& text, const TriM
   json doc;
   try {
     doc = json::parse(text);
-  } catch (const json::exception& e) {
-    throw IoError(name + ": malformed JSON: " + e.what());
+  } catch (const json::exception&) {
+    throw InvalidInput(name + ": " + describe_json_error(text));
   }
   if (!doc.is_object()) throw InvalidInput(name + ": top level must be an object");
   if (!doc.contains("version") || !doc["version"].is_number_integer())

@@ -182,9 +182,9 @@ bool write_jpeg(const std::string& path, const Image& image) {
   }
   const bool icc = detail::profile_fits(image.icc_profile, pixels->channels);
 
-  const std::string tmp = temporary_sibling(path);
+  StagedFile staged(path);
   File file;
-  file.f = std::fopen(tmp.c_str(), "wb");
+  file.f = std::fopen(staged.path().c_str(), "wb");
   if (!file.f)
     throw IoError("cannot write '" + path + "': the folder does not exist or is not writable");
   jpeg_compress_struct info{};
@@ -219,10 +219,9 @@ bool write_jpeg(const std::string& path, const Image& image) {
   if (ok && std::fflush(file.f) != 0) ok = false;
   if (std::fclose(file.f) != 0) ok = false;
   file.f = nullptr;
-  if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
+  if (!ok)  // ~StagedFile removes the temporary file
     throw IoError("cannot write '" + path + "'" + (err.message.empty() ? "" : ": " + err.message));
-  }
+  staged.commit();
   return true;
 }
 

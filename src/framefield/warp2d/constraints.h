@@ -1,7 +1,8 @@
 #pragma once
 /// \file constraints.h
 /// The 2D constraints file (JSON, "version": 1) of framewarp and frameview, and
-/// the assignment of its items to the faces of an image mesh (DESIGN §4).
+/// the assignment of its items to the faces of an image mesh (DESIGN §4). Which file
+/// does what, and how errors are located: docs/constraints.md.
 ///
 /// Coordinates are pixels: x right, y down, origin at the top-left corner of the
 /// image; the image is the rectangle [0, width] x [0, height]. Angles are measured
@@ -161,13 +162,6 @@ std::vector<std::vector<Vec2>> constraint_outlines(const ConstraintSet& set, dou
 /// The outlines of one item (the part of constraint_outlines() it contributes).
 std::vector<std::vector<Vec2>> item_outlines(const ConstraintItem& item, double image_width,
                                              double image_height);
-
-/// The stretch an item asks for at p (strokes: rotated by the nearest segment's tangent,
-/// at the arc-length fraction of p's projection), image coordinates.
-Mat2 stretch_at(const ConstraintItem& item, const Vec2& p);
-
-/// p lies in the item's region (exact: a disk's circle, not its polygon; unclipped).
-bool item_contains(const ConstraintItem& item, const Vec2& p);
 
 /// Per-face constraints on an image mesh (z = 0, pixel coordinates).
 struct FaceStretch {

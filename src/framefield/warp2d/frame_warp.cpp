@@ -139,11 +139,11 @@ void finish_warp(WarpSolution& s, const ConstraintSet& constraints, const WarpOp
   report(options, "interpolate", 0.0);
   auto t0 = Clock::now();
   try {
-    if (s.constraints.faces.empty())
+    if (s.face_stretch.faces.empty())
       s.field = identity_frame_field(s.mesh.num_faces());
     else
       s.field = interpolate_frame_field(
-          s.mesh, frame_constraints_from_stretch(s.mesh, s.constraints), options.interpolation);
+          s.mesh, frame_constraints_from_stretch(s.mesh, s.face_stretch), options.interpolation);
   } catch (const Error& e) {
     // Its only inputs are the mesh and the validated constraints.
     throw_stage_failure(constraints, "interpolation", e.what());
@@ -156,8 +156,8 @@ void finish_warp(WarpSolution& s, const ConstraintSet& constraints, const WarpOp
   report(options, "deform", 0.0);
   t0 = Clock::now();
   std::vector<int> weighted;
-  for (size_t i = 0; i < s.constraints.faces.size(); ++i)
-    if (s.constraints.item[i] >= 0) weighted.push_back(s.constraints.faces[i]);
+  for (size_t i = 0; i < s.face_stretch.faces.size(); ++i)
+    if (s.face_stretch.item[i] >= 0) weighted.push_back(s.face_stretch.faces[i]);
   std::vector<Pin> pins;
   auto add_pin = [&](int v) {
     if (std::any_of(pins.begin(), pins.end(), [v](const Pin& p) { return p.vertex == v; }))
@@ -165,9 +165,9 @@ void finish_warp(WarpSolution& s, const ConstraintSet& constraints, const WarpOp
     pins.push_back({v, s.mesh.V.row(v).transpose()});
     return true;
   };
-  for (int v : s.constraints.pin_vertex) add_pin(v);
+  for (int v : s.face_stretch.pin_vertex) add_pin(v);
   const size_t user_pins = pins.size();
-  for (int v : s.constraints.border_vertices) add_pin(v);
+  for (int v : s.face_stretch.border_vertices) add_pin(v);
   DeformOptions deform = options.deform;
   if (!deform.progress && options.progress) {
     deform.progress = options.progress;
@@ -184,11 +184,11 @@ void finish_warp(WarpSolution& s, const ConstraintSet& constraints, const WarpOp
   // Requested against achieved stretch, per item.
   s.reports.resize(constraints.items.size());
   for (size_t k = 0; k < s.reports.size(); ++k) s.reports[k].item = static_cast<int>(k);
-  for (size_t i = 0; i < s.constraints.faces.size(); ++i) {
-    const int item = s.constraints.item[i];
+  for (size_t i = 0; i < s.face_stretch.faces.size(); ++i) {
+    const int item = s.face_stretch.item[i];
     if (item < 0) continue;
-    const int f = s.constraints.faces[i];
-    const Mat2& S = s.constraints.stretch[i];
+    const int f = s.face_stretch.faces[i];
+    const Mat2& S = s.face_stretch.stretch[i];
     const Mat2 J = image_jacobian(s.mesh, s.deformation.V, f);
     const Mat2 want = stretch_part(S);
     const Mat2 got = stretch_part(J);
@@ -234,6 +234,7 @@ void finish_warp(WarpSolution& s, const ConstraintSet& constraints, const WarpOp
 
 WarpSolution solve_warp(double width, double height, const ConstraintSet& constraints,
                         const WarpOptions& options) {
+  options.validate();
   if (!(width >= 1.0) || !(height >= 1.0))
     throw InvalidInput("solve_warp: image size must be at least 1 x 1 pixels");
   WarpSolution s;
@@ -245,7 +246,7 @@ WarpSolution solve_warp(double width, double height, const ConstraintSet& constr
   auto t0 = Clock::now();
   s.mesh = triangulate_image(width, height, constraint_outlines(constraints, width, height),
                              constraints.pins, options.triangulate);
-  s.constraints = assign_constraints(s.mesh, constraints, width, height);
+  s.face_stretch = assign_constraints(s.mesh, constraints, width, height);
   s.timings.triangulate = seconds_since(t0);
   report(options, "triangulate", 1.0);
 
@@ -268,6 +269,7 @@ Canvas warp_canvas(const WarpSolution& s, WarpOptions::CanvasMode mode) {
 
 Image render_warp(const Image& source, WarpSolution& s, const Canvas& canvas,
                   const ResampleOptions& options, ProgressCallback progress, void* progress_user) {
+  options.validate();
   if (static_cast<double>(source.width) != s.width ||
       static_cast<double>(source.height) != s.height)
     throw InvalidInput("render_warp: image is " + std::to_string(source.width) + " x " +
@@ -331,7 +333,7 @@ void write_warp_stats(const std::string& path, const WarpSolution& s, const Canv
   nlohmann::json j;
   j["triangles"] = s.mesh.num_faces();
   j["vertices"] = s.mesh.num_vertices();
-  j["constrained_faces"] = s.constraints.faces.size();
+  j["constrained_faces"] = s.face_stretch.faces.size();
   j["E_d"] = s.deformation.E_d;
   j["flipped_triangles"] = s.deformation.flipped_triangles;
   j["iterations"] = s.deformation.iterations;

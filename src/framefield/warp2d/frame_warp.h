@@ -39,6 +39,12 @@ struct WarpOptions {
   /// set, the deformation reports through this callback.
   ProgressCallback progress = nullptr;
   void* progress_user = nullptr;  ///< passed to `progress`
+
+  /// Checks every value against the range documented above (the nested options too;
+  /// their fields are named "deform.lambda", "triangulate.min_angle_deg", ...) (the library calls it at
+  /// entry, the command lines after parsing their flags).
+  /// \throw InvalidOption naming the first field out of range.
+  void validate() const;
 };
 
 /// A constraint whose per-direction error (ConstraintReport::direction_error)
@@ -79,11 +85,11 @@ struct WarpTimings {
 
 /// The geometric solution of a warp: everything but the pixels.
 struct WarpSolution {
-  double width = 0.0, height = 0.0;       ///< source image size (pixels)
-  TriMesh mesh;                           ///< the triangulated source domain (pixels, z = 0)
-  FaceStretch constraints;                ///< per-face requested stretch, pins as vertices
-  FrameField field;                       ///< interpolated frame field on `mesh`
-  DeformResult deformation;               ///< deformed positions (source pixel frame) and E_d
+  double width = 0.0, height = 0.0;  ///< source image size (pixels)
+  TriMesh mesh;                      ///< the triangulated source domain (pixels, z = 0)
+  FaceStretch face_stretch;  ///< per-face requested stretch (assign_constraints), pins as vertices
+  FrameField field;          ///< interpolated frame field on `mesh`
+  DeformResult deformation;  ///< deformed positions (source pixel frame) and E_d
   std::vector<ConstraintReport> reports;  ///< one per constraint item
   std::vector<double> pin_error;          ///< pixels, one per pin (distinct vertex)
   ConstraintSet::Border border = ConstraintSet::Border::fixed;  ///< the file's mode
@@ -109,7 +115,7 @@ WarpSolution solve_warp(double width, double height, const ConstraintSet& constr
                         const WarpOptions& options = {});
 
 /// The stages after triangulation, shared by solve_warp and solve_mesh_warp: with
-/// s.mesh and s.constraints filled, interpolates the field, deforms the mesh and fills
+/// s.mesh and s.face_stretch filled, interpolates the field, deforms the mesh and fills
 /// reports, pin_error, warnings, timings and the border motion, measured over
 /// `outline_vertices` (the image border, or a mesh's boundary vertices).
 /// \throw SolverError as solve_warp.

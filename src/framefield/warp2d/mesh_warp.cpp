@@ -12,6 +12,7 @@
 #include "framefield/core/file_io.h"
 #include "framefield/core/mesh_io.h"
 #include "framefield/core/polygon_triangulation.h"
+#include "framefield/warp2d/detail/constraint_items.h"
 
 #include <nlohmann/json.hpp>
 
@@ -143,6 +144,7 @@ ConstraintSet read_mesh_constraints(const std::string& path, const MeshDomain& d
 
 MeshWarpSolution solve_mesh_warp(const PlanarMesh& mesh, const ConstraintSet& constraints,
                                  const WarpOptions& options) {
+  options.validate();
   MeshWarpSolution out;
   out.domain = mesh_domain(mesh);
   const MeshDomain& dom = out.domain;
@@ -171,7 +173,7 @@ MeshWarpSolution solve_mesh_warp(const PlanarMesh& mesh, const ConstraintSet& co
     std::vector<Vec3> P;
     for (int id : c) P.push_back(V.row(id).transpose());
     const PolygonTriangulation split = triangulate_polygon(P);
-    if (split.status != PolygonTriangulation::Status::kOk)
+    if (split.status != PolygonTriangulation::Status::ok)
       throw InvalidInput(mesh.source + ": face " + std::to_string(f) +
                          " cannot be triangulated (degenerate or self-intersecting)");
     for (const auto& t : split.triangles) {
@@ -208,7 +210,7 @@ MeshWarpSolution solve_mesh_warp(const PlanarMesh& mesh, const ConstraintSet& co
           const Vec2 p = a + u * (b - a) + w * (c - a);
           int owner = ni;  // none
           for (int k = ni - 1; k >= 0; --k)
-            if (item_contains(constraints.items[k], p)) {
+            if (detail::region_contains(constraints.items[k].where, p)) {
               owner = k;
               break;
             }
@@ -236,12 +238,13 @@ MeshWarpSolution solve_mesh_warp(const PlanarMesh& mesh, const ConstraintSet& co
     if (best >= 0 && best_area >= 0.5 * face_area[f]) {
       out.face_item[f] = best;
       out.coverage[f] = best_area / face_area[f];
-      face_S[f] = stretch_at(constraints.items[best], centroid[f]);
+      const ConstraintItem& item = constraints.items[best];
+      face_S[f] = detail::stretch_at_point(item, detail::arc_lengths(item.where.points), centroid[f]);
     } else if (keep_border && face_on_boundary[f]) {
       out.face_item[f] = -2;
     }
   }
-  FaceStretch& fs = s.constraints;
+  FaceStretch& fs = s.face_stretch;
   for (int t = 0; t < s.mesh.num_faces(); ++t) {
     const int f = tri_face[t];
     if (out.face_item[f] == -1) continue;

@@ -3,7 +3,8 @@
 /// Turning a deformed image mesh into an output image: rasterise the mesh into a
 /// map from output pixels to source positions (barycentric), then sample the
 /// source with a filter whose footprint follows each triangle's Jacobian, in
-/// premultiplied alpha, on all cores.
+/// premultiplied alpha, on all cores. How (the rasteriser, the outline coverage, the
+/// filters, the 8-bit paths) and the benchmark log: docs/resampling.md.
 
 #include <cstdint>
 #include <vector>
@@ -35,7 +36,12 @@ struct ResampleOptions {
   /// centre and 0 elsewhere (stair-stepped). Pixels the outline does not cross are shaded as
   /// before, bit for bit.
   bool coverage_alpha = true;
-  int threads = 0;  ///< worker threads over bands of output rows; 0: all cores
+  int threads = 0;  ///< worker threads over bands of output rows, in [0, 1024]; 0: all cores
+
+  /// Checks every value against the range documented above (the library calls it at
+  /// entry, the command lines after parsing their flags).
+  /// \throw InvalidOption naming the first field out of range.
+  void validate() const;
 };
 
 /// Placement of the output raster in deformed coordinates: output pixel (i, j)
