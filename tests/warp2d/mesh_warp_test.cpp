@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -116,6 +117,18 @@ TEST(MeshWarp, QuadPlateWithHoleStaysQuadAndMeetsTheDisk) {
     expect_same_faces(m, r);
     EXPECT_TRUE(r.V.isApprox(s.deformed.V, 1e-9)) << ext;
   }
+}
+
+TEST(MeshWarp, ClockwiseFacesWarpAsWell) {
+  ff::PlanarMesh m = grid_plate(30, 100.0, true);
+  for (auto& f : m.faces) std::reverse(f.begin(), f.end());
+  const ff::ConstraintSet c =
+      ff::parse_mesh_constraints(disk_json(50, 50, 15, 1.5, "identity"), "c.json",
+                                 ff::mesh_domain(m));
+  const ff::MeshWarpSolution s = ff::solve_mesh_warp(m, c);
+  expect_same_faces(m, s.deformed);
+  EXPECT_EQ(s.flipped_faces, 0);
+  EXPECT_LT(s.warp.reports[0].direction_error, 0.06);
 }
 
 TEST(MeshWarp, EveryBorderMode) {
