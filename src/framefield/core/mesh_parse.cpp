@@ -84,6 +84,8 @@ MeshData to_mesh_data(const Parsed& p) {
   for (size_t i = 0; i < p.tri_source.size(); ++i) d.face_source(i) = p.tri_source[i];
   d.num_file_faces = p.num_file_faces;
   d.num_polygons_split = p.num_polygons_split;
+  d.polygons = p.faces;
+  d.polygon_tc = p.face_tc;
   d.format = p.format;
   return d;
 }
