@@ -83,7 +83,7 @@ TEST(FramewarpBatch, OutputsAreBitIdenticalToSingleRunsForAnyNumberOfJobs) {
   const std::string dir = scratch();
   const auto in = frames(dir, 5, true);
   const std::string c = magnify(dir);
-  for (const int jobs : {1, 4}) {
+  for (const int jobs : {1, 8}) {
     const std::string out = dir + "/out" + std::to_string(jobs);
     fs::create_directories(out);
     const Outcome r = framewarp(joined(in) + " -c " + c + " -o '" + out + "/{stem}_w.png' --stats '" +
@@ -99,8 +99,8 @@ TEST(FramewarpBatch, OutputsAreBitIdenticalToSingleRunsForAnyNumberOfJobs) {
     const std::string single = bytes_of(dir + "/single/" + stem + "_w.png");
     ASSERT_FALSE(single.empty());
     EXPECT_EQ(single, bytes_of(dir + "/out1/" + stem + "_w.png")) << stem;
-    EXPECT_EQ(single, bytes_of(dir + "/out4/" + stem + "_w.png")) << stem;
-    EXPECT_TRUE(fs::exists(dir + "/out4/" + stem + ".json"));
+    EXPECT_EQ(single, bytes_of(dir + "/out8/" + stem + "_w.png")) << stem;
+    EXPECT_TRUE(fs::exists(dir + "/out8/" + stem + ".json"));
   }
   fs::remove_all(dir);
 }
