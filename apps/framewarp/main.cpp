@@ -38,6 +38,7 @@ namespace {
 struct Args {
   std::vector<std::string> inputs;
   std::string list, constraints, output, mesh_out, stats, hatch, map_out, map_in, edges;
+  std::string texture, render;  ///< mesh input only
   ff::WarpOptions options;
   std::int64_t max_pixels = ff::kDefaultMaxPixels;
   bool quiet = false, verbose = false;
@@ -179,6 +180,11 @@ void add_flags(CLI::App& app, Args& a) {
   app.add_option("--edges", a.edges,
                  "Mesh input only: draw the mesh's edges before (grey) and after (blue) as an "
                  "image");
+  app.add_option("--texture", a.texture,
+                 "Mesh input only: the image the mesh's vt refer to (with --render)");
+  app.add_option("--render", a.render,
+                 "Mesh input only: draw the warped mesh textured by --texture through its vt, "
+                 "at the texture's resolution on the unwarped mesh");
   app.add_option("--hatch", a.hatch,
                  "Write the frame field as cross-hatching over the source (FILE) and over the "
                  "warped image (FILE with _warped before the extension)");
@@ -404,6 +410,9 @@ int run(Args& a) {
     r.output = a.output;
     r.stats = a.stats;
     r.edges = a.edges;
+    r.texture = a.texture;
+    r.render = a.render;
+    r.max_pixels = a.max_pixels;
     r.options = a.options;
     r.quiet = a.quiet;
     r.verbose = a.verbose;
@@ -489,9 +498,17 @@ int main(int argc, char** argv) {
           for (const char* flag : {"--map-in", "--map-out", "--mesh-out", "--hatch"})
             if (app.count(flag) > 0)
               throw CLI::ValidationError(flag, "is for images; a mesh input takes -c, -o "
-                                               "(.obj/.off/.ply), --stats and --edges");
-        if (!mesh && !args.edges.empty())
-          throw CLI::ValidationError("--edges", "is for mesh inputs (.obj, .off, .ply)");
+                                               "(.obj/.off/.ply), --stats, --edges, --texture and "
+                                               "--render");
+        if (!mesh)
+          for (const char* flag : {"--edges", "--texture", "--render"})
+            if (app.count(flag) > 0)
+              throw CLI::ValidationError(flag, "is for mesh inputs (.obj, .off, .ply)");
+        if (!args.render.empty() && args.texture.empty())
+          throw CLI::ValidationError("--render", "needs --texture IMAGE, the image the mesh's vt "
+                                                 "refer to");
+        if (!args.texture.empty() && args.render.empty())
+          throw CLI::ValidationError("--texture", "is drawn by --render FILE; give both");
         if (!args.map_in.empty())
           for (const char* flag : kSolveOnlyFlags)
             if (app.count(flag) > 0)

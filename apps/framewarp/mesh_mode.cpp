@@ -9,6 +9,7 @@
 #include "framefield/core/error.h"
 #include "framefield/core/image.h"
 #include "framefield/imageio/image_io.h"
+#include "framefield/warp2d/mesh_texture.h"
 #include "framefield/warp2d/mesh_warp.h"
 
 namespace framefield::app {
@@ -64,16 +65,43 @@ int run_mesh(const MeshRun& r) {
   if (!is_mesh_path(r.output))
     throw InvalidInput("-o '" + r.output +
                        "': a mesh is written as a mesh; the name must end in .obj, .off or .ply");
-  if (!r.edges.empty()) check_image_format(r.edges);
+  if (!r.edges.empty()) naming_flag("--edges", [&] { check_image_format(r.edges); });
+  if (!r.render.empty()) naming_flag("--render", [&] { check_image_format(r.render); });
   double io = 0.0;
   double t = now_seconds();
   const PlanarMesh mesh = read_planar_mesh(r.input);
   const ConstraintSet constraints = read_mesh_constraints(r.constraints, mesh_domain(mesh));
+  // The texture and its scale before the solve: a mesh without vt or an unreadable
+  // texture fails at once.
+  Image texture;
+  double texel = 0.0;
+  if (!r.texture.empty()) {
+    naming_flag("--texture", [&] { check_texture_coordinates(mesh); });
+    ImageReadOptions limits;
+    limits.max_pixels = r.max_pixels > 0 ? r.max_pixels : kDefaultMaxPixels;
+    limits.max_pixels_hint = "--max-pixels";
+    texture = naming_flag("--texture", [&] { return read_image(r.texture, limits); });
+    texel = naming_flag("--texture",
+                        [&] { return texel_scale(mesh, texture.width, texture.height); });
+  }
   io += now_seconds() - t;
   MeshWarpSolution s = solve_mesh_warp(mesh, constraints, r.options);
+  Image picture;
+  if (!r.render.empty()) {
+    const TextureView view = naming_flag("--render", [&] { return texture_view(s.deformed, texel); });
+    const double pixels = static_cast<double>(view.width) * static_cast<double>(view.height);
+    if (r.max_pixels > 0 && pixels > static_cast<double>(r.max_pixels))
+      throw InvalidInput("--render: the picture would be " + std::to_string(view.width) + " x " +
+                         std::to_string(view.height) + " pixels (the texture's resolution on the "
+                         "warped mesh), above the limit of " + std::to_string(r.max_pixels) +
+                         " (--max-pixels raises it)");
+    picture = render_textured_mesh(s.deformed, texture, view, r.options.resample);
+    picture.icc_profile = texture.icc_profile;
+  }
   t = now_seconds();
   write_planar_mesh(r.output, s.deformed);
   if (!r.edges.empty()) write_image(r.edges, edges_picture(mesh, s.deformed));
+  if (!r.render.empty()) write_image(r.render, picture);
   io += now_seconds() - t;
   if (!r.stats.empty()) write_mesh_warp_stats(r.stats, s, io);
   if (r.quiet) return kExitOk;

@@ -2,8 +2,10 @@
 /// \file mesh_mode.h
 /// framewarp on a planar mesh (OBJ/OFF/PLY input): reads the mesh and the
 /// constraints (mesh units, y up), solves with warp2d/mesh_warp.h and writes the
-/// moved mesh in the format of -o's extension, optionally --stats and --edges.
+/// moved mesh in the format of -o's extension, optionally --stats, --edges and the
+/// textured picture (--texture --render, warp2d/mesh_texture.h).
 
+#include <cstdint>
 #include <string>
 
 #include "framefield/warp2d/frame_warp.h"
@@ -12,6 +14,8 @@ namespace framefield::app {
 
 struct MeshRun {
   std::string input, constraints, output, stats, edges;
+  std::string texture, render;  ///< --texture image and --render picture (both or neither)
+  std::int64_t max_pixels = 0;  ///< --max-pixels: the texture and the rendered picture
   WarpOptions options;
   bool quiet = false, verbose = false;
 };

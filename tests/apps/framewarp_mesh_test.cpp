@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -79,6 +80,60 @@ TEST(FramewarpMesh, CleanRefusals) {
                                " --hatch " + unique_name("h.png"));
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("is for images"), std::string::npos) << r.err;
+}
+
+TEST(FramewarpMesh, TextureRenderDrawsTheWarpedMesh) {
+  const std::string c = ft::write_text_file(unique_name("c.json"), kDisk);
+  const std::string out = unique_name("plate.obj"), pic = unique_name("render.png");
+  const ft::Outcome r = run_app("framewarp", kImages + "/plate.obj -c " + c + " -o " + out +
+                                                 " --texture " + kImages + "/astronaut.png" +
+                                                 " --render " + pic + " -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::is_regular_file(out));
+  EXPECT_GT(std::filesystem::file_size(pic), 1000u);
+}
+
+TEST(FramewarpMesh, TextureRenderRefusals) {
+  const std::string c = ft::write_text_file(unique_name("c.json"), kDisk);
+  const std::string plate = kImages + "/plate.obj", tex = kImages + "/astronaut.png";
+  const std::string o = " -o " + unique_name("o.obj");
+  // --render without --texture, --texture without --render: usage errors.
+  ft::Outcome r = run_app("framewarp", plate + " -c " + c + o + " --render " + unique_name("r.png"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("--render"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--texture"), std::string::npos) << r.err;
+  r = run_app("framewarp", plate + " -c " + c + o + " --texture " + tex);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("--texture"), std::string::npos) << r.err;
+  // An image input: the flags are for meshes.
+  r = run_app("framewarp", tex + " -c " + c + " -o " + unique_name("w.png") + " --texture " + tex +
+                               " --render " + unique_name("r.png"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("is for mesh inputs"), std::string::npos) << r.err;
+  // A texture that does not exist, or is not an image.
+  const std::string missing = unique_name("missing.png");
+  const std::string pic = unique_name("r.png");
+  r = run_app("framewarp", plate + " -c " + c + o + " --texture " + missing + " --render " + pic);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--texture"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(missing), std::string::npos) << r.err;
+  const std::string junk = ft::write_text_file(unique_name("junk.png"), "not a png");
+  r = run_app("framewarp", plate + " -c " + c + o + " --texture " + junk + " --render " + pic);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(junk), std::string::npos) << r.err;
+  // A mesh without vt.
+  const std::string plain = ft::write_text_file(
+      unique_name("plain.obj"), "v 0 0 0\nv 60 0 0\nv 60 60 0\nv 0 60 0\nf 1 2 3\nf 1 3 4\n");
+  r = run_app("framewarp", plain + " -c " + c + o + " --texture " + tex + " --render " + pic);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(plain), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no texture coordinates (vt)"), std::string::npos) << r.err;
+  // A picture name that no codec writes; nothing is written.
+  r = run_app("framewarp", plate + " -c " + c + o + " --texture " + tex + " --render " +
+                               unique_name("r.xyz"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--render"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(pic));
 }
 
 }  // namespace

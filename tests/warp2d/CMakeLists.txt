@@ -41,3 +41,9 @@ framefield_add_test(warp2d_mesh_warp_test
   SOURCES mesh_warp_test.cpp
   LIBS framefield::warp2d
   TIMEOUT 120)
+
+# Drawing a warped planar mesh textured by its vt.
+framefield_add_test(warp2d_mesh_texture_test
+  SOURCES mesh_texture_test.cpp
+  LIBS framefield::warp2d
+  TIMEOUT 120)

@@ -13,8 +13,12 @@
 #include "framefield/core/error.h"
 #include "framefield/core/file_io.h"
 #include "framefield/warp2d/mesh_warp.h"
+#include "plate_mesh.h"
 
 namespace ff = framefield;
+
+using framefield::test::disk_json;
+using framefield::test::grid_plate;
 
 namespace {
 
@@ -22,53 +26,6 @@ std::string temp_path(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() / "framefield_mesh_warp_test";
   std::filesystem::create_directories(dir);
   return (dir / name).string();
-}
-
-/// An n x n grid of cells over [x0, x0 + size] x [y0, y0 + size] (y up, faces
-/// counter-clockwise), quads or two triangles per cell; cells whose centre lies in
-/// the square `hole` (x_lo, y_lo, x_hi, y_hi) are left out, and so are their unused
-/// vertices.
-ff::PlanarMesh grid_plate(int n, double size, bool quads, double x0 = 0.0, double y0 = 0.0,
-                          const double* hole = nullptr) {
-  ff::PlanarMesh m;
-  m.source = "grid";
-  std::vector<int> id((n + 1) * (n + 1), -1);
-  std::vector<std::vector<int>> cells;
-  const double h = size / n;
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      const double cx = x0 + (i + 0.5) * h, cy = y0 + (j + 0.5) * h;
-      if (hole && cx > hole[0] && cx < hole[2] && cy > hole[1] && cy < hole[3]) continue;
-      cells.push_back({j * (n + 1) + i, j * (n + 1) + i + 1, (j + 1) * (n + 1) + i + 1,
-                       (j + 1) * (n + 1) + i});
-    }
-  int nv = 0;
-  for (auto& c : cells)
-    for (int& v : c) {
-      if (id[v] < 0) id[v] = nv++;
-      v = id[v];
-    }
-  m.V.resize(nv, 3);
-  for (int g = 0; g < (n + 1) * (n + 1); ++g)
-    if (id[g] >= 0) m.V.row(id[g]) << x0 + (g % (n + 1)) * h, y0 + (g / (n + 1)) * h, 2.5;
-  for (const auto& c : cells) {
-    if (quads) {
-      m.faces.push_back(c);
-    } else {
-      m.faces.push_back({c[0], c[1], c[2]});
-      m.faces.push_back({c[0], c[2], c[3]});
-    }
-  }
-  m.face_tc.assign(m.faces.size(), {});
-  return m;
-}
-
-std::string disk_json(double x, double y, double r, double s, const char* border = "free",
-                      const std::string& extra = "") {
-  return std::string("{\"version\": 1, \"border\": \"") + border + "\"" + extra +
-         ", \"constraints\": [{\"point\": [" + std::to_string(x) + ", " + std::to_string(y) +
-         "], \"radius\": " + std::to_string(r) + ", \"scale\": [" + std::to_string(s) + ", " +
-         std::to_string(s) + "]}]}";
 }
 
 void expect_same_faces(const ff::PlanarMesh& a, const ff::PlanarMesh& b) {
