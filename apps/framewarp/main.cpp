@@ -411,6 +411,7 @@ int run(Args& a) {
     r.stats = a.stats;
     r.edges = a.edges;
     r.texture = a.texture;
+    r.hatch = a.hatch;
     r.render = a.render;
     r.max_pixels = a.max_pixels;
     r.options = a.options;
@@ -495,11 +496,11 @@ int main(int argc, char** argv) {
           throw CLI::ValidationError("images", "a mesh (.obj, .off, .ply) is warped on its own; "
                                                "batch mode takes images only");
         if (mesh)
-          for (const char* flag : {"--map-in", "--map-out", "--mesh-out", "--hatch"})
+          for (const char* flag : {"--map-in", "--map-out", "--mesh-out"})
             if (app.count(flag) > 0)
               throw CLI::ValidationError(flag, "is for images; a mesh input takes -c, -o "
-                                               "(.obj/.off/.ply), --stats, --edges, --texture and "
-                                               "--render");
+                                               "(.obj/.off/.ply), --stats, --edges, --hatch, "
+                                               "--texture and --render");
         if (!mesh)
           for (const char* flag : {"--edges", "--texture", "--render"})
             if (app.count(flag) > 0)

@@ -4,11 +4,17 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <string>
+#include <tuple>
+#include <utility>
 
 #include "app_main.h"
+#include "output_files.h"
 #include "framefield/core/error.h"
 #include "framefield/core/image.h"
 #include "framefield/imageio/image_io.h"
+#include "framefield/render/deformed_hatch.h"
+#include "framefield/render/hatch.h"
 #include "framefield/warp2d/mesh_texture.h"
 #include "framefield/warp2d/mesh_warp.h"
 
@@ -59,6 +65,51 @@ Image edges_picture(const PlanarMesh& a, const PlanarMesh& b) {
   return img;
 }
 
+/// Turns an image upside down (rows reversed): between the pictures' y down and the
+/// mesh's y up.
+void flip_rows(Image& img) {
+  const std::size_t row = img.data.size() / static_cast<std::size_t>(std::max<std::int64_t>(1, img.height));
+  for (std::int64_t j = 0; j < img.height / 2; ++j)
+    std::swap_ranges(img.data.begin() + static_cast<std::ptrdiff_t>(j * row),
+                     img.data.begin() + static_cast<std::ptrdiff_t>((j + 1) * row),
+                     img.data.begin() + static_cast<std::ptrdiff_t>((img.height - 1 - j) * row));
+}
+
+/// Positions `V` (solve coordinates: mesh units relative to the domain's lower corner) in
+/// the pixels of `view` turned upside down (y up), z = 0.
+MatXd upside_down_pixels(const MatXd& V, const MeshDomain& dom, const TextureView& view) {
+  MatXd P(V.rows(), 3);
+  const double bottom = view.y1 - static_cast<double>(view.height) / view.scale;
+  P.col(0) = (V.col(0).array() + dom.x0 - view.x0) * view.scale;
+  P.col(1) = (V.col(1).array() + dom.y0 - bottom) * view.scale;
+  P.col(2).setZero();
+  return P;
+}
+
+/// The --hatch pictures of a mesh warp: the frame field over the mesh (`rest` view) and
+/// the field carried by the deformation over the warped mesh (`moved` view), both at one
+/// scale, over the given backgrounds (white, or the textured pictures).
+std::pair<Image, Image> hatch_pictures(const MeshWarpSolution& s, const TextureView& rest,
+                                       const TextureView& moved, Image rest_bg, Image moved_bg) {
+  const TriMesh pic = make_tri_mesh(upside_down_pixels(s.warp.mesh.V, s.domain, rest), s.warp.mesh.F,
+                                    "the hatch picture");
+  const MatXd def = upside_down_pixels(s.warp.deformation.V, s.domain, moved);
+  const HatchOptions ho = picture_hatch_options(rest.width, rest.height);
+  flip_rows(rest_bg);
+  flip_rows(moved_bg);
+  Image a = hatch_image(rest_bg, pic, s.warp.field, ho);
+  Image b = hatch_deformed_image(moved_bg, pic, def, s.warp.field, Vec2::Zero(), ho);
+  flip_rows(a);
+  flip_rows(b);
+  return {std::move(a), std::move(b)};
+}
+
+Image white(const TextureView& v) {
+  Image img(v.width, v.height, 3, PixelType::u8);
+  std::fill(img.data.begin(), img.data.end(), 255);
+  return img;
+}
+
 }  // namespace
 
 int run_mesh(const MeshRun& r) {
@@ -67,6 +118,10 @@ int run_mesh(const MeshRun& r) {
                        "': a mesh is written as a mesh; the name must end in .obj, .off or .ply");
   if (!r.edges.empty()) naming_flag("--edges", [&] { check_image_format(r.edges); });
   if (!r.render.empty()) naming_flag("--render", [&] { check_image_format(r.render); });
+  if (!r.hatch.empty()) {
+    naming_flag("--hatch", [&] { check_image_format(r.hatch); });
+    naming_flag("--hatch", [&] { check_image_format(with_suffix(r.hatch, "_warped")); });
+  }
   double io = 0.0;
   double t = now_seconds();
   const PlanarMesh mesh = read_planar_mesh(r.input);
@@ -86,22 +141,47 @@ int run_mesh(const MeshRun& r) {
   }
   io += now_seconds() - t;
   MeshWarpSolution s = solve_mesh_warp(mesh, constraints, r.options);
-  Image picture;
-  if (!r.render.empty()) {
-    const TextureView view = naming_flag("--render", [&] { return texture_view(s.deformed, texel); });
+  // The pictures: at the texture's resolution with --texture, else 900 px on the longer side
+  // of the mesh's bounding box.
+  const double scale = !r.texture.empty()
+                           ? texel
+                           : 900.0 / std::max(s.domain.width, s.domain.height);
+  const auto view_of = [&](const PlanarMesh& m, const char* flag) {
+    const TextureView view = naming_flag(flag, [&] { return texture_view(m, scale); });
     const double pixels = static_cast<double>(view.width) * static_cast<double>(view.height);
     if (r.max_pixels > 0 && pixels > static_cast<double>(r.max_pixels))
-      throw InvalidInput("--render: the picture would be " + std::to_string(view.width) + " x " +
-                         std::to_string(view.height) + " pixels (the texture's resolution on the "
-                         "warped mesh), above the limit of " + std::to_string(r.max_pixels) +
+      throw InvalidInput(std::string(flag) + ": the picture would be " +
+                         std::to_string(view.width) + " x " + std::to_string(view.height) +
+                         " pixels, above the limit of " + std::to_string(r.max_pixels) +
                          " (--max-pixels raises it)");
-    picture = render_textured_mesh(s.deformed, texture, view, r.options.resample);
+    return view;
+  };
+  Image picture, hatch, hatch_warped;
+  if (!r.render.empty()) {
+    picture = render_textured_mesh(s.deformed, texture, view_of(s.deformed, "--render"),
+                                   r.options.resample);
     picture.icc_profile = texture.icc_profile;
+  }
+  if (!r.hatch.empty()) {
+    const TextureView rest = view_of(mesh, "--hatch"), moved = view_of(s.deformed, "--hatch");
+    t = now_seconds();
+    Image rest_bg = white(rest), moved_bg = white(moved);
+    if (!r.texture.empty()) {
+      rest_bg = render_textured_mesh(mesh, texture, rest, r.options.resample);
+      moved_bg = picture;
+    }
+    std::tie(hatch, hatch_warped) =
+        hatch_pictures(s, rest, moved, std::move(rest_bg), std::move(moved_bg));
+    s.warp.timings.hatch = now_seconds() - t;
   }
   t = now_seconds();
   write_planar_mesh(r.output, s.deformed);
   if (!r.edges.empty()) write_image(r.edges, edges_picture(mesh, s.deformed));
   if (!r.render.empty()) write_image(r.render, picture);
+  if (!r.hatch.empty()) {
+    write_image(r.hatch, hatch);
+    write_image(with_suffix(r.hatch, "_warped"), hatch_warped);
+  }
   io += now_seconds() - t;
   if (!r.stats.empty()) write_mesh_warp_stats(r.stats, s, io);
   if (r.quiet) return kExitOk;

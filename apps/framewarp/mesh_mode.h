@@ -2,7 +2,7 @@
 /// \file mesh_mode.h
 /// framewarp on a planar mesh (OBJ/OFF/PLY input): reads the mesh and the
 /// constraints (mesh units, y up), solves with warp2d/mesh_warp.h and writes the
-/// moved mesh in the format of -o's extension, optionally --stats, --edges and the
+/// moved mesh in the format of -o's extension, optionally --stats, --edges, --hatch and the
 /// textured picture (--texture --render, warp2d/mesh_texture.h).
 
 #include <cstdint>
@@ -14,6 +14,7 @@ namespace framefield::app {
 
 struct MeshRun {
   std::string input, constraints, output, stats, edges;
+  std::string hatch;  ///< --hatch FILE: the field over the mesh (FILE) and the warped mesh (FILE_warped)
   std::string texture, render;  ///< --texture image and --render picture (both or neither)
   std::int64_t max_pixels = 0;  ///< --max-pixels: the texture and the rendered picture
   WarpOptions options;

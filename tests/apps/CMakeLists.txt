@@ -29,7 +29,7 @@ if(TARGET framewarp)
   # Planar meshes as input: the mesh kept, its format, clean refusals.
   framefield_add_test(framewarp_mesh_test
     SOURCES framewarp_mesh_test.cpp
-    LIBS framefield::warp2d nlohmann_json::nlohmann_json
+    LIBS framefield::warp2d framefield::imageio nlohmann_json::nlohmann_json
     TIMEOUT 120)
   add_dependencies(framewarp_mesh_test framewarp)
 endif()

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app_runner.h"
+#include "framefield/imageio/image_io.h"
 #include "framefield/warp2d/mesh_warp.h"
 
 namespace ff = framefield;
@@ -77,7 +78,7 @@ TEST(FramewarpMesh, CleanRefusals) {
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("batch mode takes images only"), std::string::npos) << r.err;
   r = run_app("framewarp", kImages + "/plate.obj -c " + c + " -o " + unique_name("o.obj") +
-                               " --hatch " + unique_name("h.png"));
+                               " --map-out " + unique_name("m.exr"));
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("is for images"), std::string::npos) << r.err;
 }
@@ -134,6 +135,57 @@ TEST(FramewarpMesh, TextureRenderRefusals) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--render"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(pic));
+}
+
+/// Fraction of the pixels of an RGB(A) u8 picture in the square of side 2 * half about
+/// (x, y) that are dark (the coarse black layer of the hatching).
+double ink(const ff::Image& im, int x, int y, int half) {
+  int n = 0, dark = 0;
+  for (int j = y - half; j < y + half; ++j)
+    for (int i = x - half; i < x + half; ++i, ++n) {
+      const std::uint8_t* p = &im.data[(static_cast<std::size_t>(j) * im.width + i) * im.channels];
+      dark += p[0] < 100 && p[1] < 100 && p[2] < 100;
+    }
+  return static_cast<double>(dark) / n;
+}
+
+TEST(FramewarpMesh, HatchDrawsTheFieldOverTheMeshAndTheWarpedMesh) {
+  const std::string c = ft::write_text_file(unique_name("c.json"), kDisk);
+  const std::string hatch = unique_name("field.png");
+  const std::string warped = hatch.substr(0, hatch.size() - 4) + "_warped.png";
+  ft::Outcome r = run_app("framewarp", kImages + "/plate.obj -c " + c + " -o " +
+                                           unique_name("o.obj") + " --hatch " + hatch + " -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  // The 60 x 60 plate at 900 px on its longer side (15 px per unit), y up.
+  const ff::Image field = ff::read_image(hatch);
+  ASSERT_EQ(field.width, 900);
+  ASSERT_EQ(field.height, 900);
+  // The hole (38..50 x 38..50) gets no line; the 1.5x disk about (22, 24) asks smaller cells,
+  // so more ink than the unconstrained corner about (52, 8).
+  EXPECT_EQ(ink(field, 44 * 15, 900 - 44 * 15, 60), 0.0);
+  const double disk = ink(field, 22 * 15, 900 - 24 * 15, 60);
+  const double corner = ink(field, 52 * 15, 900 - 8 * 15, 60);
+  EXPECT_GT(disk, 1.2 * corner) << disk << " vs " << corner;
+  // Over the warped mesh: the grown disk pushed the border out (identity border).
+  const ff::Image moved = ff::read_image(warped);
+  EXPECT_GT(moved.width, 900);
+  EXPECT_GT(moved.height, 900);
+  // With --texture, at the texture's resolution (512 px over the plate) over the pictures.
+  const std::string pic = unique_name("render.png"), textured = unique_name("tfield.png");
+  r = run_app("framewarp", kImages + "/plate.obj -c " + c + " -o " + unique_name("o.obj") +
+                               " --texture " + kImages + "/astronaut.png --render " + pic +
+                               " --hatch " + textured + " -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(ff::read_image(textured).width, 512);
+  const ff::Image rendered = ff::read_image(pic);
+  const ff::Image over = ff::read_image(textured.substr(0, textured.size() - 4) + "_warped.png");
+  EXPECT_EQ(over.width, rendered.width);
+  EXPECT_EQ(over.height, rendered.height);
+  // A hatch name no codec writes: refused before the solve.
+  r = run_app("framewarp", kImages + "/plate.obj -c " + c + " -o " + unique_name("o.obj") +
+                               " --hatch " + unique_name("field.xyz"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--hatch"), std::string::npos) << r.err;
 }
 
 }  // namespace
