@@ -41,7 +41,7 @@ struct Args {
   std::string texture, render;  ///< mesh input only
   ff::WarpOptions options;
   std::int64_t max_pixels = ff::kDefaultMaxPixels;
-  bool quiet = false, verbose = false;
+  bool quiet = false, verbose = false, refine = false;
   int jobs = 0;
   bool keep_going = false, skip_existing = false;
 };
@@ -180,6 +180,10 @@ void add_flags(CLI::App& app, Args& a) {
   app.add_option("--edges", a.edges,
                  "Mesh input only: draw the mesh's edges before (grey) and after (blue) as an "
                  "image");
+  app.add_flag("--refine", a.refine,
+               "Mesh input only: solve on a refined copy of the mesh (the region outlines and "
+               "pins inserted, --triangles and --min-angle as for images) and move the mesh's "
+               "vertices with it; for coarse meshes");
   app.add_option("--texture", a.texture,
                  "Mesh input only: the image the mesh's vt refer to (with --render)");
   app.add_option("--render", a.render,
@@ -412,6 +416,7 @@ int run(Args& a) {
     r.edges = a.edges;
     r.texture = a.texture;
     r.hatch = a.hatch;
+    r.refine = a.refine;
     r.render = a.render;
     r.max_pixels = a.max_pixels;
     r.options = a.options;
@@ -476,7 +481,8 @@ int main(int argc, char** argv) {
       "  framewarp images/astronaut.png -c images/astronaut_magnify.json -o warped.png\n"
       "  framewarp photo.jpg -c c.json -o out.png --stats stats.json --hatch field.png -v\n"
       "  framewarp labels.png --map-in warp.exr --interp nearest -o labels_warped.png\n"
-      "  framewarp plate.obj -c c.json -o plate_warped.obj --stats s.json --edges edges.png\n\n"
+      "  framewarp plate.obj -c c.json -o plate_warped.obj --stats s.json --edges edges.png\n"
+      "  framewarp plate.obj -c c.json -o out.obj --refine --texture photo.png --render out.png\n\n"
       "Exit codes: 0 ok, 1 usage error, 2 bad input or I/O error, 3 solver failure.");
   app.option_defaults()->always_capture_default();
   app.set_version_flag("--version", "framewarp " FRAMEFIELD_VERSION);
@@ -500,11 +506,16 @@ int main(int argc, char** argv) {
             if (app.count(flag) > 0)
               throw CLI::ValidationError(flag, "is for images; a mesh input takes -c, -o "
                                                "(.obj/.off/.ply), --stats, --edges, --hatch, "
-                                               "--texture and --render");
+                                               "--refine, --texture and --render");
         if (!mesh)
-          for (const char* flag : {"--edges", "--texture", "--render"})
+          for (const char* flag : {"--edges", "--texture", "--render", "--refine"})
             if (app.count(flag) > 0)
               throw CLI::ValidationError(flag, "is for mesh inputs (.obj, .off, .ply)");
+        if (mesh && !args.refine)
+          for (const char* flag : {"--triangles", "--min-angle"})
+            if (app.count(flag) > 0)
+              throw CLI::ValidationError(flag, "sizes the refinement of a mesh: give --refine too "
+                                               "(without it the mesh's own faces are solved on)");
         if (!args.render.empty() && args.texture.empty())
           throw CLI::ValidationError("--render", "needs --texture IMAGE, the image the mesh's vt "
                                                  "refer to");

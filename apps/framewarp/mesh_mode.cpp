@@ -140,7 +140,8 @@ int run_mesh(const MeshRun& r) {
                         [&] { return texel_scale(mesh, texture.width, texture.height); });
   }
   io += now_seconds() - t;
-  MeshWarpSolution s = solve_mesh_warp(mesh, constraints, r.options);
+  MeshWarpSolution s = solve_mesh_warp(mesh, constraints, r.options,
+                                       r.refine ? MeshSolve::refined : MeshSolve::on_mesh);
   // The pictures: at the texture's resolution with --texture, else 900 px on the longer side
   // of the mesh's bounding box.
   const double scale = !r.texture.empty()

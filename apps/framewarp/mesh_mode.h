@@ -19,6 +19,7 @@ struct MeshRun {
   std::int64_t max_pixels = 0;  ///< --max-pixels: the texture and the rendered picture
   WarpOptions options;
   bool quiet = false, verbose = false;
+  bool refine = false;  ///< --refine: solve on a refined copy (MeshSolve::refined)
 };
 
 /// Runs one mesh warp and returns the exit code (0); throws what the library throws

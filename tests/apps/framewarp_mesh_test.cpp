@@ -188,4 +188,43 @@ TEST(FramewarpMesh, HatchDrawsTheFieldOverTheMeshAndTheWarpedMesh) {
   EXPECT_NE(r.err.find("--hatch"), std::string::npos) << r.err;
 }
 
+TEST(FramewarpMesh, RefineSolvesOnARefinedCopyAndKeepsTheFaces) {
+  const std::string c = ft::write_text_file(unique_name("c.json"), kDisk);
+  const std::string out = unique_name("plate.ply"), stats = unique_name("s.json");
+  ft::Outcome r = run_app("framewarp", kImages + "/plate.obj -c " + c + " -o " + out + " --stats " +
+                                           stats + " --refine --triangles 4000 -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const ff::PlanarMesh in = ff::read_planar_mesh(kImages + "/plate.obj");
+  const ff::PlanarMesh got = ff::read_planar_mesh(out);
+  EXPECT_EQ(got.faces, in.faces);
+  const auto j = nlohmann::json::parse(ft::read_text_file(stats));
+  EXPECT_GT(j["triangles"].get<int>(), 2 * 864);  // more than the plate's own triangles
+  EXPECT_EQ(j["flipped_faces"].get<int>(), 0);
+  EXPECT_LT(j["constraints"][0]["direction_error"].get<double>(), 0.06);
+  // The pin (55, 5) lies inside a face: a vertex of the refinement, not snapped.
+  EXPECT_EQ(j["pins"][0]["vertex"].get<int>(), -1);
+  EXPECT_LT(j["pins"][0]["snap_distance"].get<double>(), 1e-9);
+}
+
+TEST(FramewarpMesh, RefineRefusals) {
+  const std::string c = ft::write_text_file(unique_name("c.json"), kDisk);
+  const std::string o = " -o " + unique_name("o.obj");
+  // Sizing flags without --refine would be ignored; --refine is for meshes.
+  ft::Outcome r = run_app("framewarp", kImages + "/plate.obj -c " + c + o + " --triangles 5000");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("--refine"), std::string::npos) << r.err;
+  r = run_app("framewarp", kImages + "/astronaut.png -c " + c + " -o " + unique_name("w.png") +
+                               " --refine");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("--refine"), std::string::npos) << r.err;
+  // A vertex on no face has no place in the refinement.
+  const std::string loose = ft::write_text_file(
+      unique_name("loose.obj"),
+      "v 0 0 0\nv 60 0 0\nv 60 60 0\nv 0 60 0\nv 30 30 0\nf 1 2 3\nf 1 3 4\n");
+  r = run_app("framewarp", loose + " -c " + c + o + " --refine");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(loose), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("vertex 4 is used by no face"), std::string::npos) << r.err;
+}
+
 }  // namespace

@@ -181,4 +181,58 @@ TEST(MeshWarp, ConstraintOutsideTheBoundingBoxIsRefusedInMeshUnits) {
   EXPECT_NO_THROW(ff::parse_mesh_constraints(disk_json(105, 205, 1, 1.2), "c.json", d));
 }
 
+/// The worst-direction error of `s`'s item 0, 1 (100%) when it owns no face.
+double item_error(const ff::MeshWarpSolution& s) {
+  return s.warp.reports[0].faces > 0 ? s.warp.reports[0].direction_error : 1.0;
+}
+
+TEST(MeshWarpRefined, ACoarsePlateMeetsASmallDiskBetterWhenRefined) {
+  // 6 x 6 quads of 10 x 10; a disk of radius 9 covers about 2.5 quads, one of radius 6 one.
+  const ff::PlanarMesh m = grid_plate(6, 60.0, true);
+  for (const double r : {9.0, 6.0}) {
+    const ff::ConstraintSet c = ff::parse_mesh_constraints(disk_json(31, 29, r, 1.5, "identity"),
+                                                           "c.json", ff::mesh_domain(m));
+    const ff::MeshWarpSolution coarse = ff::solve_mesh_warp(m, c);
+    const ff::MeshWarpSolution fine = ff::solve_mesh_warp(m, c, {}, ff::MeshSolve::refined);
+    expect_same_faces(m, fine.deformed);
+    EXPECT_EQ(fine.flipped_faces, 0) << r;
+    EXPECT_GT(fine.warp.mesh.num_faces(), 1000) << r;
+    EXPECT_GT(fine.warp.reports[0].faces, 50) << r;
+    EXPECT_LE(coarse.warp.reports[0].faces, 6) << r;
+    std::printf("radius %g: on the mesh %d triangles %.4f, refined %d triangles %.4f\n", r,
+                coarse.warp.reports[0].faces, item_error(coarse), fine.warp.reports[0].faces,
+                item_error(fine));
+    EXPECT_LT(item_error(fine), 0.06) << r;
+    EXPECT_LT(item_error(fine), 0.6 * item_error(coarse)) << r;
+  }
+}
+
+TEST(MeshWarpRefined, TheUsersVerticesMoveWithTheRefinement) {
+  const ff::PlanarMesh m = grid_plate(6, 60.0, false, -30.0, 10.0);
+  const ff::ConstraintSet c = ff::parse_mesh_constraints(
+      disk_json(1, 39, 9, 1.5, "fixed", ", \"pins\": [[-20, 20], [-23, 17]]"), "c.json",
+      ff::mesh_domain(m));
+  const ff::MeshWarpSolution fine = ff::solve_mesh_warp(m, c, {}, ff::MeshSolve::refined);
+  expect_same_faces(m, fine.deformed);
+  EXPECT_EQ(fine.flipped_faces, 0);
+  EXPECT_LT(fine.warp.border_motion_max, 1e-9);
+  // A pin on a user vertex is that vertex; one inside a face is a new vertex, not snapped.
+  ASSERT_EQ(fine.pin_vertex.size(), 2u);
+  EXPECT_GE(fine.pin_vertex[0], 0);
+  EXPECT_EQ(fine.pin_vertex[1], -1);
+  EXPECT_EQ(fine.pin_snap[0], 0.0);
+  EXPECT_LT(fine.pin_snap[1], 1e-9);
+  for (double e : fine.warp.pin_error) EXPECT_LT(e, 1e-6);
+  // The user's vertices are vertices of the refinement, at their places, and moved with it.
+  ASSERT_EQ(fine.refined_vertex.size(), static_cast<size_t>(m.V.rows()));
+  for (int v = 0; v < m.V.rows(); ++v) {
+    const int r = fine.refined_vertex[v];
+    EXPECT_EQ(fine.warp.mesh.V(r, 0) + fine.domain.x0, m.V(v, 0));
+    EXPECT_EQ(fine.warp.mesh.V(r, 1) + fine.domain.y0, m.V(v, 1));
+    EXPECT_EQ(fine.deformed.V(v, 0), fine.warp.deformation.V(r, 0) + fine.domain.x0);
+    EXPECT_EQ(fine.deformed.V(v, 1), fine.warp.deformation.V(r, 1) + fine.domain.y0);
+    EXPECT_EQ(fine.deformed.V(v, 2), 2.5);
+  }
+}
+
 }  // namespace

@@ -1,39 +1,23 @@
+// Solving the warp of a user's planar mesh (mesh_warp.h): on the mesh itself, or on a
+// refinement of it.
 #include "framefield/warp2d/mesh_warp.h"
 
 #include <algorithm>
-#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "framefield/core/error.h"
-#include "framefield/core/file_io.h"
-#include "framefield/core/mesh_io.h"
 #include "framefield/core/polygon_triangulation.h"
 #include "framefield/warp2d/detail/constraint_items.h"
-
-#include <nlohmann/json.hpp>
+#include "framefield/warp2d/region_geometry.h"
+#include "framefield/warp2d/triangulate.h"
 
 namespace framefield {
 namespace {
-
-std::string lower_extension(const std::string& path) {
-  const auto slash = path.find_last_of('/');
-  const auto dot = path.find_last_of('.');
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
-  std::string e = path.substr(dot);
-  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return e;
-}
-
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
 
 /// Signed area of a triangle of positions (x, y) in rows of V.
 double signed_area(const MatXd& V, int a, int b, int c) {
@@ -41,109 +25,125 @@ double signed_area(const MatXd& V, int a, int b, int c) {
                 (V(b, 1) - V(a, 1)) * (V(c, 0) - V(a, 0)));
 }
 
-/// Shifts every [x, y] the file format defines by -(x0, y0); leaves anything else for
-/// the parser to refuse.
-void shift_point(nlohmann::json& p, double x0, double y0) {
-  if (p.is_array() && p.size() == 2 && p[0].is_number() && p[1].is_number()) {
-    p[0] = p[0].get<double>() - x0;
-    p[1] = p[1].get<double>() - y0;
+/// The --refine path of solve_mesh_warp, after the file faces are triangulated (V, F in
+/// domain coordinates, tri_face the file face of each triangle, out.warp.mesh their mesh):
+/// solves on refine_planar_mesh's refinement with the item outlines and the pins inserted,
+/// and moves the user's vertices with the refinement's copies of them.
+void solve_refined(const PlanarMesh& mesh, const ConstraintSet& constraints,
+                   const WarpOptions& options, const MatXd& V, const MatXi& F,
+                   const std::vector<int>& tri_face, std::chrono::steady_clock::time_point t0,
+                   MeshWarpSolution& out) {
+  const MeshDomain& dom = out.domain;
+  WarpSolution& s = out.warp;
+  const TriMesh user = std::move(s.mesh);
+  RefinedMesh r;
+  try {
+    r = refine_planar_mesh(V, F, constraint_outlines(constraints, dom.width, dom.height),
+                           constraints.pins, options.triangulate);
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(mesh.source + ": --refine: " + e.what());
   }
-}
+  s.mesh = std::move(r.mesh);
+  const int nt = s.mesh.num_faces(), nf = static_cast<int>(mesh.faces.size());
+  const int ni = static_cast<int>(constraints.items.size());
 
-void shift_points(nlohmann::json& list, double x0, double y0) {
-  if (!list.is_array()) return;
-  for (auto& p : list) shift_point(p, x0, y0);
+  // Owners of the refined faces by their centroids, as for images (the outlines are edges).
+  std::vector<int> owner(nt, -1);  // -1 none, -2 the kept border, k item
+  std::vector<Mat2> S(nt, Mat2::Identity());
+  std::vector<Vec2> centroid(nt);
+  for (int t = 0; t < nt; ++t) {
+    Vec2 c = Vec2::Zero();
+    for (int k = 0; k < 3; ++k) c += s.mesh.V.row(s.mesh.F(t, k)).head<2>().transpose() / 3.0;
+    centroid[t] = c;
+  }
+  if (constraints.border != ConstraintSet::Border::free)
+    for (int t = 0; t < nt; ++t)
+      for (int k = 0; k < 3; ++k)
+        if (s.mesh.boundary_vertex(s.mesh.F(t, k))) owner[t] = -2;
+  for (int k = 0; k < ni; ++k) {
+    const ConstraintItem& item = constraints.items[k];
+    const WindingIndex curves(item_outlines(item, dom.width, dom.height));
+    const std::vector<double> arc = detail::arc_lengths(item.where.points);
+    for (int t = 0; t < nt; ++t) {
+      if (!curves.box().contains(centroid[t]) || curves.winding(centroid[t]) == 0) continue;
+      owner[t] = k;
+      S[t] = detail::stretch_at_point(item, arc, centroid[t]);
+    }
+  }
+  FaceStretch& fs = s.face_stretch;
+  for (int t = 0; t < nt; ++t) {
+    if (owner[t] == -1) continue;
+    fs.faces.push_back(t);
+    fs.stretch.push_back(S[t]);
+    fs.item.push_back(owner[t] >= 0 ? owner[t] : -1);
+  }
+  // The file faces' owners by the area of their refined triangles.
+  std::vector<std::vector<double>> cover(nf, std::vector<double>(ni + 2, 0.0));
+  std::vector<double> face_area(nf, 0.0);
+  for (int t = 0; t < nt; ++t) {
+    const int src = r.face_source[t];
+    if (src < 0) continue;
+    const int f = tri_face[src];
+    face_area[f] += s.mesh.area(t);
+    cover[f][owner[t] >= 0 ? owner[t] : ni + (owner[t] == -2 ? 1 : 0)] += s.mesh.area(t);
+  }
+  out.face_item.assign(nf, -1);
+  out.coverage.assign(nf, 0.0);
+  for (int f = 0; f < nf; ++f) {
+    int best = -1;
+    double best_area = 0.0;
+    for (int k = 0; k < ni; ++k)
+      if (cover[f][k] > best_area) best_area = cover[f][k], best = k;
+    if (best >= 0 && best_area >= 0.5 * face_area[f]) {
+      out.face_item[f] = best;
+      out.coverage[f] = best_area / face_area[f];
+    } else if (cover[f][ni + 1] > 0.0) {
+      out.face_item[f] = -2;
+    }
+  }
+  // Pins: vertices of the refinement where they lie in the mesh; else the nearest vertex.
+  std::vector<int> user_of(s.mesh.num_vertices(), -1);
+  for (size_t v = 0; v < r.input_vertex.size(); ++v) user_of[r.input_vertex[v]] = static_cast<int>(v);
+  for (const Vec2& p : constraints.pins) {
+    int best = 0;
+    double d = std::numeric_limits<double>::infinity();
+    for (int v = 0; v < s.mesh.num_vertices(); ++v) {
+      const double e = (s.mesh.V.row(v).head<2>().transpose() - p).norm();
+      if (e < d) d = e, best = v;
+    }
+    fs.pin_vertex.push_back(best);
+    out.pin_vertex.push_back(user_of[best]);
+    out.pin_snap.push_back(d);
+  }
+  std::vector<int> boundary;
+  for (int v = 0; v < s.mesh.num_vertices(); ++v)
+    if (s.mesh.boundary_vertex(v)) boundary.push_back(v);
+  if (constraints.border == ConstraintSet::Border::fixed) fs.border_vertices = boundary;
+  s.timings.triangulate = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (options.progress) options.progress("triangulate", 1.0, options.progress_user);
+
+  finish_warp(s, constraints, options, boundary);
+
+  // The user's vertices are vertices of the refinement: they move exactly with it.
+  MatXd moved(V.rows(), 3);
+  for (int v = 0; v < V.rows(); ++v) moved.row(v) = s.deformation.V.row(r.input_vertex[v]);
+  out.deformed = mesh;
+  out.deformed.V.col(0) = moved.col(0).array() + dom.x0;
+  out.deformed.V.col(1) = moved.col(1).array() + dom.y0;
+  out.refined_vertex = r.input_vertex;
+  std::vector<char> flipped(nf, 0);
+  for (int t = 0; t < user.num_faces(); ++t) {
+    const double before = signed_area(V, F(t, 0), F(t, 1), F(t, 2));
+    const double after = signed_area(moved, F(t, 0), F(t, 1), F(t, 2));
+    if (!(before * after > 0.0)) flipped[tri_face[t]] = 1;
+  }
+  out.flipped_faces = static_cast<int>(std::count(flipped.begin(), flipped.end(), 1));
 }
 
 }  // namespace
 
-bool is_mesh_path(const std::string& path) {
-  const std::string e = lower_extension(path);
-  return e == ".obj" || e == ".off" || e == ".ply";
-}
-
-PlanarMesh read_planar_mesh(const std::string& path) {
-  const MeshData d = read_mesh_data(path);
-  PlanarMesh m;
-  m.source = path;
-  m.V = d.V;
-  m.faces = d.polygons;
-  m.TC = d.TC;
-  m.face_tc = d.polygon_tc;
-  if (m.V.rows() == 0 || m.faces.empty())
-    throw InvalidInput(path + ": the mesh has no vertices or no faces");
-  for (int v = 0; v < m.V.rows(); ++v)
-    if (!m.V.row(v).allFinite())
-      throw InvalidInput(path + ": vertex " + std::to_string(v) + " has a non-finite coordinate");
-  const double diag = (m.V.leftCols(2).colwise().maxCoeff() - m.V.leftCols(2).colwise().minCoeff())
-                          .norm();
-  const double z0 = m.V(0, 2);
-  for (int v = 0; v < m.V.rows(); ++v)
-    if (std::abs(m.V(v, 2) - z0) > 1e-9 * diag)
-      throw InvalidInput(path + ": the mesh is not planar: vertex " + std::to_string(v) +
-                         " has z = " + num(m.V(v, 2)) + " but vertex 0 has z = " + num(z0) +
-                         " (framewarp warps flat meshes with all z equal; for frame fields on "
-                         "a curved surface use framequad)");
-  mesh_domain(m);
-  // The validation framequad's reader does: zero-area faces, manifoldness, orientation.
-  MatXd V2 = m.V;
-  V2.col(2).setConstant(0.0);
-  make_tri_mesh(V2, d.F, path);
-  return m;
-}
-
-MeshDomain mesh_domain(const PlanarMesh& mesh) {
-  MeshDomain dom;
-  if (mesh.V.rows() == 0) throw InvalidInput(mesh.source + ": the mesh has no vertices");
-  const Vec2 lo = mesh.V.leftCols(2).colwise().minCoeff().transpose();
-  const Vec2 hi = mesh.V.leftCols(2).colwise().maxCoeff().transpose();
-  dom.x0 = lo.x();
-  dom.y0 = lo.y();
-  dom.width = hi.x() - lo.x();
-  dom.height = hi.y() - lo.y();
-  if (!(dom.width > 0.0) || !(dom.height > 0.0))
-    throw InvalidInput(mesh.source + ": the mesh is degenerate: its bounding box is " +
-                       num(dom.width) + " x " + num(dom.height) + " (all vertices on a line)");
-  return dom;
-}
-
-ConstraintSet parse_mesh_constraints(const std::string& json_text, const std::string& source,
-                                     const MeshDomain& dom) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(json_text);
-  } catch (const nlohmann::json::exception&) {
-    return parse_constraints(json_text, source, dom.width, dom.height);  // its message
-  }
-  if (j.is_object()) {
-    if (j.contains("pins")) shift_points(j["pins"], dom.x0, dom.y0);
-    if (j.contains("constraints") && j["constraints"].is_array())
-      for (auto& item : j["constraints"]) {
-        if (!item.is_object()) continue;
-        if (item.contains("point")) shift_point(item["point"], dom.x0, dom.y0);
-        for (const char* key : {"polygon", "stroke", "pins"})
-          if (item.contains(key)) shift_points(item[key], dom.x0, dom.y0);
-      }
-  }
-  try {
-    return parse_constraints(j.dump(), source, dom.width, dom.height);
-  } catch (const InvalidInput& e) {
-    std::string msg = e.what();
-    const auto at = msg.find("is outside the image");
-    if (at == std::string::npos) throw;
-    msg = msg.substr(0, at) + "(relative to the lower corner) is outside the mesh's bounding box [" +
-          num(dom.x0) + ", " + num(dom.x0 + dom.width) + "] x [" + num(dom.y0) + ", " +
-          num(dom.y0 + dom.height) + "] (mesh units, y up)";
-    throw InvalidInput(msg);
-  }
-}
-
-ConstraintSet read_mesh_constraints(const std::string& path, const MeshDomain& domain) {
-  return parse_mesh_constraints(read_file(path, "constraints file"), path, domain);
-}
-
 MeshWarpSolution solve_mesh_warp(const PlanarMesh& mesh, const ConstraintSet& constraints,
-                                 const WarpOptions& options) {
+                                 const WarpOptions& options, MeshSolve mode) {
   options.validate();
   MeshWarpSolution out;
   out.domain = mesh_domain(mesh);
@@ -186,6 +186,10 @@ MeshWarpSolution solve_mesh_warp(const PlanarMesh& mesh, const ConstraintSet& co
     for (int k = 0; k < 3; ++k) F(t, k) = tris[t][k];
   s.mesh = make_tri_mesh(V, F, mesh.source);
   out.boundary_loops = count_boundary_loops(s.mesh);
+  if (mode == MeshSolve::refined) {
+    solve_refined(mesh, constraints, options, V, F, tri_face, t0, out);
+    return out;
+  }
 
   // Owner of each file face by covered area: 9 equal-area samples per triangle.
   const int nf = static_cast<int>(mesh.faces.size());
@@ -286,73 +290,6 @@ MeshWarpSolution solve_mesh_warp(const PlanarMesh& mesh, const ConstraintSet& co
   }
   out.flipped_faces = static_cast<int>(std::count(flipped.begin(), flipped.end(), 1));
   return out;
-}
-
-void write_planar_mesh(const std::string& path, const PlanarMesh& m) {
-  const std::string e = lower_extension(path);
-  std::ostringstream o;
-  o.precision(17);
-  if (e == ".obj") {
-    o << "# " << m.V.rows() << " vertices, " << m.faces.size() << " faces\n";
-    for (int v = 0; v < m.V.rows(); ++v)
-      o << "v " << m.V(v, 0) << ' ' << m.V(v, 1) << ' ' << m.V(v, 2) << '\n';
-    for (int t = 0; t < m.TC.rows(); ++t) o << "vt " << m.TC(t, 0) << ' ' << m.TC(t, 1) << '\n';
-    for (size_t f = 0; f < m.faces.size(); ++f) {
-      const bool tc = f < m.face_tc.size() && m.face_tc[f].size() == m.faces[f].size();
-      o << 'f';
-      for (size_t k = 0; k < m.faces[f].size(); ++k) {
-        o << ' ' << m.faces[f][k] + 1;
-        if (tc) o << '/' << m.face_tc[f][k] + 1;
-      }
-      o << '\n';
-    }
-    write_file_atomically(path, o.str());
-  } else if (e == ".off") {
-    o << "OFF\n" << m.V.rows() << ' ' << m.faces.size() << " 0\n";
-    for (int v = 0; v < m.V.rows(); ++v)
-      o << m.V(v, 0) << ' ' << m.V(v, 1) << ' ' << m.V(v, 2) << '\n';
-    for (const auto& f : m.faces) {
-      o << f.size();
-      for (int id : f) o << ' ' << id;
-      o << '\n';
-    }
-    write_file_atomically(path, o.str());
-  } else if (e == ".ply") {
-    o << "ply\nformat ascii 1.0\nelement vertex " << m.V.rows()
-      << "\nproperty double x\nproperty double y\nproperty double z\nelement face "
-      << m.faces.size() << "\nproperty list uchar int vertex_indices\nend_header\n";
-    for (int v = 0; v < m.V.rows(); ++v)
-      o << m.V(v, 0) << ' ' << m.V(v, 1) << ' ' << m.V(v, 2) << '\n';
-    for (const auto& f : m.faces) {
-      if (f.size() > 255) throw InvalidInput(path + ": PLY faces have at most 255 corners");
-      o << f.size();
-      for (int id : f) o << ' ' << id;
-      o << '\n';
-    }
-    write_file_atomically(path, o.str());
-  } else {
-    throw InvalidInput(path + ": unknown mesh extension (use .obj, .off or .ply)");
-  }
-}
-
-void write_mesh_warp_stats(const std::string& path, const MeshWarpSolution& s, double io_seconds) {
-  Canvas canvas;  // unused figures for a mesh: no pixels
-  write_warp_stats(path, s.warp, canvas, io_seconds);
-  nlohmann::json j = nlohmann::json::parse(read_file(path, "stats file"));
-  j.erase("output");
-  j.erase("pixels_per_second");
-  j["faces"] = s.deformed.faces.size();
-  j["boundary_loops"] = s.boundary_loops;
-  j["flipped_faces"] = s.flipped_faces;
-  j["domain"] = {{"x0", s.domain.x0}, {"y0", s.domain.y0},
-                 {"width", s.domain.width}, {"height", s.domain.height}};
-  nlohmann::json pins = nlohmann::json::array();
-  for (size_t i = 0; i < s.pin_vertex.size(); ++i) {
-    nlohmann::json p = {{"vertex", s.pin_vertex[i]}, {"snap_distance", s.pin_snap[i]}};
-    pins.push_back(p);
-  }
-  j["pins"] = pins;
-  write_file_atomically(path, j.dump(2) + "\n");
 }
 
 }  // namespace framefield

@@ -75,17 +75,40 @@ struct MeshWarpSolution {
   PlanarMesh deformed;           ///< the user's mesh, moved (mesh units, z kept)
   std::vector<int> face_item;    ///< per file face: owning item, -1 none, -2 the kept border
   std::vector<double> coverage;  ///< per file face: fraction of its area the owner covers
-  std::vector<int> pin_vertex;   ///< per pin of the set: the vertex it snapped to
-  std::vector<double> pin_snap;  ///< per pin: distance to that vertex (mesh units)
+  /// Per pin of the set: the user's vertex it snapped to (MeshSolve::refined: the user's
+  /// vertex the pin's vertex of the refinement is, or -1 if it is a new one).
+  std::vector<int> pin_vertex;
+  std::vector<double> pin_snap;  ///< per pin: distance to its vertex (mesh units; refined: 0 inside)
+  /// MeshSolve::refined: per user vertex, its vertex in warp.mesh; empty otherwise.
+  std::vector<int> refined_vertex;
   int flipped_faces = 0;         ///< file faces with an inverted triangle after the warp
   int boundary_loops = 0;
 };
 
+/// Where the warp is solved.
+enum class MeshSolve {
+  /// On the user's faces (polygons triangulated): regions by covered area, pins snapped to
+  /// the nearest vertex. options.triangulate is not used.
+  on_mesh,
+  /// On a refined copy (framewarp --refine): refine_planar_mesh (triangulate.h) of the
+  /// triangulated faces with the item outlines and the pins inside the mesh inserted, at
+  /// options.triangulate's size (0: clamp(4 x triangles, 2000, 12000)) and minimum angle;
+  /// the refined faces are owned as an image's (centroid in the outline) and the border
+  /// modes act on its boundary (the same curve). The user's vertices are vertices of the
+  /// refinement, so they move exactly with it; `face_item`/`coverage` are by the area of
+  /// the refined triangles in each file face. For coarse meshes where a region covers few
+  /// faces.
+  refined,
+};
+
 /// Solves the warp of `mesh` (read_planar_mesh) for `constraints`
-/// (parse_mesh_constraints on mesh_domain(mesh)).
-/// \throw InvalidInput (the mesh, as read_planar_mesh); SolverError as solve_warp.
+/// (parse_mesh_constraints on mesh_domain(mesh)). `warp.mesh` is the mesh solved on: the
+/// triangulated file faces, or (refined) the refinement.
+/// \throw InvalidInput (the mesh, as read_planar_mesh; refined: as refine_planar_mesh,
+///   naming the file and --refine); SolverError as solve_warp.
 MeshWarpSolution solve_mesh_warp(const PlanarMesh& mesh, const ConstraintSet& constraints,
-                                 const WarpOptions& options = {});
+                                 const WarpOptions& options = {},
+                                 MeshSolve mode = MeshSolve::on_mesh);
 
 /// Writes a polygon mesh by the extension of `path` (.obj with `vt` per corner when
 /// the mesh has them, .off, .ply; faces as polygons). \throw IoError, InvalidInput

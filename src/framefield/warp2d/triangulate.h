@@ -54,4 +54,30 @@ TriMesh triangulate_image(double width, double height,
                           const std::vector<std::vector<Vec2>>& outlines,
                           const std::vector<Vec2>& points, const TriangulateOptions& options = {});
 
+/// A refinement of a planar triangle mesh (refine_planar_mesh).
+struct RefinedMesh {
+  TriMesh mesh;                   ///< the refined triangulation (the input's units, z = 0)
+  std::vector<int> input_vertex;  ///< per input vertex: the same point's vertex in `mesh`
+  std::vector<int> face_source;   ///< per face of `mesh`: the input triangle it lies in
+};
+
+/// Refines a planar triangle mesh as triangulate_image refines an image (Delaunay
+/// refinement to a size bound and options.min_angle_deg, seeded by a lattice), over the
+/// mesh's own domain (its holes and concave parts stay out): every input vertex stays a
+/// vertex at exactly its position and every input edge a union of edges, so each new
+/// triangle lies in one input triangle; the pieces of `outlines` inside the mesh and the
+/// `points` inside it are inserted as in triangulate_image. Target size:
+/// options.target_triangles, or clamp(4 x #F, 2000, 12000) when 0 (never fewer triangles
+/// than the input).
+/// \param V #V x 2 (or x 3, z ignored) positions in [0, w] x [0, h], touching x = 0 and
+///   y = 0 (the mesh's bounding box from the origin).
+/// \param F #F x 3 triangles (a valid mesh: make_tri_mesh).
+/// \throw InvalidInput as make_tri_mesh, for a vertex used by no face, for two vertices
+///   closer than 1e-6 max(w, h), an option out of range, or a point outside the box;
+///   SolverError if an input vertex does not survive the refinement.
+RefinedMesh refine_planar_mesh(const MatXd& V, const MatXi& F,
+                               const std::vector<std::vector<Vec2>>& outlines,
+                               const std::vector<Vec2>& points,
+                               const TriangulateOptions& options = {});
+
 }  // namespace framefield
