@@ -561,3 +561,46 @@ TEST(MeshIo, ReadsEveryRepoMeshAndRoundTripsIt) {
     EXPECT_EQ(read_mesh_data("real_rt.off").V, m.V);
   }
 }
+
+TEST(MeshIo, ReadsNormalsAndVertexColours) {
+  // COFF of floats: r g b a in [0, 1] as written.
+  const MeshData off = read_mesh_data(data("cube_colour.off"));
+  ASSERT_EQ(off.VC.rows(), 8);
+  ASSERT_EQ(off.VC.cols(), 4);
+  EXPECT_DOUBLE_EQ(off.VC(0, 0), 0.5);
+  EXPECT_DOUBLE_EQ(off.VC(0, 3), 1.0);
+  // OBJ: v x y z r g b, vn, v//n corners.
+  {
+    std::ofstream("colours_rt.obj") << "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 0.25\n"
+                                      "vn 0 0 1\nf 1//1 2//1 3//1\n";
+  }
+  const MeshData obj = read_mesh_data("colours_rt.obj");
+  ASSERT_EQ(obj.VC.rows(), 3);
+  ASSERT_EQ(obj.VC.cols(), 3);
+  EXPECT_DOUBLE_EQ(obj.VC(2, 2), 0.25);
+  ASSERT_EQ(obj.N.rows(), 1);
+  EXPECT_EQ(obj.polygon_n[0], (std::vector<int>{0, 0, 0}));
+  EXPECT_TRUE(obj.polygon_tc[0].empty());
+  // A vertex without colour: none are kept.
+  { std::ofstream("colours_some.obj") << "v 0 0 0 1 0 0\nv 1 0 0\nv 0 1 0 0 0 1\nf 1 2 3\n"; }
+  EXPECT_EQ(read_mesh_data("colours_some.obj").VC.rows(), 0);
+  // PLY: uchar colours over 255, normals per vertex.
+  {
+    std::ofstream("colours_rt.ply")
+        << "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+           "property float z\nproperty float nx\nproperty float ny\nproperty float nz\n"
+           "property uchar red\nproperty uchar green\nproperty uchar blue\nelement face 1\n"
+           "property list uchar int vertex_indices\nend_header\n0 0 0 0 0 1 255 0 51\n"
+           "1 0 0 0 0 1 0 255 0\n0 1 0 0 0 1 0 0 255\n3 0 1 2\n";
+  }
+  const MeshData ply = read_mesh_data("colours_rt.ply");
+  ASSERT_EQ(ply.VC.cols(), 3);
+  EXPECT_DOUBLE_EQ(ply.VC(0, 2), 51.0 / 255.0);
+  ASSERT_EQ(ply.N.rows(), 3);
+  EXPECT_EQ(ply.N(1, 2), 1.0);
+  EXPECT_EQ(ply.polygon_n[0], (std::vector<int>{0, 1, 2}));
+  // A normal index out of range names the corner.
+  { std::ofstream("normal_range.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//2 3//1\n"; }
+  expect_error<IoError>([] { read_mesh_data("normal_range.obj"); },
+                        {"normal_range.obj:5", "corner 1", "normal index 2 out of range"});
+}

@@ -235,4 +235,124 @@ TEST(MeshWarpRefined, TheUsersVerticesMoveWithTheRefinement) {
   }
 }
 
+/// Warps the mesh in `text` (a file named `name`) and writes it in its own format.
+ff::PlanarMesh warp_and_read_back(const std::string& name, const std::string& text,
+                                  ff::PlanarMesh* input) {
+  const std::string in = temp_path(name);
+  ff::write_file_atomically(in, text);
+  *input = ff::read_planar_mesh(in);
+  const ff::ConstraintSet c = ff::parse_mesh_constraints(disk_json(5, 5, 5, 1.3, "free", ", \"pins\": [[5, 5]]"),
+                                                         "c.json", ff::mesh_domain(*input));
+  const ff::MeshWarpSolution s = ff::solve_mesh_warp(*input, c);
+  const std::string out = temp_path("warped_" + name);
+  ff::write_planar_mesh(out, s.deformed);
+  ff::PlanarMesh back = ff::read_planar_mesh(out);
+  expect_same_faces(*input, back);
+  EXPECT_TRUE(back.V.isApprox(s.deformed.V, 1e-9)) << name;
+  EXPECT_GT((back.V - input->V).norm(), 0.1) << name;  // it moved
+  return back;
+}
+
+TEST(MeshWarpCarried, ObjNormalsAndVertexColours) {
+  ff::PlanarMesh in;
+  const ff::PlanarMesh back = warp_and_read_back(
+      "colours.obj",
+      "v 0 0 0 1 0 0\nv 10 0 0 0 1 0\nv 10 10 0 0 0 1\nv 0 10 0 1 1 0\nv 5 5 0 0.2 0.4 0.6\n"
+      "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvt 0.5 0.5\nvn 0 0 1\nvn 0 0 0.5\n"
+      "f 1/1/1 2/2/1 5/5/2\nf 2/2/1 3/3/1 5/5/2\nf 3//1 4//1 5//2\nf 4/4/1 1/1/1 5/5/2\n",
+      &in);
+  ASSERT_EQ(in.VC.rows(), 5);
+  ASSERT_EQ(in.VC.cols(), 3);
+  EXPECT_DOUBLE_EQ(in.VC(4, 1), 0.4);
+  EXPECT_EQ(back.VC, in.VC);
+  ASSERT_EQ(back.N.rows(), 2);
+  EXPECT_EQ(back.N, in.N);
+  EXPECT_EQ(back.face_n, in.face_n);
+  EXPECT_EQ(back.face_n[2], (std::vector<int>{0, 0, 1}));
+  EXPECT_TRUE(back.face_tc[2].empty());  // v//n: no texture coordinates there
+  EXPECT_EQ(back.face_tc[0], in.face_tc[0]);
+}
+
+TEST(MeshWarpCarried, PlyColoursAndNormals) {
+  ff::PlanarMesh in;
+  const ff::PlanarMesh back = warp_and_read_back(
+      "colours.ply",
+      "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nproperty float y\n"
+      "property float z\nproperty float nx\nproperty float ny\nproperty float nz\n"
+      "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty uchar alpha\n"
+      "element face 4\nproperty list uchar int vertex_indices\nend_header\n"
+      "0 0 0 0 0 1 255 0 0 255\n10 0 0 0 0 1 0 255 0 128\n10 10 0 0 0 1 0 0 255 0\n"
+      "0 10 0 0 0 1 255 255 0 255\n5 5 0 0 0 1 51 102 153 255\n"
+      "3 0 1 4\n3 1 2 4\n3 2 3 4\n3 3 0 4\n",
+      &in);
+  ASSERT_EQ(in.VC.rows(), 5);
+  ASSERT_EQ(in.VC.cols(), 4);
+  EXPECT_DOUBLE_EQ(in.VC(4, 2), 153.0 / 255.0);
+  EXPECT_DOUBLE_EQ(in.VC(1, 3), 128.0 / 255.0);
+  EXPECT_EQ(back.VC, in.VC);
+  EXPECT_EQ(back.N, in.N);
+  EXPECT_EQ(back.face_n, in.face_n);
+  const std::string text = ff::read_file(temp_path("warped_colours.ply"), "ply");
+  EXPECT_NE(text.find("property uchar red"), std::string::npos);
+  EXPECT_NE(text.find("property uchar alpha"), std::string::npos);
+}
+
+TEST(MeshWarpCarried, OffVertexColours) {
+  ff::PlanarMesh in;
+  // COFF with integer r g b a, as MeshLab writes it.
+  ff::PlanarMesh back = warp_and_read_back(
+      "colours.off",
+      "COFF\n5 4 0\n0 0 0 255 0 0 255\n10 0 0 0 255 0 255\n10 10 0 0 0 255 255\n"
+      "0 10 0 255 255 0 255\n5 5 0 51 102 153 200\n3 0 1 4\n3 1 2 4\n3 2 3 4\n3 3 0 4\n",
+      &in);
+  ASSERT_EQ(in.VC.rows(), 5);
+  ASSERT_EQ(in.VC.cols(), 4);
+  EXPECT_DOUBLE_EQ(in.VC(4, 3), 200.0 / 255.0);
+  EXPECT_EQ(back.VC, in.VC);
+  EXPECT_EQ(ff::read_file(temp_path("warped_colours.off"), "off").rfind("COFF\n", 0), 0u);
+  // Float colours (r g b in [0, 1]) stay numbers.
+  back = warp_and_read_back("floats.off",
+                            "COFF\n5 4 0\n0 0 0 1 0 0\n10 0 0 0 1 0\n10 10 0 0 0 1\n"
+                            "0 10 0 1 1 0\n5 5 0 0.2 0.4 0.6\n3 0 1 4\n3 1 2 4\n3 2 3 4\n3 3 0 4\n",
+                            &in);
+  ASSERT_EQ(in.VC.cols(), 3);
+  EXPECT_DOUBLE_EQ(in.VC(4, 2), 0.6);
+  EXPECT_EQ(back.VC, in.VC);
+}
+
+TEST(MeshWarpCarried, ColoursCrossFormatsAndBadColoursAreRefused) {
+  ff::PlanarMesh in;
+  warp_and_read_back("cross.ply",
+                     "ply\nformat ascii 1.0\nelement vertex 4\nproperty double x\n"
+                     "property double y\nproperty double z\nproperty uchar red\n"
+                     "property uchar green\nproperty uchar blue\nelement face 2\n"
+                     "property list uchar int vertex_indices\nend_header\n"
+                     "0 0 0 10 20 30\n10 0 0 40 50 60\n10 10 0 70 80 90\n0 10 0 1 2 3\n"
+                     "3 0 1 2\n3 0 2 3\n",
+                     &in);
+  const std::string obj = temp_path("cross_out.obj");
+  ff::write_planar_mesh(obj, in);
+  const ff::PlanarMesh back = ff::read_planar_mesh(obj);
+  EXPECT_TRUE(back.VC.isApprox(in.VC, 1e-15));
+  // A COFF vertex with two colour numbers.
+  const std::string bad = temp_path("bad_colour.off");
+  ff::write_file_atomically(bad, "COFF\n3 1 0\n0 0 0 1 1\n1 0 0 1 1\n0 1 0 1 1\n3 0 1 2\n");
+  try {
+    ff::read_planar_mesh(bad);
+    FAIL() << "a COFF vertex with two colour numbers was accepted";
+  } catch (const ff::IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad_colour.off:3"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("colour"), std::string::npos) << e.what();
+  }
+  const std::string badobj = temp_path("bad_colour.obj");
+  ff::write_file_atomically(badobj, "v 0 0 0 1 x 0\nv 1 0 0 1 1 1\nv 0 1 0 1 1 1\nf 1 2 3\n");
+  EXPECT_THROW(ff::read_planar_mesh(badobj), ff::IoError);
+  const std::string badn = temp_path("bad_normal.obj");
+  ff::write_file_atomically(badn, "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//2 3//1\n");
+  EXPECT_THROW(ff::read_planar_mesh(badn), ff::IoError);
+  // Colours of the wrong size are refused by the writer.
+  in.VC.conservativeResize(2, 3);
+  EXPECT_THROW(ff::write_planar_mesh(temp_path("wrong.obj"), in), ff::InvalidInput);
+}
+
 }  // namespace

@@ -66,6 +66,16 @@ struct MeshData {
   std::vector<std::vector<int>> polygons;
   /// Texture coordinate id per corner of each file face; empty for a face without them.
   std::vector<std::vector<int>> polygon_tc;
+  /// #N x 3 normals: OBJ `vn`, or one per vertex (PLY `nx ny nz`, OFF `N`); may be empty.
+  MatXd N;
+  /// Normal id per corner of each file face (OBJ `v/t/n`, `v//n`; the vertex id for
+  /// per-vertex normals); empty for a face without them, or all empty.
+  std::vector<std::vector<int>> polygon_n;
+  /// #V x 3 (RGB) or #V x 4 (RGBA) per-vertex colours in [0, 1], empty unless every vertex
+  /// has one: OBJ `v x y z r g b` (as written), PLY `red green blue [alpha]` (integer types
+  /// divided by their maximum, 255 for uchar; float types as they are), OFF `COFF`
+  /// (integers divided by 255, floats as they are).
+  MatXd VC;
   VecXi face_source;           ///< #F index of the face in the file that each triangle comes from
   int num_file_faces = 0;      ///< faces (polygons) in the file
   int num_polygons_split = 0;  ///< file faces with more than three vertices that were split
@@ -89,17 +99,19 @@ struct MeshReport {
 };
 
 /// Reads OFF, OBJ or PLY (chosen by the extension, case-insensitive) into raw arrays.
-/// OBJ: `v` (extra components ignored), `vt`, `f` with `v`, `v/t`, `v/t/n`, `v//n`
+/// OBJ: `v` (with `r g b` colours after x y z when there are six numbers; a fourth
+/// number alone, the weight, is ignored), `vt`, `vn`, `f` with `v`, `v/t`, `v/t/n`, `v//n`
 /// corners, negative (relative) indices, `#` comments and `\` line continuation (an index
-/// must refer to an element defined earlier in the file, as the format requires); `vn`,
-/// `l`, `p`, groups, materials and unknown statements are ignored.
-/// OFF: `OFF` with the optional `ST`, `C`, `N` prefixes (extra vertex fields ignored,
-/// `ST` gives texture coordinates), comments, and the binary variant `OFF BINARY`
-/// (32-bit big-endian); the `4OFF` and `nOFF` variants are refused by name.
+/// must refer to an element defined earlier in the file, as the format requires); `l`,
+/// `p`, groups, materials and unknown statements are ignored.
+/// OFF: `OFF` with the optional `ST`, `C`, `N` prefixes (vertex lines x y z [nx ny nz]
+/// [r g b [a]] [s t]; `N` gives per-vertex normals, `C` colours, `ST` texture
+/// coordinates), comments, and the binary variant `OFF BINARY` (32-bit big-endian); the
+/// `4OFF` and `nOFF` variants are refused by name.
 /// PLY: ASCII and binary (both endiannesses); `vertex` with `x y z` of any numeric type
-/// and optional `u v` / `s t` / `texture_u texture_v`; `face` with a list property
-/// `vertex_indices` or `vertex_index` of any count and index type; other properties and
-/// elements are skipped.
+/// and optional `u v` / `s t` / `texture_u texture_v`, `nx ny nz`, `red green blue
+/// [alpha]`; `face` with a list property `vertex_indices` or `vertex_index` of any count
+/// and index type; other properties and elements are skipped.
 /// Memory grows with the data actually present: counts in a header are never trusted for
 /// allocation.
 /// \throw IoError if the file cannot be opened or parsed, is truncated, has a count that

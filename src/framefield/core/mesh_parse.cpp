@@ -86,6 +86,16 @@ MeshData to_mesh_data(const Parsed& p) {
   d.num_polygons_split = p.num_polygons_split;
   d.polygons = p.faces;
   d.polygon_tc = p.face_tc;
+  if (!p.N.empty()) {
+    d.N.resize(static_cast<int>(p.N.size()), 3);
+    for (size_t i = 0; i < p.N.size(); ++i) d.N.row(i) = p.N[i];
+  }
+  if (p.face_n.size() == p.faces.size()) d.polygon_n = p.face_n;
+  if (!p.C.empty() && p.C.size() == p.V.size()) {
+    const int c = p.colour_channels == 4 ? 4 : 3;
+    d.VC.resize(static_cast<int>(p.C.size()), c);
+    for (size_t i = 0; i < p.C.size(); ++i) d.VC.row(i) = p.C[i].head(c).transpose();
+  }
   d.format = p.format;
   return d;
 }

@@ -36,6 +36,12 @@ Parsed read_off_binary(const std::string& path, std::string_view buf, size_t sta
       std::memcpy(&x[k], &bits, 4);
     }
     p.V.emplace_back(x[0], x[1], x[2]);
+    if (has_n) p.N.emplace_back(x[3], x[4], x[5]);
+    if (has_c) {
+      const int c0 = has_n ? 6 : 3;
+      p.C.emplace_back(x[c0], x[c0 + 1], x[c0 + 2], x[c0 + 3]);
+      p.colour_channels = 4;
+    }
     if (has_st) p.TC.emplace_back(x[floats - 2], x[floats - 1]);
   }
   if (static_cast<unsigned long long>(nf) * 16 > r.remaining())
@@ -67,6 +73,7 @@ Parsed read_off_binary(const std::string& path, std::string_view buf, size_t sta
     r.pos += static_cast<size_t>(nc) * 4;
     if (has_st) tc = ids;
     add_face(p, ids, tc, opt, 0, where);
+    if (has_n) p.face_n.push_back(ids);
   }
   return p;
 }
@@ -124,7 +131,7 @@ Parsed read_off(const std::string& path, std::string_view buf, const MeshReadOpt
     if (!next())
       throw IoError(path + ": truncated: the file ends after " + std::to_string(i) + " of " +
                     std::to_string(nv) + " vertices");
-    const size_t need = has_st ? 5 : 3;
+    const size_t need = 3 + (has_n ? 3 : 0) + (has_st ? 2 : 0);
     if (tok.size() < need)
       throw IoError(at() + "vertex " + std::to_string(i) + " has " + std::to_string(tok.size()) +
                     " numbers, needs " + std::to_string(need));
@@ -135,6 +142,33 @@ Parsed read_off(const std::string& path, std::string_view buf, const MeshReadOpt
                       std::string(1, "xyz"[k]) + " = " + quoted(tok[k]));
     p.V.push_back(x);
     p.vertex_line.push_back(lines.line());
+    if (has_n) {
+      Vec3 n;
+      for (int k = 0; k < 3; ++k)
+        if (!parse_double(tok[3 + k], n(k)))
+          throw IoError(at() + "vertex " + std::to_string(i) + ": bad normal " + quoted(tok[3 + k]));
+      p.N.push_back(n);
+    }
+    if (has_c) {
+      // r g b [a] between the normal and the texture coordinate: integers are 0..255.
+      const size_t first_c = 3 + (has_n ? 3 : 0), end_c = tok.size() - (has_st ? 2 : 0);
+      const size_t nc = end_c - first_c;
+      if (nc != 3 && nc != 4)
+        throw IoError(at() + "vertex " + std::to_string(i) + " has " + std::to_string(nc) +
+                      " colour numbers (COFF needs r g b or r g b a)");
+      Eigen::Vector4d c(0, 0, 0, 1);
+      bool integers = true;
+      for (size_t k = 0; k < nc; ++k) {
+        long long v = 0;
+        integers = integers && parse_int(tok[first_c + k], v);
+        if (!parse_double(tok[first_c + k], c(static_cast<int>(k))))
+          throw IoError(at() + "vertex " + std::to_string(i) + ": bad colour " +
+                        quoted(tok[first_c + k]));
+      }
+      if (integers) c.head(static_cast<int>(nc)) /= 255.0;
+      p.C.push_back(c);
+      p.colour_channels = std::max(p.colour_channels, static_cast<int>(nc));
+    }
     if (has_st) {
       Vec2 st;
       for (int k = 0; k < 2; ++k)
@@ -168,6 +202,7 @@ Parsed read_off(const std::string& path, std::string_view buf, const MeshReadOpt
     }
     if (has_st) tc = ids;
     add_face(p, ids, tc, opt, lines.line(), where);
+    if (has_n) p.face_n.push_back(ids);
   }
   return p;
 }

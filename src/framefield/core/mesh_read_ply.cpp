@@ -253,6 +253,26 @@ Parsed read_ply(const std::string& path, std::string_view buf, const MeshReadOpt
                find(*ve, {"v", "t", "texture_v", "texture_t"})};
   const bool has_uv =
       uv[0] >= 0 && uv[1] >= 0 && !ve->props[uv[0]].is_list && !ve->props[uv[1]].is_list;
+  int nxyz[3] = {find(*ve, {"nx"}), find(*ve, {"ny"}), find(*ve, {"nz"})};
+  const bool has_n = nxyz[0] >= 0 && nxyz[1] >= 0 && nxyz[2] >= 0 && !ve->props[nxyz[0]].is_list &&
+                     !ve->props[nxyz[1]].is_list && !ve->props[nxyz[2]].is_list;
+  int rgba[4] = {find(*ve, {"red", "diffuse_red"}), find(*ve, {"green", "diffuse_green"}),
+                 find(*ve, {"blue", "diffuse_blue"}), find(*ve, {"alpha", "diffuse_alpha"})};
+  const bool has_c = rgba[0] >= 0 && rgba[1] >= 0 && rgba[2] >= 0 && !ve->props[rgba[0]].is_list &&
+                     !ve->props[rgba[1]].is_list && !ve->props[rgba[2]].is_list;
+  if (rgba[3] >= 0 && ve->props[rgba[3]].is_list) rgba[3] = -1;
+  // Integer colours are divided by their type's maximum (255 for uchar).
+  auto colour_scale = [&](int k) {
+    switch (ve->props[rgba[k]].type) {
+      case PlyType::int8: return 1.0 / 127.0;
+      case PlyType::uint8: return 1.0 / 255.0;
+      case PlyType::int16: return 1.0 / 32767.0;
+      case PlyType::uint16: return 1.0 / 65535.0;
+      case PlyType::int32: return 1.0 / 2147483647.0;
+      case PlyType::uint32: return 1.0 / 4294967295.0;
+      default: return 1.0;
+    }
+  };
   const int vi = find(*fe, {"vertex_indices", "vertex_index"});
   if (vi < 0 || !fe->props[vi].is_list)
     throw IoError(path + ":" + std::to_string(fe->line) +
@@ -262,6 +282,7 @@ Parsed read_ply(const std::string& path, std::string_view buf, const MeshReadOpt
                   ", face " + std::to_string(fe->count) + ")");
 
   Parsed p;
+  p.colour_channels = has_c ? (rgba[3] >= 0 ? 4 : 3) : 0;
   p.format = format == 0   ? "PLY ascii"
              : format == 1 ? "PLY binary_little_endian"
                            : "PLY binary_big_endian";
@@ -296,7 +317,7 @@ Parsed read_ply(const std::string& path, std::string_view buf, const MeshReadOpt
         return src.at() + "element '" + e.name + "' " + std::to_string(i) + ", property '" +
                q.name + "'";
       };
-      double vals[3] = {0, 0, 0}, tvals[2] = {0, 0};
+      double vals[3] = {0, 0, 0}, tvals[2] = {0, 0}, nvals[3] = {0, 0, 0}, cvals[4] = {0, 0, 0, 1};
       for (size_t k = 0; k < e.props.size(); ++k) {
         const PlyProperty& q = e.props[k];
         if (!q.is_list) {
@@ -305,6 +326,10 @@ Parsed read_ply(const std::string& path, std::string_view buf, const MeshReadOpt
             if (is_vertex && static_cast<int>(k) == xyz[c]) vals[c] = v;
           if (is_vertex && has_uv && static_cast<int>(k) == uv[0]) tvals[0] = v;
           if (is_vertex && has_uv && static_cast<int>(k) == uv[1]) tvals[1] = v;
+          for (int c = 0; c < 3 && is_vertex && has_n; ++c)
+            if (static_cast<int>(k) == nxyz[c]) nvals[c] = v;
+          for (int c = 0; c < 4 && is_vertex && has_c; ++c)
+            if (static_cast<int>(k) == rgba[c]) cvals[c] = v * colour_scale(c);
           continue;
         }
         const long long n = src.integer(q.count_type, where_prop(q) + " (list count)");
@@ -332,10 +357,13 @@ Parsed read_ply(const std::string& path, std::string_view buf, const MeshReadOpt
         p.V.emplace_back(vals[0], vals[1], vals[2]);
         if (src.ascii()) p.vertex_line.push_back(item_line);
         if (has_uv) p.TC.emplace_back(tvals[0], tvals[1]);
+        if (has_n) p.N.emplace_back(nvals[0], nvals[1], nvals[2]);
+        if (has_c) p.C.emplace_back(cvals[0], cvals[1], cvals[2], cvals[3]);
       } else if (is_face) {
         auto where = [&]() { return src.at() + "face " + std::to_string(i) + " "; };
         if (has_uv) tc = ids;
         add_face(p, ids, tc, opt, item_line, where);
+        if (has_n) p.face_n.push_back(ids);
       }
     }
     if (is_vertex) vertices_read = true;

@@ -33,6 +33,9 @@ struct PlanarMesh {
   std::vector<std::vector<int>> faces;    ///< file faces, corner vertex ids in order
   MatXd TC;                               ///< #TC x 2 texture coordinates, may be empty
   std::vector<std::vector<int>> face_tc;  ///< per face: tc id per corner, or empty
+  MatXd N;                                ///< #N x 3 normals (OBJ vn, PLY/OFF per vertex), may be empty
+  std::vector<std::vector<int>> face_n;   ///< per face: normal id per corner, or empty
+  MatXd VC;  ///< #V x 3 or #V x 4 vertex colours (RGB[A] in [0, 1], MeshData::VC), may be empty
   std::string source;                     ///< file name used in messages
 };
 
@@ -110,9 +113,16 @@ MeshWarpSolution solve_mesh_warp(const PlanarMesh& mesh, const ConstraintSet& co
                                  const WarpOptions& options = {},
                                  MeshSolve mode = MeshSolve::on_mesh);
 
-/// Writes a polygon mesh by the extension of `path` (.obj with `vt` per corner when
-/// the mesh has them, .off, .ply; faces as polygons). \throw IoError, InvalidInput
-/// for an unknown extension.
+/// Writes a polygon mesh by the extension of `path`, faces as polygons, with what the
+/// mesh carries:
+/// * .obj: `v x y z [r g b]` (colours as they are, alpha dropped), `vt` and `vn` with
+///   their per-corner ids (`v/t/n`, `v//n`);
+/// * .off: `[N][C]OFF`: per-vertex normals when every corner of a vertex has the same one,
+///   colours r g b [a] as integers 0..255 when they are all multiples of 1/255, else as
+///   numbers in [0, 1];
+/// * .ply (ASCII): `nx ny nz` as for OFF, `red green blue [alpha]` as `uchar` when the
+///   colours are multiples of 1/255, else as `float`.
+/// \throw IoError, InvalidInput for an unknown extension or arrays of the wrong size.
 void write_planar_mesh(const std::string& path, const PlanarMesh& mesh);
 
 /// Writes the --stats JSON of a mesh warp: what write_warp_stats writes (without the

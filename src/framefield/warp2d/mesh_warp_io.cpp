@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <string>
 
@@ -61,6 +62,9 @@ PlanarMesh read_planar_mesh(const std::string& path) {
   m.faces = d.polygons;
   m.TC = d.TC;
   m.face_tc = d.polygon_tc;
+  m.N = d.N;
+  m.face_n = d.polygon_n;
+  m.VC = d.VC;
   if (m.V.rows() == 0 || m.faces.empty())
     throw InvalidInput(path + ": the mesh has no vertices or no faces");
   for (int v = 0; v < m.V.rows(); ++v)
@@ -135,49 +139,123 @@ ConstraintSet read_mesh_constraints(const std::string& path, const MeshDomain& d
 
 void write_planar_mesh(const std::string& path, const PlanarMesh& m) {
   const std::string e = lower_extension(path);
+  const bool colours = m.VC.rows() > 0;
+  if (colours && (m.VC.rows() != m.V.rows() || (m.VC.cols() != 3 && m.VC.cols() != 4)))
+    throw InvalidInput(path + ": the vertex colours are " + std::to_string(m.VC.rows()) + " x " +
+                       std::to_string(m.VC.cols()) + ", not #V x 3 or #V x 4");
+  if (m.N.rows() > 0 && m.N.cols() != 3)
+    throw InvalidInput(path + ": the normals are not #N x 3");
+  auto corner_ids_ok = [&](const std::vector<std::vector<int>>& ids, Eigen::Index count, size_t f) {
+    if (f >= ids.size() || ids[f].size() != m.faces[f].size()) return false;
+    for (int id : ids[f])
+      if (id < 0 || id >= count) return false;
+    return true;
+  };
+  // One normal per vertex (OFF, PLY): when every corner of a vertex has the same one.
+  MatXd vertex_n;
+  if (m.N.rows() > 0) {
+    vertex_n = MatXd::Constant(m.V.rows(), 3, std::numeric_limits<double>::quiet_NaN());
+    bool ok = true;
+    for (size_t f = 0; f < m.faces.size() && ok; ++f) {
+      if (!corner_ids_ok(m.face_n, m.N.rows(), f)) {
+        ok = false;
+        break;
+      }
+      for (size_t k = 0; k < m.faces[f].size(); ++k) {
+        const int v = m.faces[f][k];
+        const Vec3 n = m.N.row(m.face_n[f][k]).transpose();
+        if (std::isnan(vertex_n(v, 0)))
+          vertex_n.row(v) = n.transpose();
+        else if (vertex_n.row(v) != n.transpose())
+          ok = false;
+      }
+    }
+    for (int v = 0; v < m.V.rows() && ok; ++v) ok = !std::isnan(vertex_n(v, 0));
+    if (!ok) vertex_n.resize(0, 3);
+  }
+  const bool vn = vertex_n.rows() > 0;
+  // Colours as bytes when that loses nothing.
+  bool bytes = colours;
+  for (Eigen::Index i = 0; i < m.VC.size() && bytes; ++i) {
+    const double b = m.VC.data()[i] * 255.0;
+    bytes = b >= 0.0 && b <= 255.0 && std::abs(b - std::round(b)) < 1e-9;
+  }
+  auto byte = [&](int v, int c) { return static_cast<int>(std::lround(m.VC(v, c) * 255.0)); };
   std::ostringstream o;
   o.precision(17);
   if (e == ".obj") {
     o << "# " << m.V.rows() << " vertices, " << m.faces.size() << " faces\n";
-    for (int v = 0; v < m.V.rows(); ++v)
-      o << "v " << m.V(v, 0) << ' ' << m.V(v, 1) << ' ' << m.V(v, 2) << '\n';
+    for (int v = 0; v < m.V.rows(); ++v) {
+      o << "v " << m.V(v, 0) << ' ' << m.V(v, 1) << ' ' << m.V(v, 2);
+      if (colours) o << ' ' << m.VC(v, 0) << ' ' << m.VC(v, 1) << ' ' << m.VC(v, 2);
+      o << '\n';
+    }
     for (int t = 0; t < m.TC.rows(); ++t) o << "vt " << m.TC(t, 0) << ' ' << m.TC(t, 1) << '\n';
+    for (int n = 0; n < m.N.rows(); ++n)
+      o << "vn " << m.N(n, 0) << ' ' << m.N(n, 1) << ' ' << m.N(n, 2) << '\n';
     for (size_t f = 0; f < m.faces.size(); ++f) {
-      const bool tc = f < m.face_tc.size() && m.face_tc[f].size() == m.faces[f].size();
+      const bool tc = corner_ids_ok(m.face_tc, m.TC.rows(), f);
+      const bool nn = corner_ids_ok(m.face_n, m.N.rows(), f);
       o << 'f';
       for (size_t k = 0; k < m.faces[f].size(); ++k) {
         o << ' ' << m.faces[f][k] + 1;
-        if (tc) o << '/' << m.face_tc[f][k] + 1;
+        if (tc || nn) o << '/';
+        if (tc) o << m.face_tc[f][k] + 1;
+        if (nn) o << '/' << m.face_n[f][k] + 1;
       }
       o << '\n';
     }
-    write_file_atomically(path, o.str());
   } else if (e == ".off") {
-    o << "OFF\n" << m.V.rows() << ' ' << m.faces.size() << " 0\n";
-    for (int v = 0; v < m.V.rows(); ++v)
-      o << m.V(v, 0) << ' ' << m.V(v, 1) << ' ' << m.V(v, 2) << '\n';
+    o << (vn ? "N" : "") << (colours ? "C" : "") << "OFF\n"
+      << m.V.rows() << ' ' << m.faces.size() << " 0\n";
+    for (int v = 0; v < m.V.rows(); ++v) {
+      o << m.V(v, 0) << ' ' << m.V(v, 1) << ' ' << m.V(v, 2);
+      if (vn) o << ' ' << vertex_n(v, 0) << ' ' << vertex_n(v, 1) << ' ' << vertex_n(v, 2);
+      for (int c = 0; c < m.VC.cols() && colours; ++c) {
+        if (bytes)
+          o << ' ' << byte(v, c);
+        else
+          o << ' ' << m.VC(v, c);
+      }
+      o << '\n';
+    }
     for (const auto& f : m.faces) {
       o << f.size();
       for (int id : f) o << ' ' << id;
       o << '\n';
     }
-    write_file_atomically(path, o.str());
   } else if (e == ".ply") {
     o << "ply\nformat ascii 1.0\nelement vertex " << m.V.rows()
-      << "\nproperty double x\nproperty double y\nproperty double z\nelement face "
-      << m.faces.size() << "\nproperty list uchar int vertex_indices\nend_header\n";
-    for (int v = 0; v < m.V.rows(); ++v)
-      o << m.V(v, 0) << ' ' << m.V(v, 1) << ' ' << m.V(v, 2) << '\n';
+      << "\nproperty double x\nproperty double y\nproperty double z\n";
+    if (vn) o << "property double nx\nproperty double ny\nproperty double nz\n";
+    const char* type = bytes ? "uchar" : "float";
+    if (colours) {
+      o << "property " << type << " red\nproperty " << type << " green\nproperty " << type
+        << " blue\n";
+      if (m.VC.cols() == 4) o << "property " << type << " alpha\n";
+    }
+    o << "element face " << m.faces.size() << "\nproperty list uchar int vertex_indices\nend_header\n";
+    for (int v = 0; v < m.V.rows(); ++v) {
+      o << m.V(v, 0) << ' ' << m.V(v, 1) << ' ' << m.V(v, 2);
+      if (vn) o << ' ' << vertex_n(v, 0) << ' ' << vertex_n(v, 1) << ' ' << vertex_n(v, 2);
+      for (int c = 0; c < m.VC.cols() && colours; ++c) {
+        if (bytes)
+          o << ' ' << byte(v, c);
+        else
+          o << ' ' << static_cast<float>(m.VC(v, c));
+      }
+      o << '\n';
+    }
     for (const auto& f : m.faces) {
       if (f.size() > 255) throw InvalidInput(path + ": PLY faces have at most 255 corners");
       o << f.size();
       for (int id : f) o << ' ' << id;
       o << '\n';
     }
-    write_file_atomically(path, o.str());
   } else {
     throw InvalidInput(path + ": unknown mesh extension (use .obj, .off or .ply)");
   }
+  write_file_atomically(path, o.str());
 }
 
 void write_mesh_warp_stats(const std::string& path, const MeshWarpSolution& s, double io_seconds) {

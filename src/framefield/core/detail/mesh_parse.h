@@ -74,6 +74,10 @@ struct Parsed {
   std::vector<Tri> F, FTC;
   std::vector<int> tri_source;   // file face of each triangle
   std::vector<std::vector<int>> faces, face_tc;  // file faces as given (corners, texture ids)
+  std::vector<Vec3> N;           // normals: OBJ `vn`, or per vertex (PLY nx ny nz, OFF N)
+  std::vector<std::vector<int>> face_n;  // normal ids per corner of each file face (OBJ), or empty
+  std::vector<Eigen::Vector4d> C;           // per-vertex colours RGBA in [0, 1] (when every vertex has one)
+  int colour_channels = 0;       // 3 or 4: the colours the file gives (alpha 1 when 3)
   std::vector<int> vertex_line;  // text formats: line of each vertex
   std::vector<int> face_line;    // text formats: line of each file face
   int num_file_faces = 0;
