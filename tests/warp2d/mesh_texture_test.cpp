@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <cstdio>
 #include <string>
 
 #include "framefield/core/error.h"
@@ -103,6 +104,8 @@ TEST(MeshTexture, ADiskMagnifiedOneAndAHalfTimesEnlargesTheTexturedDisk) {
   const ff::Image before = ff::render_textured_mesh(m, tex, ff::texture_view(m, scale));
   const ff::Image after = ff::render_textured_mesh(s.deformed, tex, ff::texture_view(s.deformed, scale));
   const double ratio = static_cast<double>(red_pixels(after)) / red_pixels(before);
+  std::printf("red pixels: %d before, %d after, ratio %.3f\n", red_pixels(before), red_pixels(after),
+              ratio);
   // Area grows with the square of the stretch: 2.25 within the 6% stretch promise.
   EXPECT_GT(ratio, 1.5 * 1.5 * 0.94 * 0.94) << ratio;
   EXPECT_LT(ratio, 1.5 * 1.5 * 1.06 * 1.06) << ratio;
