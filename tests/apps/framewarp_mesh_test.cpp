@@ -135,6 +135,18 @@ TEST(FramewarpMesh, TextureRenderRefusals) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--render"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(pic));
+  // Above --max-pixels: the texture (512 x 512), or the picture of the warped plate (the
+  // 1.6x disk of plate_face.json grows it to about 612 x 609).
+  r = run_app("framewarp", plate + " -c " + c + o + " --texture " + tex + " --render " + pic +
+                               " --max-pixels 100000");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--texture"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--max-pixels"), std::string::npos) << r.err;
+  r = run_app("framewarp", plate + " -c " + kImages + "/plate_face.json" + o + " --texture " + tex +
+                               " --render " + pic + " --max-pixels 300000");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--render: the picture would be"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(pic));
 }
 
 /// Fraction of the pixels of an RGB(A) u8 picture in the square of side 2 * half about

@@ -25,6 +25,31 @@ double signed_area(const MatXd& V, int a, int b, int c) {
                 (V(b, 1) - V(a, 1)) * (V(c, 0) - V(a, 0)));
 }
 
+/// The vertex of V (rows x, y) nearest p; `dist` gets the distance.
+int nearest_vertex(const MatXd& V, const Vec2& p, double* dist) {
+  int best = 0;
+  double d = std::numeric_limits<double>::infinity();
+  for (int v = 0; v < V.rows(); ++v) {
+    const double e = (V.row(v).head<2>().transpose() - p).norm();
+    if (e < d) d = e, best = v;
+  }
+  *dist = d;
+  return best;
+}
+
+/// With s.mesh and s.face_stretch (pins included) set: the boundary pinned for
+/// Border::fixed, the triangulation's time since t0, then finish_warp over the boundary.
+void finish_mesh_solve(WarpSolution& s, const ConstraintSet& constraints,
+                       const WarpOptions& options, std::chrono::steady_clock::time_point t0) {
+  std::vector<int> boundary;
+  for (int v = 0; v < s.mesh.num_vertices(); ++v)
+    if (s.mesh.boundary_vertex(v)) boundary.push_back(v);
+  if (constraints.border == ConstraintSet::Border::fixed) s.face_stretch.border_vertices = boundary;
+  s.timings.triangulate = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (options.progress) options.progress("triangulate", 1.0, options.progress_user);
+  finish_warp(s, constraints, options, boundary);
+}
+
 /// The --refine path of solve_mesh_warp, after the file faces are triangulated (V, F in
 /// domain coordinates, tri_face the file face of each triangle, out.warp.mesh their mesh):
 /// solves on refine_planar_mesh's refinement with the item outlines and the pins inserted,
@@ -105,24 +130,13 @@ void solve_refined(const PlanarMesh& mesh, const ConstraintSet& constraints,
   std::vector<int> user_of(s.mesh.num_vertices(), -1);
   for (size_t v = 0; v < r.input_vertex.size(); ++v) user_of[r.input_vertex[v]] = static_cast<int>(v);
   for (const Vec2& p : constraints.pins) {
-    int best = 0;
-    double d = std::numeric_limits<double>::infinity();
-    for (int v = 0; v < s.mesh.num_vertices(); ++v) {
-      const double e = (s.mesh.V.row(v).head<2>().transpose() - p).norm();
-      if (e < d) d = e, best = v;
-    }
+    double d = 0.0;
+    const int best = nearest_vertex(s.mesh.V, p, &d);
     fs.pin_vertex.push_back(best);
     out.pin_vertex.push_back(user_of[best]);
     out.pin_snap.push_back(d);
   }
-  std::vector<int> boundary;
-  for (int v = 0; v < s.mesh.num_vertices(); ++v)
-    if (s.mesh.boundary_vertex(v)) boundary.push_back(v);
-  if (constraints.border == ConstraintSet::Border::fixed) fs.border_vertices = boundary;
-  s.timings.triangulate = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (options.progress) options.progress("triangulate", 1.0, options.progress_user);
-
-  finish_warp(s, constraints, options, boundary);
+  finish_mesh_solve(s, constraints, options, t0);
 
   // The user's vertices are vertices of the refinement: they move exactly with it.
   MatXd moved(V.rows(), 3);
@@ -257,27 +271,13 @@ MeshWarpSolution solve_mesh_warp(const PlanarMesh& mesh, const ConstraintSet& co
     fs.item.push_back(out.face_item[f] >= 0 ? out.face_item[f] : -1);
   }
   for (const Vec2& p : constraints.pins) {
-    int best = 0;
-    double d = std::numeric_limits<double>::infinity();
-    for (int v = 0; v < V.rows(); ++v) {
-      const double e = (V.row(v).head<2>().transpose() - p).norm();
-      if (e < d) {
-        d = e;
-        best = v;
-      }
-    }
+    double d = 0.0;
+    const int best = nearest_vertex(V, p, &d);
     fs.pin_vertex.push_back(best);
     out.pin_vertex.push_back(best);
     out.pin_snap.push_back(d);
   }
-  std::vector<int> boundary;
-  for (int v = 0; v < s.mesh.num_vertices(); ++v)
-    if (s.mesh.boundary_vertex(v)) boundary.push_back(v);
-  if (constraints.border == ConstraintSet::Border::fixed) fs.border_vertices = boundary;
-  s.timings.triangulate = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (options.progress) options.progress("triangulate", 1.0, options.progress_user);
-
-  finish_warp(s, constraints, options, boundary);
+  finish_mesh_solve(s, constraints, options, t0);
 
   out.deformed = mesh;
   out.deformed.V.col(0) = s.deformation.V.col(0).array() + dom.x0;

@@ -183,6 +183,25 @@ void write_planar_mesh(const std::string& path, const PlanarMesh& m) {
   auto byte = [&](int v, int c) { return static_cast<int>(std::lround(m.VC(v, c) * 255.0)); };
   std::ostringstream o;
   o.precision(17);
+  // OFF and PLY: one line per vertex (x y z [normal] [colour]), then "n id ..." per face.
+  auto vertices_and_faces = [&] {
+    for (int v = 0; v < m.V.rows(); ++v) {
+      o << m.V(v, 0) << ' ' << m.V(v, 1) << ' ' << m.V(v, 2);
+      if (vn) o << ' ' << vertex_n(v, 0) << ' ' << vertex_n(v, 1) << ' ' << vertex_n(v, 2);
+      for (int c = 0; c < m.VC.cols() && colours; ++c) {
+        if (bytes)
+          o << ' ' << byte(v, c);
+        else
+          o << ' ' << m.VC(v, c);
+      }
+      o << '\n';
+    }
+    for (const auto& f : m.faces) {
+      o << f.size();
+      for (int id : f) o << ' ' << id;
+      o << '\n';
+    }
+  };
   if (e == ".obj") {
     o << "# " << m.V.rows() << " vertices, " << m.faces.size() << " faces\n";
     for (int v = 0; v < m.V.rows(); ++v) {
@@ -208,22 +227,7 @@ void write_planar_mesh(const std::string& path, const PlanarMesh& m) {
   } else if (e == ".off") {
     o << (vn ? "N" : "") << (colours ? "C" : "") << "OFF\n"
       << m.V.rows() << ' ' << m.faces.size() << " 0\n";
-    for (int v = 0; v < m.V.rows(); ++v) {
-      o << m.V(v, 0) << ' ' << m.V(v, 1) << ' ' << m.V(v, 2);
-      if (vn) o << ' ' << vertex_n(v, 0) << ' ' << vertex_n(v, 1) << ' ' << vertex_n(v, 2);
-      for (int c = 0; c < m.VC.cols() && colours; ++c) {
-        if (bytes)
-          o << ' ' << byte(v, c);
-        else
-          o << ' ' << m.VC(v, c);
-      }
-      o << '\n';
-    }
-    for (const auto& f : m.faces) {
-      o << f.size();
-      for (int id : f) o << ' ' << id;
-      o << '\n';
-    }
+    vertices_and_faces();
   } else if (e == ".ply") {
     o << "ply\nformat ascii 1.0\nelement vertex " << m.V.rows()
       << "\nproperty double x\nproperty double y\nproperty double z\n";
@@ -235,23 +239,9 @@ void write_planar_mesh(const std::string& path, const PlanarMesh& m) {
       if (m.VC.cols() == 4) o << "property " << type << " alpha\n";
     }
     o << "element face " << m.faces.size() << "\nproperty list uchar int vertex_indices\nend_header\n";
-    for (int v = 0; v < m.V.rows(); ++v) {
-      o << m.V(v, 0) << ' ' << m.V(v, 1) << ' ' << m.V(v, 2);
-      if (vn) o << ' ' << vertex_n(v, 0) << ' ' << vertex_n(v, 1) << ' ' << vertex_n(v, 2);
-      for (int c = 0; c < m.VC.cols() && colours; ++c) {
-        if (bytes)
-          o << ' ' << byte(v, c);
-        else
-          o << ' ' << static_cast<float>(m.VC(v, c));
-      }
-      o << '\n';
-    }
-    for (const auto& f : m.faces) {
+    for (const auto& f : m.faces)
       if (f.size() > 255) throw InvalidInput(path + ": PLY faces have at most 255 corners");
-      o << f.size();
-      for (int id : f) o << ' ' << id;
-      o << '\n';
-    }
+    vertices_and_faces();
   } else {
     throw InvalidInput(path + ": unknown mesh extension (use .obj, .off or .ply)");
   }
