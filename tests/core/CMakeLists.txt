@@ -7,3 +7,10 @@ framefield_add_test(core_test
 if(TARGET framefield_warp2d)
   framefield_add_test(options_test SOURCES options_test.cpp LIBS framefield::warp2d)
 endif()
+
+# The same for the render, constraint-source, reader, parametrisation, extraction and
+# remeshing options.
+if(TARGET framefield_surface AND TARGET framefield_imageio)
+  framefield_add_test(stage_options_test SOURCES stage_options_test.cpp
+    LIBS framefield::surface framefield::imageio)
+endif()

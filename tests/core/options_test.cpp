@@ -15,31 +15,16 @@
 #include "framefield/warp2d/frame_warp.h"
 #include "framefield/warp2d/resample.h"
 #include "framefield/warp2d/triangulate.h"
+#include "option_test_util.h"
 
 using namespace framefield;
+using test::refused;
+using test::refused_field;
 
 namespace {
 
 const double kNan = std::numeric_limits<double>::quiet_NaN();
 const double kInf = std::numeric_limits<double>::infinity();
-
-// The field named by the InvalidOption that `fn` throws, or "(none)".
-std::string refused_field(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const InvalidOption& e) {
-    return e.field();
-  }
-  return "(none)";
-}
-
-// Sets a field of a copy of `base`, validates it, and returns the refused field.
-template <class Options, class Set>
-std::string refused(const Options& base, Set&& set) {
-  Options o = base;
-  set(o);
-  return refused_field([&] { o.validate(); });
-}
 
 }  // namespace
 
@@ -65,6 +50,21 @@ TEST(Options, TheChecksHoldAtTheirEnds) {
   EXPECT_THROW(require_in("O", "f", kNan, 0.0, 20.7), InvalidOption);
   EXPECT_NO_THROW(require_above_at_most("O", "f", 1.0, 0.0, 1.0));
   EXPECT_THROW(require_above_at_most("O", "f", 0.0, 0.0, 1.0), InvalidOption);
+  EXPECT_NO_THROW(require_at_least_below("O", "f", -1.0, -1.0, 1.0));
+  EXPECT_THROW(require_at_least_below("O", "f", 1.0, -1.0, 1.0), InvalidOption);
+  EXPECT_THROW(require_at_least_below("O", "f", kNan, -1.0, 1.0), InvalidOption);
+  EXPECT_NO_THROW(require_between("O", "f", 89.99, -90.0, 90.0));
+  EXPECT_THROW(require_between("O", "f", -90.0, -90.0, 90.0), InvalidOption);
+  EXPECT_THROW(require_between("O", "f", kNan, -90.0, 90.0), InvalidOption);
+  EXPECT_NO_THROW(require_finite("O", "f", -1e300));
+  EXPECT_THROW(require_finite("O", "f", kInf), InvalidOption);
+  EXPECT_THROW(require_finite("O", "f", kNan), InvalidOption);
+  try {
+    require_int_in("O", "f", 0, 1, std::numeric_limits<long long>::max());
+    ADD_FAILURE() << "no throw";
+  } catch (const InvalidOption& e) {
+    EXPECT_EQ(e.requirement(), "must be >= 1");
+  }
   EXPECT_NO_THROW(require_int_in("O", "f", 1, 1));
   try {
     require_int_in("O", "f", 0, 1);

@@ -274,15 +274,15 @@ TEST(SolveSurface, RefusesBadOptionsBeforeAnyWork) {
   o.progress = &StageRecord::callback;
   o.progress_user = &log;
   o.render.width = 8;
-  expect_invalid([&] { o.validate(); }, "options.width");
-  expect_invalid([&] { solve_surface(m, c, o); }, "options.width");
+  expect_invalid([&] { o.validate(); }, "options.render.width");
+  expect_invalid([&] { solve_surface(m, c, o); }, "options.render.width");
   EXPECT_TRUE(log.calls.empty());  // refused before the first stage
   o.render = HatchRenderOptions{};
   o.render.hatch.fine_ratio = 0.0;
   expect_invalid([&] { o.validate(); }, "fine_ratio");
   o.render = HatchRenderOptions{};
   o.render.light = {0.0, 0.0, 0.0};
-  expect_invalid([&] { o.validate(); }, "options.light");
+  expect_invalid([&] { o.validate(); }, "options.render.light");
   o.render = HatchRenderOptions{};
   o.interpolation.weights = static_cast<FaceWeights>(7);
   expect_invalid([&] { o.validate(); }, "options.weights");

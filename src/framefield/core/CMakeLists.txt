@@ -9,6 +9,7 @@ framefield_add_module(core
     mesh_read_obj.cpp
     mesh_read_ply.cpp
     mesh_read.cpp
+    mesh_read_options.cpp
     mesh_write.cpp
     topology.cpp
     polygon_triangulation.cpp

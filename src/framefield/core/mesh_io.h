@@ -54,6 +54,10 @@ struct MeshReadOptions {
   /// face changes; vertex ids are compacted in file order, see MeshReport::vertex_source).
   /// false: the first unused vertex is refused with InvalidInput.
   bool remove_unused_vertices = true;
+
+  /// Checks that `polygons` and `components` hold values of their enums (read_mesh_data
+  /// and read_mesh call it at entry). \throw InvalidOption naming the field.
+  void validate() const;
 };
 
 /// Raw mesh arrays as read from a file, before validation.
@@ -105,7 +109,7 @@ struct MeshReport {
 /// \throw IoError if the file cannot be opened or parsed, is truncated, has a count that
 ///   exceeds the data, an index out of range, a face with fewer than three vertices, or
 ///   (PolygonMode::refuse) a face with more than three. The message names the file and
-///   the line or element index and the field.
+///   the line or element index and the field; InvalidOption (MeshReadOptions::validate).
 MeshData read_mesh_data(const std::string& path, const MeshReadOptions& options = {});
 
 /// Reads, validates and repairs a mesh.

@@ -51,10 +51,12 @@ class Namer {
 }  // namespace
 
 MeshData read_mesh_data(const std::string& path, const MeshReadOptions& options) {
+  options.validate();
   return detail::to_mesh_data(detail::parse(path, options));
 }
 
 TriMesh read_mesh(const std::string& path, const MeshReadOptions& options, MeshReport* report) {
+  options.validate();
   const Parsed p = detail::parse(path, options);
   const Namer name(p);
   MeshReport rep;

@@ -5,6 +5,7 @@ framefield_add_module(field
     frame_field_interpolation.cpp
     detail/face_systems.cpp
     interpolation_options.cpp
+    source_options.cpp
     singularities.cpp
     constraint_sources.cpp
     curvature_field.cpp

@@ -341,10 +341,7 @@ FrameConstraints uv_jacobian_constraints(const TriMesh& mesh, const MatXd& TC, c
 FrameConstraints quad_constraints(const TriMesh& mesh, const std::vector<ConstraintQuad>& quads,
                                   const QuadConstraintOptions& options) {
   const char* fn = "quad_constraints";
-  if (!(options.max_distance > 0.0) || !std::isfinite(options.max_distance))
-    throw InvalidInput(std::string(fn) + ": options.max_distance must be finite and > 0");
-  if (!(options.min_normal_dot >= -1.0 && options.min_normal_dot < 1.0))
-    throw InvalidInput(std::string(fn) + ": options.min_normal_dot must be in [-1, 1)");
+  options.validate();
   for (size_t q = 0; q < quads.size(); ++q) {
     const auto& p = quads[q].corners;
     for (int i = 0; i < 4; ++i)

@@ -75,8 +75,12 @@ struct QuadConstraintOptions {
   /// A face is covered when its centroid's closest point P(s, t) has s, t in [0, 1],
   /// lies within max_distance * (quad diagonal) of the centroid, and the face normal
   /// agrees with the quad normal there (dot > min_normal_dot).
-  double max_distance = 0.25;
-  double min_normal_dot = 0.0;
+  double max_distance = 0.25;  ///< finite and > 0
+  double min_normal_dot = 0.0;  ///< in [-1, 1)
+
+  /// Checks the ranges above (quad_constraints calls it at entry).
+  /// \throw InvalidOption naming the first field out of range.
+  void validate() const;
 };
 
 /// Constraint-quad constraints (paper §8): for each face whose centroid projects

@@ -139,23 +139,6 @@ FaceCurvature principal_curvatures(const MatXd& X) {
   return out;
 }
 
-void check_options(const CurvatureConstraintOptions& o, const char* fn) {
-  const std::string f(fn);
-  if (!(o.anisotropy >= 0.0 && o.anisotropy <= 1.0))
-    throw InvalidInput(f + ": options.anisotropy must be in [0, 1]");
-  if (!(o.min_curvature >= 0.0) || !std::isfinite(o.min_curvature))
-    throw InvalidInput(f + ": options.min_curvature must be finite and >= 0");
-  if (!(o.min_length > 0.0 && o.min_length <= o.max_length) || !std::isfinite(o.max_length))
-    throw InvalidInput(f + ": options need 0 < min_length <= max_length (finite)");
-  if (o.smoothing < 0) throw InvalidInput(f + ": options.smoothing must be >= 0");
-  if (!(o.curvature_radius > 0.0 && o.curvature_radius <= 1.0))
-    throw InvalidInput(f + ": options.curvature_radius must be in (0, 1]");
-  if (!(o.alignment_length > 0.0 && o.alignment_length <= 1.0))
-    throw InvalidInput(f + ": options.alignment_length must be in (0, 1]");
-  if (!(o.confident_anisotropy > 0.0) || !std::isfinite(o.confident_anisotropy))
-    throw InvalidInput(f + ": options.confident_anisotropy must be finite and > 0");
-}
-
 // Angle (face basis) of the boundary edge a face is aligned to, or NaN for a face
 // without a boundary edge. Of two boundary edges the longer one wins.
 double boundary_angle(const TriMesh& mesh, int f) {
@@ -190,7 +173,7 @@ FaceCurvature face_curvature_at_scale(const TriMesh& mesh, double radius, int sm
 CurvatureField curvature_frame_field(const TriMesh& mesh,
                                      const CurvatureConstraintOptions& options) {
   const char* fn = "curvature_frame_field";
-  check_options(options, fn);
+  options.validate();
   const int nf = mesh.num_faces();
   const double diag = mesh.bbox_diagonal();
 
@@ -296,7 +279,6 @@ CurvatureField curvature_frame_field(const TriMesh& mesh,
 
 FrameConstraints curvature_constraints(const TriMesh& mesh,
                                        const CurvatureConstraintOptions& options) {
-  check_options(options, "curvature_constraints");
   return curvature_frame_field(mesh, options).constraints;
 }
 

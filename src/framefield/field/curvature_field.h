@@ -59,6 +59,12 @@ struct CurvatureConstraintOptions {
   /// Curvature anisotropy |k_max - k_min| * bbox_diagonal at which the confidence is
   /// 1/2: confidence = a^2 / (a^2 + confident_anisotropy^2), > 0.
   double confident_anisotropy = 4.0;
+
+  /// Checks the ranges documented above (min_length finite and > 0, max_length finite and
+  /// >= min_length); curvature_frame_field and curvature_constraints call it at entry,
+  /// the command lines after parsing their flags.
+  /// \throw InvalidOption naming the first field out of range.
+  void validate() const;
 };
 
 /// A dense frame field from curvature, and where it is trusted.

@@ -7,7 +7,7 @@ find_package(PNG REQUIRED)
 find_package(JPEG REQUIRED)
 
 framefield_add_module(imageio
-  SOURCES image_io.cpp pixel_ops.cpp pnm_io.cpp png_io.cpp jpeg_io.cpp
+  SOURCES image_io.cpp image_read_options.cpp pixel_ops.cpp pnm_io.cpp png_io.cpp jpeg_io.cpp
   PUBLIC_DEPS framefield::core
   PRIVATE_DEPS PNG::PNG JPEG::JPEG ${CMAKE_DL_LIBS})
 

@@ -105,6 +105,7 @@ void check_exists(const std::string& path) {
 }  // namespace
 
 Image read_image(const std::string& path, const ImageReadOptions& options) {
+  options.validate();
   check_exists(path);
   if (is_pnm_path(path))
     if (std::optional<Image> pnm = read_pnm(path, options)) return std::move(*pnm);
@@ -152,6 +153,7 @@ void check_warp_map_format(const std::string& path) {
 }
 
 WarpMap read_warp_map(const std::string& path, const ImageReadOptions& options) {
+  options.validate();
   check_exists(path);
   WarpMap map;
   std::string error;

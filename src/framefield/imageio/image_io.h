@@ -31,8 +31,8 @@ constexpr std::int64_t kDefaultMaxPixels = std::int64_t{1} << 28;
 
 /// Limits on what the readers accept.
 struct ImageReadOptions {
-  /// Largest width x height read, pixels; a larger image (or warp map) is refused
-  /// before any pixel memory is allocated.
+  /// Largest width x height read, pixels, >= 1 (the type's maximum: no limit); a larger
+  /// image (or warp map) is refused before any pixel memory is allocated.
   std::int64_t max_pixels = kDefaultMaxPixels;
   /// How the caller lets a user raise the limit (e.g. "--max-pixels"), named in the
   /// message when it is hit; empty: not named.
@@ -40,6 +40,10 @@ struct ImageReadOptions {
   /// PNG and JPEG through the codecs built in (libpng, libjpeg), which decode as the general
   /// reader does without loading it; false: through OpenImageIO (tests compare the two).
   bool builtin_codecs = true;
+
+  /// Checks the range of max_pixels (read_image and read_warp_map call it at entry, the
+  /// command lines after parsing their flags). \throw InvalidOption naming the field.
+  void validate() const;
 };
 
 /// Refuses a width x height image above options.max_pixels (or whose size overflows)
@@ -61,7 +65,7 @@ inline void check_pixel_limit(const std::string& path, std::int64_t width, std::
 /// the EXIF orientation applied and the ICC profile kept.
 /// \throw IoError naming the file: missing, unreadable, malformed, truncated or damaged
 ///   (also when the decoder reports damage after decoding, as libjpeg does for a
-///   truncated JPEG), or above the pixel limit.
+///   truncated JPEG), or above the pixel limit; InvalidOption (ImageReadOptions::validate).
 Image read_image(const std::string& path, const ImageReadOptions& options = {});
 
 /// Writes an image; the format follows the extension. The file is written under a
@@ -86,7 +90,7 @@ void write_warp_map(const std::string& path, const WarpMap& map);
 
 /// Reads a map written by write_warp_map. \throw IoError naming the file if it cannot be read,
 /// has no "x" and "y" channels, lacks the source size attributes, or the map or the source
-/// it records is above options.max_pixels.
+/// it records is above options.max_pixels; InvalidOption (ImageReadOptions::validate).
 WarpMap read_warp_map(const std::string& path, const ImageReadOptions& options = {});
 
 }  // namespace framefield

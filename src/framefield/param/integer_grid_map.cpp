@@ -56,17 +56,7 @@ void validate(const TriMesh& mesh, const MatXd& dir, double h, const IntegerGrid
   if (mesh.bbox_diagonal() / h > 0.25 * kMaxCells)
     throw InvalidInput(fn + "the edge length h = " + std::to_string(h) +
                        " is too small for the mesh (more than 2^28 cells across it)");
-  if (!std::isfinite(o.singular_fan_weight) || o.singular_fan_weight < 1.0 ||
-      o.singular_fan_weight > 1e6)
-    throw InvalidInput(fn + "options.singular_fan_weight must be in [1, 1e6], got " +
-                       std::to_string(o.singular_fan_weight));
-  if (o.stiffening_rounds < 0 || o.stiffening_rounds > 100)
-    throw InvalidInput(fn + "options.stiffening_rounds must be in [0, 100], got " +
-                       std::to_string(o.stiffening_rounds));
-  if (!std::isfinite(o.stiffening_threshold) || !(o.stiffening_threshold > 0.0) ||
-      o.stiffening_threshold > 1e6)
-    throw InvalidInput(fn + "options.stiffening_threshold must be in (0, 1e6], got " +
-                       std::to_string(o.stiffening_threshold));
+  o.validate();
 }
 
 struct Solution {

@@ -77,6 +77,10 @@ struct IntegerGridOptions {
   /// Optional progress report (stage "parametrize").
   ProgressCallback progress = nullptr;
   void* progress_user = nullptr;
+
+  /// Checks the ranges documented above (integer_grid_map calls it at entry, the command
+  /// lines after parsing their flags). \throw InvalidOption naming the first field out of range.
+  void validate() const;
 };
 
 /// Integer-grid map of `mesh` aligned to a cross field with cells of edge length h.

@@ -5,5 +5,6 @@ framefield_add_module(quad
     grid_trace.cpp
     grid_graph.cpp
     extract_quads.cpp
+    extraction_options.cpp
     quad_mesh.cpp
   PUBLIC_DEPS framefield::core)

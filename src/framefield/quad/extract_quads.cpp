@@ -138,12 +138,7 @@ void walk_faces(const GridGraph& graph, std::vector<std::vector<int>>& faces) {
 
 QuadExtraction extract_quads(const TriMesh& mesh, const MatXd& corner_uv,
                              const QuadExtractionOptions& options) {
-  if (options.max_grid_points < 1)
-    throw InvalidInput("extract_quads: max_grid_points must be positive, got " +
-                       std::to_string(options.max_grid_points));
-  if (!(options.boundary_corner_degrees >= 0.0 && options.boundary_corner_degrees <= 180.0))
-    throw InvalidInput("extract_quads: boundary_corner_degrees must be in [0, 180], got " +
-                       std::to_string(options.boundary_corner_degrees));
+  options.validate();
   const GridMap map = make_grid_map(mesh, corner_uv, options.seam_tolerance);
   GridGraph graph =
       build_grid_graph(mesh, map, options.max_grid_points, options.boundary_corner_degrees);

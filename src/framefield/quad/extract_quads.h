@@ -23,7 +23,11 @@ struct QuadExtractionOptions {
   /// In [0, 180].
   double boundary_corner_degrees = 30.0;
   /// Refuse maps with more grid points than this (a wrong scale, or a hostile input).
-  long long max_grid_points = 50000000;
+  long long max_grid_points = 50000000;  ///< >= 1
+
+  /// Checks the ranges above (extract_quads calls it at entry).
+  /// \throw InvalidOption naming the first field out of range.
+  void validate() const;
 };
 
 struct QuadExtractionStats {

@@ -6,6 +6,7 @@
 framefield_add_module(render
   SOURCES
     hatch_uv.cpp
+    render_options.cpp
     stroke_texture.cpp
     hatch_shading.cpp
     hatch.cpp

@@ -197,7 +197,7 @@ HatchOptions picture_hatch_options(std::int64_t width, std::int64_t height) {
 Image hatch_image(const Image& background, const TriMesh& mesh, const FrameField& field,
                   const HatchOptions& options) {
   check_background(background, "hatch_image");
-  check_hatch_options(options, "hatch_image");
+  options.validate();
   if (mesh.num_faces() == 0) throw InvalidInput("hatch_image: mesh has no faces");
   const double tol = 1e-9 * std::max(1.0, mesh.bbox_diagonal());
   for (int v = 0; v < mesh.num_vertices(); ++v)

@@ -35,6 +35,12 @@ struct HatchOptions {
   double stroke_length = 1.5;  ///< strokes style: mean stroke length in units of the spacing
   unsigned seed = 1;           ///< strokes style: seed of the dart throwing
   int threads = 0;             ///< hatch_image: threads shading bands of rows (0: all cores)
+
+  /// Checks the ranges: spacing, thick_width and thin_width finite and > 0, fine_ratio in
+  /// (0, 1], stroke_length in (0, 8], threads >= 0, style a HatchStyle (hatch_image and
+  /// HatchShader call it at entry, the command lines after parsing their flags).
+  /// \throw InvalidOption naming the first field out of range.
+  void validate() const;
 };
 
 /// Draws the hatching of `field` over `background`.
@@ -51,7 +57,7 @@ struct HatchOptions {
 /// \return an RGB u8 image (RGBA u8 if the background has alpha) of the background's size.
 /// \throw InvalidInput naming the argument: empty background or a data size that does
 ///   not match its header, a mesh that is not planar (z != 0), a field whose size is
-///   not #F or with a non-finite or non-SPD face, or options out of range.
+///   not #F or with a non-finite or non-SPD face; InvalidOption (HatchOptions::validate).
 Image hatch_image(const Image& background, const TriMesh& mesh, const FrameField& field,
                   const HatchOptions& options = {});
 
@@ -63,10 +69,5 @@ Image hatch_image(const Image& background, const TriMesh& mesh, const FrameField
 /// lines would blur into a tone. The other options are the defaults.
 /// \throw InvalidInput if a size is not positive.
 HatchOptions picture_hatch_options(std::int64_t width, std::int64_t height);
-
-/// Checks the options (positive finite spacing and widths, fine_ratio in (0, 1],
-/// stroke_length in (0, 8], threads >= 0). `who` names the calling function in the message.
-/// \throw InvalidInput naming the option.
-void check_hatch_options(const HatchOptions& options, const char* who);
 
 }  // namespace framefield

@@ -19,23 +19,6 @@ namespace {
 constexpr const char* kWho = "render_hatched_mesh";
 constexpr int kBandRows = 32;  // picture rows rasterised together (bounds the sample buffers)
 
-[[noreturn]] void bad_option(const char* who, const char* name, double value, const char* range) {
-  throw InvalidInput(std::string(who) + ": options." + name + " must be " + range + ", got " +
-                     std::to_string(value));
-}
-
-void check_camera_options(const HatchRenderOptions& o, const char* who) {
-  if (o.width < 16 || o.width > 16384) bad_option(who, "width", o.width, "in [16, 16384]");
-  if (!std::isfinite(o.yaw_deg)) bad_option(who, "yaw_deg", o.yaw_deg, "finite");
-  if (!(o.pitch_deg > -90.0 && o.pitch_deg < 90.0))
-    bad_option(who, "pitch_deg", o.pitch_deg, "in (-90, 90)");
-  if (!(o.distance >= 0.0) || !std::isfinite(o.distance))
-    bad_option(who, "distance", o.distance, "0 (automatic) or positive and finite");
-  if (!(o.fov_deg >= 1.0 && o.fov_deg <= 120.0))
-    bad_option(who, "fov_deg", o.fov_deg, "in [1, 120]");
-  if (!(o.margin >= 0.0 && o.margin <= 0.4)) bad_option(who, "margin", o.margin, "in [0, 0.4]");
-}
-
 void check_mesh(const TriMesh& mesh, const char* who) {
   const int nf = mesh.num_faces();
   if (nf == 0) throw InvalidInput(std::string(who) + ": mesh has no faces");
@@ -105,17 +88,6 @@ HatchOptions default_surface_hatch_options() {
   return o;
 }
 
-void check_render_options(const HatchRenderOptions& o, const char* who) {
-  check_camera_options(o, who);
-  if (o.supersampling < 1 || o.supersampling > 8)
-    bad_option(who, "supersampling", o.supersampling, "in [1, 8]");
-  const Vec3 light(o.light[0], o.light[1], o.light[2]);
-  if (!light.allFinite() || !(light.norm() > 0.0))
-    throw InvalidInput(std::string(who) + ": options.light must be finite and non-zero");
-  if (!(o.ambient >= 0.0 && o.ambient <= 1.0)) bad_option(who, "ambient", o.ambient, "in [0, 1]");
-  check_hatch_options(o.hatch, (std::string(who) + " (options.hatch)").c_str());
-}
-
 Vec2 RenderCamera::project(const Vec3& p, double* depth) const {
   const Vec3 q = p - eye;
   const double z = q.dot(forward);
@@ -125,7 +97,7 @@ Vec2 RenderCamera::project(const Vec3& p, double* depth) const {
 
 RenderCamera make_render_camera(const TriMesh& mesh, const HatchRenderOptions& o) {
   const char* who = "make_render_camera";
-  check_camera_options(o, who);
+  o.validate();
   if (mesh.num_vertices() == 0 || mesh.V.cols() != 3)
     throw InvalidInput(std::string(who) + ": mesh has no vertices or V is not #V x 3");
   if (!mesh.V.allFinite()) throw InvalidInput(std::string(who) + ": mesh has non-finite vertices");
@@ -180,7 +152,7 @@ double hatch_unit_length(const TriMesh& mesh, const FrameField& field, double sp
 
 Image render_hatched_mesh(const TriMesh& mesh, const FrameField& field,
                           const HatchRenderOptions& o) {
-  check_render_options(o, kWho);
+  o.validate();
   const Vec3 light_cam(o.light[0], o.light[1], o.light[2]);
   check_mesh(mesh, kWho);
   check_hatch_field(mesh, field, kWho);

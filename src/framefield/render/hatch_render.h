@@ -50,12 +50,14 @@ struct HatchRenderOptions {
   double ambient = 0.3;  ///< Lambert: colour = base * (ambient + (1 - ambient) max(0, n.l)), [0, 1]
   std::array<std::uint8_t, 3> base_color{225, 225, 225};  ///< RGB of the surface
   std::array<std::uint8_t, 3> background{255, 255, 255};  ///< RGB where no face is seen
-};
 
-/// Checks every option against the range documented on it (`hatch` by
-/// check_hatch_options). `who` names the caller in the message.
-/// \throw InvalidInput naming the option ("who: options.width must be ...").
-void check_render_options(const HatchRenderOptions& options, const char* who);
+  /// Checks every option against the range documented on it (`hatch` by
+  /// HatchOptions::validate, named "hatch.<field>"); whether `distance` exceeds the
+  /// bounding sphere depends on the mesh and is checked by make_render_camera. Every
+  /// function taking these options calls it at entry, the command lines after parsing.
+  /// \throw InvalidOption naming the first field out of range.
+  void validate() const;
+};
 
 /// The perspective camera of a picture.
 struct RenderCamera {

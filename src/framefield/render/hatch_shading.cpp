@@ -51,24 +51,8 @@ double mean_ink(double spacing_px, double width) {
 
 }  // namespace
 
-void check_hatch_options(const HatchOptions& o, const char* who) {
-  auto bad = [&](const char* name, double value, const char* range) {
-    throw InvalidInput(std::string(who) + ": options." + name + " must be " + range + ", got " +
-                       std::to_string(value));
-  };
-  if (!(o.spacing > 0.0) || !std::isfinite(o.spacing)) bad("spacing", o.spacing, "> 0 and finite");
-  if (!(o.fine_ratio > 0.0 && o.fine_ratio <= 1.0)) bad("fine_ratio", o.fine_ratio, "in (0, 1]");
-  if (!(o.thick_width > 0.0) || !std::isfinite(o.thick_width))
-    bad("thick_width", o.thick_width, "> 0 and finite");
-  if (!(o.thin_width > 0.0) || !std::isfinite(o.thin_width))
-    bad("thin_width", o.thin_width, "> 0 and finite");
-  if (!(o.stroke_length > 0.0 && o.stroke_length <= 8.0))
-    bad("stroke_length", o.stroke_length, "in (0, 8]");
-  if (o.threads < 0) bad("threads", o.threads, ">= 0 (0: all cores)");
-}
-
 HatchShader::HatchShader(const HatchOptions& options) : options_(options) {
-  check_hatch_options(options, "HatchShader");
+  options.validate();
   if (options.style == HatchStyle::strokes)
     for (int l = 0; l < 2; ++l) {
       StrokeTextureOptions t;

@@ -20,7 +20,7 @@ struct HatchInk {
 /// Evaluates the hatching of a pixel from its hatch coordinates.
 class HatchShader {
  public:
-  /// \throw InvalidInput on bad options (check_hatch_options).
+  /// \throw InvalidOption on bad options (HatchOptions::validate).
   explicit HatchShader(const HatchOptions& options);
 
   /// \param uv hatch coordinates of the pixel centre in layer 0 and layer 1.

@@ -49,17 +49,7 @@ double segment_distance(const Vec2& a, const Vec2& b) {
 }  // namespace
 
 StrokeTexture::StrokeTexture(const StrokeTextureOptions& o) {
-  if (o.tile < 1 || o.tile > 256)
-    throw InvalidInput("StrokeTexture: options.tile must be in [1, 256], got " +
-                       std::to_string(o.tile));
-  if (!(o.length > 0.0) || !(o.length <= o.tile))
-    throw InvalidInput("StrokeTexture: options.length must be in (0, tile], got " +
-                       std::to_string(o.length));
-  if (!(o.length_jitter >= 0.0 && o.length_jitter < 1.0))
-    throw InvalidInput("StrokeTexture: options.length_jitter must be in [0, 1)");
-  if (!(o.angle_jitter_deg >= 0.0 && o.angle_jitter_deg <= 45.0))
-    throw InvalidInput("StrokeTexture: options.angle_jitter_deg must be in [0, 45]");
-  if (o.max_failures < 1) throw InvalidInput("StrokeTexture: options.max_failures must be >= 1");
+  o.validate();
   tile_ = o.tile;
 
   // Dart throwing of centres with the anisotropic distance, then lengths chosen so

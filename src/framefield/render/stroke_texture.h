@@ -36,6 +36,11 @@ struct StrokeTextureOptions {
   double angle_jitter_deg = 3.0;  ///< spread of the stroke angles around the x axis
   int max_failures = 3000;        ///< dart throwing stops after this many rejections in a row
   unsigned seed = 1;
+
+  /// Checks the ranges: tile in [1, 256], length in (0, tile], length_jitter in [0, 1),
+  /// angle_jitter_deg in [0, 45], max_failures >= 1 (StrokeTexture calls it).
+  /// \throw InvalidOption naming the first field out of range.
+  void validate() const;
 };
 
 /// Strokes along texture x whose total length per unit area is 1, so that the
@@ -43,7 +48,7 @@ struct StrokeTextureOptions {
 /// anisotropic blue-noise distance: (dx / length)^2 + (dy / gap)^2 >= 1 (periodic).
 class StrokeTexture {
  public:
-  /// \throw InvalidInput on out-of-range options (tile < 1, length <= 0, ...).
+  /// \throw InvalidOption on out-of-range options (StrokeTextureOptions::validate).
   explicit StrokeTexture(const StrokeTextureOptions& options = {});
 
   struct Stroke {

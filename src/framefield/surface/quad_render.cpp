@@ -90,7 +90,7 @@ Rgb area_color(double t) {  // t in [0, 1]: blue -> white -> red
 
 Image render_quad_mesh(const QuadMesh& q, const TriMesh& surface,
                        const HatchRenderOptions& o) {
-  check_render_options(o, "render_quad_mesh");
+  o.validate();
   const RenderCamera cam = make_render_camera(surface, o);
   const MatXi T = triangulate_quads(q);
   for (int t = 0; t < T.rows(); ++t)

@@ -16,7 +16,7 @@
 namespace framefield {
 
 /// RGB u8, options.width square (camera, light, ambient, background of `options`).
-/// \throw InvalidInput on bad options (check_render_options), an empty or non-finite
+/// \throw InvalidInput on bad options (HatchRenderOptions::validate), an empty or non-finite
 ///   surface, or a quad mesh naming a vertex out of range.
 Image render_quad_mesh(const QuadMesh& quads, const TriMesh& surface,
                        const HatchRenderOptions& options = {});

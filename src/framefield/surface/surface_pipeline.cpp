@@ -3,6 +3,7 @@
 #include <chrono>
 #include <string>
 
+#include "framefield/core/detail/option_checks.h"
 #include "framefield/core/error.h"
 #include "framefield/core/laplacian.h"
 #include "framefield/render/deformed_hatch.h"
@@ -25,7 +26,7 @@ void report(ProgressCallback progress, void* user, const char* stage, double fra
 void SurfaceOptions::validate() const {
   interpolation.validate();
   deform.validate();
-  check_render_options(render, "SurfaceOptions (options.render)");
+  detail::validate_member("SurfaceOptions", "render", [&] { render.validate(); });
 }
 
 SurfaceSolution solve_surface(const TriMesh& mesh, const FrameConstraints& constraints,
@@ -66,7 +67,7 @@ SurfaceSolution solve_surface(const TriMesh& mesh, const FrameConstraints& const
 
 SurfacePictures render_surface_hatching(SurfaceSolution& s, const HatchRenderOptions& options,
                                         ProgressCallback progress, void* progress_user) {
-  check_render_options(options, "render_surface_hatching");
+  options.validate();
   report(progress, progress_user, "hatch", 0.0);
   const auto t0 = Clock::now();
   SurfacePictures pictures;

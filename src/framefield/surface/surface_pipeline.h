@@ -46,8 +46,9 @@ struct SurfaceOptions {
   bool skip_deform = false;
 
   /// Checks the options of every stage before any runs: InterpolationOptions::validate(),
-  /// DeformOptions::validate() and `render` by check_render_options. solve_surface calls it
-  /// first. \throw InvalidInput (InvalidOption for the first two) naming the option.
+  /// DeformOptions::validate() and HatchRenderOptions::validate() of `render` (its fields
+  /// named "render.<field>"). solve_surface calls it first.
+  /// \throw InvalidOption naming the first field out of range.
   void validate() const;
 };
 
@@ -94,7 +95,7 @@ struct SurfacePictures {
 
 /// Draws both pictures of a solution; adds the time to solution.timings.hatch and
 /// reports the stage "hatch" (0, then 1) through `progress` if given.
-/// \throw InvalidInput on bad options (check_render_options) or if the deformed mesh
+/// \throw InvalidInput on bad options (HatchRenderOptions::validate) or if the deformed mesh
 ///   has a degenerate face (named "deformed mesh: face f").
 SurfacePictures render_surface_hatching(SurfaceSolution& solution,
                                         const HatchRenderOptions& options = {},

@@ -22,21 +22,6 @@ void report(const RemeshOptions& o, const char* stage, double fraction) {
 
 }  // namespace
 
-void RemeshOptions::validate() const {
-  if (!std::isfinite(target_quads) || target_quads < 0.0)
-    throw InvalidInput("RemeshOptions: target_quads must be finite and >= 0");
-  if (target_quads > 0.0 && target_quads < 1.0)
-    throw InvalidInput("RemeshOptions: target_quads must be at least 1");
-  if (target_quads > 1e8)
-    throw InvalidInput("RemeshOptions: target_quads must be at most 1e8");
-  if (!std::isfinite(edge_length) || edge_length < 0.0)
-    throw InvalidInput("RemeshOptions: edge_length must be finite and >= 0");
-  if (target_quads > 0.0 && edge_length > 0.0)
-    throw InvalidInput("RemeshOptions: give target_quads or edge_length, not both");
-  if (cross.weights != FaceWeights::uniform && cross.weights != FaceWeights::geometric)
-    throw InvalidInput("RemeshOptions: cross.weights is not a FaceWeights value");
-}
-
 RemeshSolution remesh_surface(const SurfaceSolution& s, const RemeshOptions& options) {
   options.validate();
   RemeshSolution r;

@@ -46,8 +46,11 @@ struct RemeshOptions {
   ProgressCallback progress = nullptr;
   void* progress_user = nullptr;
 
-  /// \throw InvalidInput naming the option: a size not finite or < 0, both sizes given,
-  ///   target_quads in (0, 1), or options of the stages out of their range.
+  /// Checks the ranges: target_quads 0 or in [1, 1e8], edge_length finite and >= 0, not
+  /// both > 0, and the options of the stages (`cross.weights`, IntegerGridOptions::validate
+  /// of `grid` and QuadExtractionOptions::validate of `extraction`, named "grid.<field>"
+  /// and "extraction.<field>"). remesh_surface calls it at entry, framequad after parsing.
+  /// \throw InvalidOption naming the first field out of range.
   void validate() const;
 };
 

@@ -52,11 +52,35 @@ inline void require_above_at_most(const char* owner, const char* field, double v
                         option_value(v));
 }
 
-/// An integer in [lo, hi]; "must be >= lo" when hi is the type's maximum.
+/// `v` in [lo, hi) (so finite).
+inline void require_at_least_below(const char* owner, const char* field, double v, double lo,
+                                   double hi) {
+  if (!(v >= lo && v < hi))
+    throw InvalidOption(owner, field,
+                        "must be in [" + option_value(lo) + ", " + option_value(hi) + ")",
+                        option_value(v));
+}
+
+/// `v` in (lo, hi) (so finite).
+inline void require_between(const char* owner, const char* field, double v, double lo, double hi) {
+  if (!(v > lo && v < hi))
+    throw InvalidOption(owner, field,
+                        "must be in (" + option_value(lo) + ", " + option_value(hi) + ")",
+                        option_value(v));
+}
+
+/// `v` finite.
+inline void require_finite(const char* owner, const char* field, double v) {
+  if (!std::isfinite(v)) throw InvalidOption(owner, field, "must be finite", option_value(v));
+}
+
+/// An integer in [lo, hi]; "must be >= lo" when hi is the maximum of int or long long.
 inline void require_int_in(const char* owner, const char* field, long long v, long long lo,
                            long long hi = std::numeric_limits<int>::max()) {
   if (v >= lo && v <= hi) return;
-  const std::string range = hi == std::numeric_limits<int>::max()
+  const bool unbounded =
+      hi == std::numeric_limits<int>::max() || hi == std::numeric_limits<long long>::max();
+  const std::string range = unbounded
                                 ? "must be >= " + option_value(lo)
                                 : "must be in [" + option_value(lo) + ", " + option_value(hi) + "]";
   throw InvalidOption(owner, field, range, option_value(v));
