@@ -21,6 +21,18 @@ constexpr int kExitUsage = 1;   ///< bad flags or flag values
 constexpr int kExitInput = 2;   ///< bad input or an I/O error
 constexpr int kExitSolver = 3;  ///< a solver failed
 
+#ifdef FRAMEFIELD_VERSION
+/// The set-up every framefield command line shares, done before its flags are added: the
+/// description "<name> <version>: <what>", the defaults shown in --help, and --version
+/// printing "<name> <version>".
+inline void init_app(CLI::App& app, const std::string& name, const std::string& what) {
+  const std::string id = name + " " FRAMEFIELD_VERSION;
+  app.description(id + ": " + what);
+  app.option_defaults()->always_capture_default();
+  app.set_version_flag("--version", id);
+}
+#endif
+
 /// Parses the command line with `validate` run after parsing (it throws
 /// CLI::ValidationError for combinations CLI11 cannot express); then runs `run`,
 /// mapping framefield::SolverError to 3 and every other error to 2, each with one

@@ -58,22 +58,18 @@ void add_flags(CLI::App& app, Args& a) {
   app.add_option("-o,--output", a.output,
                  "Write the quad mesh (OBJ) on the input surface");
   auto* nq = app.add_option("--quads", a.remesh.target_quads,
-                            "About this many quads (measured on the deformed mesh; default 3000)")
-                 ->check(ff::app::finite_range(1.0, 1e8));
+                            "About this many quads (measured on the deformed mesh; default 3000)");
   auto* el = app.add_option("--edge-length", a.remesh.edge_length,
                             "Quad edge length in frames (deformed-mesh units; with --uniform, "
-                            "input-mesh units)")
-                 ->check(ff::app::finite_range(1e-12, 1e12));
+                            "input-mesh units)");
   nq->excludes(el);
   app.add_flag("--uniform", a.remesh.uniform,
                "No deformation: quads of one global size along the nearest cross field "
                "(the MIQ comparison)");
   app.add_option("--stiffening-rounds", a.remesh.grid.stiffening_rounds,
-                 "Parametrisation: re-solves with stiffened faces while some flip")
-      ->check(CLI::Range(0, 100));
+                 "Parametrisation: re-solves with stiffened faces while some flip");
   app.add_option("--singular-fan-weight", a.remesh.grid.singular_fan_weight,
-                 "Parametrisation: initial weight of the faces around singular vertices")
-      ->check(ff::app::finite_range(1.0, 1e6));
+                 "Parametrisation: initial weight of the faces around singular vertices");
   app.add_option("--render", a.render,
                  "Write a picture of the quads over the surface (faces coloured by area, "
                  "irregular vertices marked)");
@@ -91,16 +87,12 @@ void add_flags(CLI::App& app, Args& a) {
   app.add_option("--uv-scale", a.uv_scale, "UV length of one cell for --uv-jacobian")
       ->check(ff::app::finite_range(1e-9, 1e9));
   app.add_option("--anisotropy", a.curvature_options.anisotropy,
-                 "--curvature: minimum (|k1| - |k2|) / |k1| of a constrained face")
-      ->check(ff::app::finite_range(0.0, 1.0));
+                 "--curvature: minimum (|k1| - |k2|) / |k1| of a constrained face");
   app.add_flag("--keep-largest-component", a.keep_largest,
                "Keep only the largest connected component instead of refusing the mesh");
-  app.add_option("--yaw", a.options.render.yaw_deg, "Camera yaw of the pictures, degrees")
-      ->check(ff::app::finite_range(-360.0, 360.0));
-  app.add_option("--pitch", a.options.render.pitch_deg, "Camera pitch of the pictures, degrees")
-      ->check(ff::app::finite_range(-89.0, 89.0));
-  app.add_option("--size", a.options.render.width, "Width and height of the pictures, pixels")
-      ->check(CLI::Range(16, 16384));
+  app.add_option("--yaw", a.options.render.yaw_deg, "Camera yaw of the pictures, degrees");
+  app.add_option("--pitch", a.options.render.pitch_deg, "Camera pitch of the pictures, degrees");
+  app.add_option("--size", a.options.render.width, "Width and height of the pictures, pixels");
   app.add_flag("-q,--quiet", a.quiet, "Print nothing but errors");
   app.add_flag("-v,--verbose", a.verbose, "Print every stage");
 }
@@ -267,9 +259,10 @@ int run(const Args& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"framequad " FRAMEFIELD_VERSION
-               ": pure-quad remeshing of triangle meshes along a frame field (interpolation, "
-               "frame-driven deformation, integer-grid map, quads; cross-hatching pictures)."};
+  CLI::App app;
+  ff::app::init_app(app, "framequad",
+                    "pure-quad remeshing of triangle meshes along a frame field (interpolation, "
+                    "frame-driven deformation, integer-grid map, quads; cross-hatching pictures).");
   app.footer(
       "Examples:\n"
       "  framequad meshes/bumpy_cube.off -c meshes/bumpy_cube_frame_constraints.txt -o cube.obj "
@@ -280,8 +273,6 @@ int main(int argc, char** argv) {
       "            --hatch cube.png --stats cube.json\n"
       "  framequad meshes/hand.off --curvature --field-only --deformed-out hand_deformed.obj\n\n"
       "Exit codes: 0 ok, 1 usage error, 2 bad input or I/O error, 3 solver failure.");
-  app.option_defaults()->always_capture_default();
-  app.set_version_flag("--version", "framequad " FRAMEFIELD_VERSION);
   Args args;
   add_flags(app, args);
   return ff::app::main_guarded(
@@ -307,7 +298,18 @@ int main(int argc, char** argv) {
           throw CLI::ValidationError("--uniform",
                                      "--uniform does not deform; drop --deformed-out");
         // The library's own checks of what the flags wrote, named by their flags.
-        ff::app::validate_options(ff::app::deform_flag_names(), [&] { args.options.validate(); });
+        std::map<std::string, std::string> flags = ff::app::deform_flag_names();
+        flags.insert({{"render.yaw_deg", "--yaw"},
+                      {"render.pitch_deg", "--pitch"},
+                      {"render.width", "--size"}});
+        ff::app::validate_options(flags, [&] { args.options.validate(); });
+        ff::app::validate_options({{"target_quads", "--quads"},
+                                   {"edge_length", "--edge-length"},
+                                   {"grid.stiffening_rounds", "--stiffening-rounds"},
+                                   {"grid.singular_fan_weight", "--singular-fan-weight"}},
+                                  [&] { args.remesh.validate(); });
+        ff::app::validate_options({{"anisotropy", "--anisotropy"}},
+                                  [&] { args.curvature_options.validate(); });
       },
       [&] { return run(args); });
 }

@@ -108,17 +108,16 @@ int run(const Args& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"frameview " FRAMEFIELD_VERSION
-               ": place frame constraints on an image by mouse and watch the frame field and "
-               "the warp follow live."};
+  CLI::App app;
+  ff::app::init_app(app, "frameview",
+                    "place frame constraints on an image by mouse and watch the frame field and "
+                    "the warp follow live.");
   app.footer(
       "Examples:\n"
       "  frameview images/astronaut.png -c images/astronaut_magnify.json\n"
       "  frameview photo.jpg --script events.txt --screenshot window.png\n\n"
       "Exit codes: 0 ok, 1 usage error, 2 bad input or I/O error (with --script: any error "
       "shown during the run).");
-  app.option_defaults()->always_capture_default();
-  app.set_version_flag("--version", "frameview " FRAMEFIELD_VERSION);
   Args a;
   app.add_option("image", a.image, "Source image (PNG, JPEG, TIFF, EXR, PPM, ...)");
   app.add_option("-c,--constraints", a.constraints,

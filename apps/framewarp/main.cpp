@@ -213,8 +213,7 @@ void add_flags(CLI::App& app, Args& a) {
                "Do not limit the deformation steps that would invert triangles");
   app.add_option("--threads", o.resample.threads, "Resampling threads (0: all cores)");
   app.add_option("--max-pixels", a.max_pixels,
-                 "Refuse images above this many pixels (input, --map-in map, output canvas)")
-      ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 40));
+                 "Refuse images above this many pixels (input, --map-in map, output canvas)");
   app.add_flag("-q,--quiet", a.quiet, "Print nothing but errors");
   app.add_flag("-v,--verbose", a.verbose, "Print every stage and every constraint's error");
 }
@@ -455,12 +454,13 @@ int run(Args& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
-      "framewarp " FRAMEFIELD_VERSION
-      ": warp an image with sparse frame constraints (local scale, anisotropy, skew, "
+  CLI::App app;
+  ff::app::init_app(
+      app, "framewarp",
+      "warp an image with sparse frame constraints (local scale, anisotropy, skew, "
       "orientation).\nThe constraints are interpolated into a smooth frame field, the image mesh "
       "is deformed so that\nevery constrained region gets its requested stretch, and the image is "
-      "resampled through it."};
+      "resampled through it.");
   app.footer(
       "Examples:\n"
       "  framewarp images/astronaut.png -c images/astronaut_magnify.json -o warped.png\n"
@@ -468,8 +468,6 @@ int main(int argc, char** argv) {
       "  framewarp labels.png --map-in warp.exr --interp nearest -o labels_warped.png\n"
       "  framewarp plate.obj -c c.json -o plate_warped.obj --stats s.json --edges edges.png\n\n"
       "Exit codes: 0 ok, 1 usage error, 2 bad input or I/O error, 3 solver failure.");
-  app.option_defaults()->always_capture_default();
-  app.set_version_flag("--version", "framewarp " FRAMEFIELD_VERSION);
   Args args;
   add_flags(app, args);
   return ff::app::main_guarded(
@@ -503,6 +501,9 @@ int main(int argc, char** argv) {
                       {"triangulate.min_angle_deg", "--min-angle"},
                       {"resample.threads", "--threads"}});
         ff::app::validate_options(flags, [&] { args.options.validate(); });
+        ff::ImageReadOptions limits;
+        limits.max_pixels = args.max_pixels;
+        ff::app::validate_options({{"max_pixels", "--max-pixels"}}, [&] { limits.validate(); });
       },
       [&] { return run(args); });
 }

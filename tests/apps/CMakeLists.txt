@@ -67,3 +67,10 @@ if(TARGET frameview)
     TIMEOUT 600)
   add_dependencies(frameview_test frameview framewarp)
 endif()
+
+# The options' ranges (each options struct's validate()) refused by the command lines
+# with the message naming the user's flag.
+if(TARGET framewarp AND TARGET framequad)
+  framefield_add_test(app_option_flags_test SOURCES app_option_flags_test.cpp)
+  add_dependencies(app_option_flags_test framewarp framequad)
+endif()
