@@ -19,6 +19,7 @@
 #include "framefield/deform/frame_deformer.h"
 #include "framefield/warp2d/frame_warp.h"
 #include "framefield/imageio/image_io.h"
+#include "framefield/render/deformed_hatch.h"
 #include "framefield/render/hatch.h"
 #include "framefield/render/hatch_shading.h"
 #include "framefield/render/hatch_uv.h"
@@ -73,13 +74,9 @@ void hatch_pair(const ff::Image& source, const ff::Image& warped, const ff::Warp
                 const ff::Canvas& canvas, const ff::HatchOptions& o, ff::Image& field_picture,
                 ff::Image& warped_picture) {
   field_picture = ff::hatch_image(source, s.mesh, s.field, o);
-  ff::TriMesh deformed = s.mesh;
-  deformed.V = s.deformation.V;
-  deformed.V.col(0).array() -= canvas.origin_x;
-  deformed.V.col(1).array() -= canvas.origin_y;
-  ff::update_geometry(deformed, "deformed mesh");
-  const ff::DeformedField moved = ff::deformed_frame_field(s.mesh, deformed, s.field);
-  warped_picture = ff::hatch_image(warped, deformed, moved.frames, o);
+  warped_picture = ff::hatch_deformed_image(
+      warped, s.mesh, s.deformation.V, s.field,
+      ff::Vec2(canvas.origin_x, canvas.origin_y), o);
 }
 
 // The ink of every pixel by HatchShader::shade at its centre (the per-pixel baseline),

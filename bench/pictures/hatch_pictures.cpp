@@ -17,6 +17,7 @@
 #include "framefield/deform/frame_deformer.h"
 #include "framefield/field/constraint_sources.h"
 #include "framefield/field/frame_field_interpolation.h"
+#include "framefield/render/deformed_hatch.h"
 #include "framefield/render/hatch_render.h"
 #include "framefield/imageio/png_io.h"
 
@@ -46,13 +47,10 @@ void pictures(const std::string& name, const TriMesh& mesh, const FrameConstrain
 
   t0 = Clock::now();
   const DeformResult result = deform_to_frame_field(mesh, field, {}, {});
-  TriMesh deformed = mesh;
-  deformed.V = result.V;
-  update_geometry(deformed, name + " deformed");
-  const DeformedField moved = deformed_frame_field(mesh, deformed, field);
+  const MovedFrameField moved = move_frame_field(mesh, result.V, field);
   std::printf("  deformation: %d iterations, E_d %.4f, %d flipped, %.2f s\n", result.iterations,
               result.E_d, result.flipped_triangles, seconds_since(t0));
-  picture(dir + "/" + name + "_deformed.png", deformed, moved.frames, options);
+  picture(dir + "/" + name + "_deformed.png", moved.mesh, moved.frames, options);
 }
 
 }  // namespace

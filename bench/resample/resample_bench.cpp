@@ -160,25 +160,22 @@ int compare(std::int64_t size, int runs, int threads) {
   plain.antialias = false;
   ff::ResampleOptions binary = aa;  // the outline stair-stepped (alpha 0 or 1)
   binary.coverage_alpha = false;
-  // "reused": the output storage of the previous run is reused (warp_image_into, OpenCV's dst);
-  // "fresh": a new output every run, so its first-touch page faults are timed as well.
+  // Every run of ours returns a new image (the previous one freed first), so its first-touch
+  // page faults are timed; OpenCV is timed both into its previous dst ("reused") and into a new
+  // one ("fresh").
   ff::Image out;
-  const double t_warp = best_ms(
-      runs, [&] { ff::warp_image_into(src, mesh.source, mesh.deformed, mesh.F, canvas, aa, out); });
+  const auto warp = [&](const ff::Image& in, const ff::ResampleOptions& o) {
+    return [&, o] {
+      out = ff::Image();
+      out = ff::warp_image(in, mesh.source, mesh.deformed, mesh.F, canvas, o);
+    };
+  };
+  const double t_warp = best_ms(runs, warp(src, aa));
   ff::write_image("resample_bench_warp.png", out);
-  const double t_warp_fresh = best_ms(runs, [&] {
-    out = ff::Image();
-    out = ff::warp_image(src, mesh.source, mesh.deformed, mesh.F, canvas, aa);
-  });
-  const double t_plain = best_ms(runs, [&] {
-    ff::warp_image_into(src, mesh.source, mesh.deformed, mesh.F, canvas, plain, out);
-  });
+  const double t_plain = best_ms(runs, warp(src, plain));
   // The cost of the outline's coverage alpha: the default against the binary outline.
   double t_cov = 0.0, t_binary = 0.0;
-  best_ms_alternating(
-      runs, [&] { ff::warp_image_into(src, mesh.source, mesh.deformed, mesh.F, canvas, aa, out); },
-      [&] { ff::warp_image_into(src, mesh.source, mesh.deformed, mesh.F, canvas, binary, out); },
-      t_cov, t_binary);
+  best_ms_alternating(runs, warp(src, aa), warp(src, binary), t_cov, t_binary);
   std::size_t outline_px = 0;
   {
     const ff::Image a = ff::warp_image(src, mesh.source, mesh.deformed, mesh.F, canvas, aa);
@@ -192,8 +189,14 @@ int compare(std::int64_t size, int runs, int threads) {
     map = ff::WarpMap();
     map = ff::rasterize_warp_map(mesh.source, mesh.deformed, mesh.F, canvas, size, size, threads);
   });
-  const double t_apply = best_ms(runs, [&] { ff::apply_warp_map_into(src, map, plain, out); });
-  const double t_apply_aa = best_ms(runs, [&] { ff::apply_warp_map_into(src, map, aa, out); });
+  const auto apply = [&](const ff::ResampleOptions& o) {
+    return [&, o] {
+      out = ff::Image();
+      out = ff::apply_warp_map(src, map, o);
+    };
+  };
+  const double t_apply = best_ms(runs, apply(plain));
+  const double t_apply_aa = best_ms(runs, apply(aa));
 
   // OpenCV on the same map; NaN (outside) becomes a far-away position -> constant border.
   std::vector<float> cv_xy(map.xy);
@@ -266,11 +269,13 @@ int compare(std::int64_t size, int runs, int threads) {
   std::printf("best of %d runs                       ms    Mpix/s  ratio to cv::remap\n", runs);
   row("cv::remap INTER_LINEAR (reused)", t_cv, t_cv);
   row("cv::remap INTER_LINEAR (fresh)", t_cv_fresh, t_cv_fresh);
-  row("warp_image default AA (reused)", t_warp, t_cv);
-  row("warp_image default AA (fresh)", t_warp_fresh, t_cv_fresh);
-  row("warp_image antialias off (reused)", t_plain, t_cv);
-  row("apply_warp_map AA off (reused)", t_apply, t_cv);
-  row("apply_warp_map AA (reused)", t_apply_aa, t_cv);
+  std::printf("ours against cv::remap (reused), then (fresh)\n");
+  row("warp_image default AA", t_warp, t_cv);
+  row("warp_image default AA", t_warp, t_cv_fresh);
+  row("warp_image antialias off", t_plain, t_cv);
+  row("warp_image antialias off", t_plain, t_cv_fresh);
+  row("apply_warp_map AA off", t_apply, t_cv);
+  row("apply_warp_map AA", t_apply_aa, t_cv);
   std::printf("  %-34s %8.1f  (fresh map, for --map-out only)\n", "rasterize_warp_map", t_raster);
   std::printf("coverage alpha on the outline (%zu pixels with fractional alpha, %.3f%%):\n",
               outline_px, 100.0 * double(outline_px) / (mpix * 1e6));
@@ -290,21 +295,14 @@ int compare(std::int64_t size, int runs, int threads) {
   const double t_cv4 = best_ms(runs, [&] {
     cv::remap(cv_rgba, cv_dst4, cv_map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_CONSTANT);
   });
-  const double t_rgba = best_ms(runs, [&] {
-    ff::warp_image_into(rgba, mesh.source, mesh.deformed, mesh.F, canvas, aa, out);
-  });
-  const double t_rgba_plain = best_ms(runs, [&] {
-    ff::warp_image_into(rgba, mesh.source, mesh.deformed, mesh.F, canvas, plain, out);
-  });
+  const double t_rgba = best_ms(runs, warp(rgba, aa));
+  const double t_rgba_plain = best_ms(runs, warp(rgba, plain));
   double t_rgba_cov = 0.0, t_rgba_binary = 0.0;
-  best_ms_alternating(
-      runs, [&] { ff::warp_image_into(rgba, mesh.source, mesh.deformed, mesh.F, canvas, aa, out); },
-      [&] { ff::warp_image_into(rgba, mesh.source, mesh.deformed, mesh.F, canvas, binary, out); },
-      t_rgba_cov, t_rgba_binary);
+  best_ms_alternating(runs, warp(rgba, aa), warp(rgba, binary), t_rgba_cov, t_rgba_binary);
   std::printf("RGBA u8 (premultiplied alpha), same map\n");
   row("cv::remap INTER_LINEAR 4ch (reused)", t_cv4, t_cv4);
-  row("warp_image RGBA default AA (reused)", t_rgba, t_cv4);
-  row("warp_image RGBA AA off (reused)", t_rgba_plain, t_cv4);
+  row("warp_image RGBA default AA", t_rgba, t_cv4);
+  row("warp_image RGBA AA off", t_rgba_plain, t_cv4);
   std::printf("  %-34s %8.1f  %8.1f  ratio to binary outline %5.3f\n",
               "warp_image RGBA default (coverage)", t_rgba_cov, mpix / t_rgba_cov * 1e3,
               t_rgba_cov / t_rgba_binary);

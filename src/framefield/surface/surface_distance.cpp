@@ -2,11 +2,25 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "framefield/core/error.h"
 
 namespace framefield {
+namespace {
+
+// The edge region of closest_point_on_triangle: the edge from `from` along `e`, with
+// s0 = e.(p - from), s1 = e.(p - (from + e)) and `v` the (unnormalised) barycentric
+// weight of the opposite vertex. p projects onto the edge when v <= 0, s0 >= 0 and
+// s1 <= 0; the point is from + s0 / (s0 - s1) e (`from` on a degenerate edge).
+std::optional<Vec3> on_edge(double v, double s0, double s1, const Vec3& from, const Vec3& e) {
+  if (!(v <= 0.0 && s0 >= 0.0 && s1 <= 0.0)) return std::nullopt;
+  const double den = s0 - s1;
+  return den > 0.0 ? Vec3(from + (s0 / den) * e) : from;
+}
+
+}  // namespace
 
 Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
   // Voronoi regions of the vertices, edges and interior, in that order.
@@ -17,23 +31,15 @@ Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, cons
   const double d3 = ab.dot(bp), d4 = ac.dot(bp);
   if (d3 >= 0.0 && d4 <= d3) return b;
   const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) {
-    const double den = d1 - d3;
-    return den > 0.0 ? Vec3(a + (d1 / den) * ab) : a;
-  }
+  if (const auto q = on_edge(vc, d1, d3, a, ab)) return *q;
   const Vec3 cp = p - c;
   const double d5 = ab.dot(cp), d6 = ac.dot(cp);
   if (d6 >= 0.0 && d5 <= d6) return c;
   const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) {
-    const double den = d2 - d6;
-    return den > 0.0 ? Vec3(a + (d2 / den) * ac) : a;
-  }
+  if (const auto q = on_edge(vb, d2, d6, a, ac)) return *q;
   const double va = d3 * d6 - d5 * d4;
-  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0) {
-    const double den = (d4 - d3) + (d5 - d6);
-    return den > 0.0 ? Vec3(b + ((d4 - d3) / den) * (c - b)) : b;
-  }
+  // Edge bc: (c - b).(p - b) = d4 - d3 and (c - b).(p - c) = d6 - d5.
+  if (const auto q = on_edge(va, d4 - d3, d6 - d5, b, c - b)) return *q;
   const double sum = va + vb + vc;
   if (!(sum > 0.0)) {  // degenerate: the best of the three edges
     const Vec3 candidates[3] = {closest_point_on_triangle(p, a, b, b),

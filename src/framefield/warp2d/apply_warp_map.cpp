@@ -145,17 +145,9 @@ struct MapShader {
 }  // namespace
 
 Image apply_warp_map(const Image& source, const WarpMap& map, const ResampleOptions& options) {
-  Image out;
-  apply_warp_map_into(source, map, options, out);
-  return out;
-}
-
-void apply_warp_map_into(const Image& source, const WarpMap& map, const ResampleOptions& options,
-                         Image& out) {
   constexpr const char* fn = "apply_warp_map";
   options.validate();
   check_source(fn, source);
-  if (&out == &source) throw InvalidInput("apply_warp_map: the output cannot be the source");
   if (source.width != map.source_width || source.height != map.source_height) {
     throw InvalidInput(std::string(fn) + ": the map was made for a " +
                        std::to_string(map.source_width) + " x " +
@@ -169,8 +161,10 @@ void apply_warp_map_into(const Image& source, const WarpMap& map, const Resample
                        std::to_string(map.xy.size()) + " floats");
   }
   const int threads = resolve_threads(options.threads, fn);
+  Image out;
   reshape_output(out, map.width, map.height, output_channels(source.channels), source.type);
   dispatch_pixel(source, MapShader{source, map, options, threads, out});
+  return out;
 }
 
 }  // namespace framefield

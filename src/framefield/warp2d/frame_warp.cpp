@@ -76,6 +76,15 @@ std::pair<double, double> signed_singular_values(const Mat2& M) {
   return {big, big > 0.0 ? det / big : 0.0};
 }
 
+}  // namespace
+
+double direction_error(const Mat2& J, const Mat2& S) {
+  const auto [hi, lo] = signed_singular_values(J * S.inverse());
+  return std::max(std::abs(hi - 1.0), std::abs(lo - 1.0));
+}
+
+namespace {
+
 /// How far an item's stretch is from a rotation: max |log sigma| (strokes: at
 /// both ends).
 double extremeness(const ConstraintItem& item) {
@@ -192,7 +201,6 @@ void finish_warp(WarpSolution& s, const ConstraintSet& constraints, const WarpOp
     const Mat2 J = image_jacobian(s.mesh, s.deformation.V, f);
     const Mat2 want = stretch_part(S);
     const Mat2 got = stretch_part(J);
-    const auto [hi, lo] = signed_singular_values(J * S.inverse());
     ConstraintReport& r = s.reports[item];
     const double a = s.mesh.area(f);
     r.faces += 1;
@@ -200,7 +208,7 @@ void finish_warp(WarpSolution& s, const ConstraintSet& constraints, const WarpOp
     r.requested += a * want;
     r.achieved += a * got;
     r.error += a * (got - want).norm() / want.norm();
-    r.direction_error += a * std::max(std::abs(hi - 1.0), std::abs(lo - 1.0));
+    r.direction_error += a * direction_error(J, S);
   }
   const std::string file = constraints.source.empty() ? "constraints" : constraints.source;
   for (ConstraintReport& r : s.reports) {

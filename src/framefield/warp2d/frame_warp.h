@@ -157,4 +157,12 @@ FrameConstraints frame_constraints_from_stretch(const TriMesh& mesh, const FaceS
 /// The Jacobian of the warp on face f in image coordinates (2 x 2).
 Mat2 image_jacobian(const TriMesh& mesh, const MatXd& deformed, int f);
 
+/// The per-direction error of a face whose warp Jacobian is J (image_jacobian) where the
+/// stretch S was asked for: max_i |sigma_i - 1| over the signed singular values of J S^-1
+/// (sigma_max >= |sigma_min|, sigma_min < 0 when det < 0: a reflection counts as a wrong
+/// direction).
+/// ConstraintReport::direction_error (and LiveResult::item_error) is its area-weighted
+/// mean over an item's faces.
+double direction_error(const Mat2& J, const Mat2& S);
+
 }  // namespace framefield

@@ -285,11 +285,10 @@ struct LiveWarp::Impl {
       if (item < 0) continue;
       const int f = stretch.faces[i];
       r.face_item[f] = item;
-      const auto [hi, lo] = signed_singular_pair(jacobians[f] * stretch.stretch[i].inverse());
       const double a = m.area(f);
       area[item] += a;
       r.item_faces[item] += 1;
-      r.item_error[item] += a * std::max(std::abs(hi - 1.0), std::abs(lo - 1.0));
+      r.item_error[item] += a * direction_error(jacobians[f], stretch.stretch[i]);
     }
     for (size_t k = 0; k < items; ++k)
       if (area[k] > 0.0) r.item_error[k] /= area[k];

@@ -77,12 +77,6 @@ Canvas bounding_canvas(const MatXd& deformed);
 Image warp_image(const Image& source, const MatXd& source_pos, const MatXd& deformed_pos,
                  const MatXi& F, const Canvas& canvas, const ResampleOptions& options = {});
 
-/// As warp_image, into `out`, whose storage is reused when it already has the size (repeated
-/// warps, e.g. the viewer). `out` must not be `source`. \throw InvalidInput as warp_image.
-void warp_image_into(const Image& source, const MatXd& source_pos, const MatXd& deformed_pos,
-                     const MatXi& F, const Canvas& canvas, const ResampleOptions& options,
-                     Image& out);
-
 /// The map used by warp_image, for saving and applying to other images (output pixel centre ->
 /// barycentric source position). Takes 8 bytes per output pixel.
 /// \throw InvalidInput as warp_image, or on an empty source size.
@@ -102,9 +96,5 @@ std::vector<std::uint8_t> coverage_count(const MatXd& deformed_pos, const MatXi&
 /// \throw InvalidInput if the source size differs from the map's source size, or the map's
 ///   data does not match its size.
 Image apply_warp_map(const Image& source, const WarpMap& map, const ResampleOptions& options = {});
-
-/// As apply_warp_map, into `out` (storage reused when it already has the size; not `source`).
-void apply_warp_map_into(const Image& source, const WarpMap& map, const ResampleOptions& options,
-                         Image& out);
 
 }  // namespace framefield

@@ -198,18 +198,9 @@ struct WarpShader {
 
 Image warp_image(const Image& source, const MatXd& source_pos, const MatXd& deformed_pos,
                  const MatXi& F, const Canvas& canvas, const ResampleOptions& options) {
-  Image out;
-  warp_image_into(source, source_pos, deformed_pos, F, canvas, options, out);
-  return out;
-}
-
-void warp_image_into(const Image& source, const MatXd& source_pos, const MatXd& deformed_pos,
-                     const MatXi& F, const Canvas& canvas, const ResampleOptions& options,
-                     Image& out) {
   constexpr const char* fn = "warp_image";
   options.validate();
   check_source(fn, source);
-  if (&out == &source) throw InvalidInput("warp_image: the output cannot be the source");
   const MeshInput mesh{source_pos, deformed_pos, F};
   check_mesh(fn, mesh);
   check_canvas(fn, canvas);
@@ -218,9 +209,11 @@ void warp_image_into(const Image& source, const MatXd& source_pos, const MatXd& 
   const std::vector<RasterTri> tris = setup_faces(fn, mesh, canvas, aa);
   Outline outline;
   if (options.coverage_alpha) outline = trace_outline(mesh, canvas, aa);
+  Image out;
   reshape_output(out, canvas.width, canvas.height, output_channels(source.channels), source.type);
   dispatch_pixel(source, WarpShader{source, tris, canvas, options.interpolation, threads,
                                     outline.empty() ? nullptr : &outline, out});
+  return out;
 }
 
 }  // namespace framefield
