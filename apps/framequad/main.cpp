@@ -63,6 +63,9 @@ void add_flags(CLI::App& app, Args& a) {
                             "Quad edge length in frames (deformed-mesh units; with --uniform, "
                             "input-mesh units)");
   nq->excludes(el);
+  // 0 means "not given" in RemeshOptions; a size the user typed must be a real one.
+  nq->check(CLI::PositiveNumber);
+  el->check(CLI::PositiveNumber);
   app.add_flag("--uniform", a.remesh.uniform,
                "No deformation: quads of one global size along the nearest cross field "
                "(the MIQ comparison)");

@@ -112,6 +112,11 @@ TEST(FramequadRemesh, UsageRules) {
   EXPECT_EQ(framequad(hand + " --field-only --render x.png").code, 1);
   EXPECT_EQ(framequad(hand + " -o x.obj --quads 100 --edge-length 0.1").code, 1);
   EXPECT_EQ(framequad(hand + " -o x.obj --quads 0.5").code, 1);
+  // 0 is the options' "not given"; typed by a user it is refused, not read as the default.
+  EXPECT_EQ(framequad(hand + " -o x.obj --quads 0").code, 1);
+  EXPECT_EQ(framequad(hand + " -o x.obj --edge-length 0").code, 1);
+  EXPECT_EQ(framequad(hand + " --field-only --edge-length 0").code, 1);
+  EXPECT_NE(framequad(hand + " -o x.obj --quads 0").err.find("--quads"), std::string::npos);
   EXPECT_EQ(framequad(hand + " -o x.obj --quads nan").code, 1);
   EXPECT_EQ(framequad(hand + " -o x.obj --edge-length -1").code, 1);
   EXPECT_EQ(framequad(hand + " -o x.obj --uniform --deformed-out d.obj").code, 1);
