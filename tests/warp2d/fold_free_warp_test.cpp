@@ -80,12 +80,14 @@ TEST_P(FoldFree, NoFlipNoCollapseNoStallAndTheUnlimitedAccuracy) {
   for (double e : s.pin_error) EXPECT_LT(e, 1e-9);
   const double eu = worst_direction_error(u, set.items.size());
   const double ef = worst_direction_error(s, set.items.size());
+  // The promise (issue 6 §1): within 6% wherever the unlimited solver gets there
+  // without flips, and otherwise within 2 points of the unlimited solver's error, also
+  // where that one folds triangles to reach it.
   if (eu <= 0.06 && u.deformation.flipped_triangles == 0) {
     EXPECT_LE(ef, 0.06) << "unlimited " << eu;
-  }
-  // Never far worse than the paper's energy where that one stays fold-free.
-  if (u.deformation.flipped_triangles == 0) {
-    EXPECT_LE(ef, eu + 0.02) << "unlimited " << eu;
+  } else {
+    EXPECT_LE(ef, eu + 0.02) << "unlimited " << eu << " with "
+                             << u.deformation.flipped_triangles << " flipped triangles";
   }
 }
 

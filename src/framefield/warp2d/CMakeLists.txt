@@ -10,6 +10,6 @@ framefield_add_module(warp2d
   SOURCES constraint_items.cpp constraints_json_read.cpp constraints_json_write.cpp
     constraint_assignment.cpp region_geometry.cpp triangulate.cpp warp_setup.cpp
     outline_coverage.cpp warp_raster.cpp warp_image.cpp apply_warp_map.cpp frame_warp.cpp
-    warp_options.cpp live_warp.cpp mesh_warp.cpp
+    warp_options.cpp live_warp.cpp mesh_warp.cpp accuracy_rounds.cpp
   PUBLIC_DEPS framefield::core framefield::field framefield::deform
   PRIVATE_DEPS CGAL::CGAL nlohmann_json::nlohmann_json Threads::Threads)

@@ -12,6 +12,7 @@
 #include "framefield/core/file_io.h"
 #include "framefield/core/frame.h"
 #include "framefield/core/mesh_io.h"
+#include "framefield/warp2d/detail/accuracy_rounds.h"
 
 #include <nlohmann/json.hpp>
 
@@ -175,6 +176,8 @@ void finish_warp(WarpSolution& s, const ConstraintSet& constraints, const WarpOp
   }
   try {
     s.deformation = deform_to_frame_field(s.mesh, s.field, weighted, pins, deform);
+    detail::run_accuracy_rounds(s, constraints.items.size(), weighted, pins, deform,
+                                s.deformation);
   } catch (const SolverError& e) {
     throw_stage_failure(constraints, "deformation", e.what());
   }
