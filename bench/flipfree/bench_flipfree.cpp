@@ -4,6 +4,11 @@
 // item (max |sigma - 1| over the singular values of J S^-1, area-weighted), flipped triangles, the smallest area ratio (det J over the requested
 // det S), the solver's status, iterations and seconds. Times are printed as the
 // ratio fold-free / unlimited measured in the same run, best of `repeats`.
+// The last column checks the promise of issue 6 §1 (README "bench_flipfree"): no
+// flipped triangle, no triangle below 1e-3 of its requested area, and the error
+// within 6% wherever the unlimited solver gets there without flips, otherwise
+// within 2 points of the unlimited solver's error; the exit status is 1 if any set
+// breaks it.
 //
 // usage: bench_flipfree [repeats (3)] [barrier_threshold] [barrier_weight]
 
@@ -84,20 +89,30 @@ int main(int argc, char** argv) {
     if (e.path().extension() == ".json") files.push_back(e.path());
   std::sort(files.begin(), files.end());
 
-  std::printf("%-18s | %-34s | %-44s | %s\n", "constraints", "unlimited: error flips min-area",
-              "fold-free: error flips min-area status it", "time ratio");
+  std::printf("%-18s | %-34s | %-44s | %-10s | %s\n", "constraints",
+              "unlimited: error flips min-area", "fold-free: error flips min-area status it",
+              "time ratio", "promise (bound)");
   double ratio_sum = 0.0;
+  int broken = 0;
   for (const auto& path : files) {
     const ff::ConstraintSet set = ff::read_constraints(path.string(), 600, 400);
     const Figures u = measure(set, unlimited, repeats);
     const Figures f = measure(set, fold_free, repeats);
     const double ratio = f.seconds / u.seconds;
     ratio_sum += ratio;
-    std::printf("%-18s | %6.1f%% %5d %9.2g %10s | %6.1f%% %5d %9.2g %-13s %4d | %5.2f\n",
-                path.stem().c_str(), 100 * u.worst_error, u.flips, u.min_area_ratio, "",
-                100 * f.worst_error, f.flips, f.min_area_ratio, f.status, f.iterations, ratio);
+    const double bound =
+        (u.worst_error <= 0.06 && u.flips == 0) ? 0.06 : u.worst_error + 0.02;
+    const bool kept = f.flips == 0 && f.min_area_ratio > 1e-3 && f.worst_error <= bound;
+    if (!kept) ++broken;
+    std::printf(
+        "%-18s | %6.1f%% %5d %9.2g %10s | %6.1f%% %5d %9.2g %-13s %4d | %10.2f | %s (%.1f%%)\n",
+        path.stem().c_str(), 100 * u.worst_error, u.flips, u.min_area_ratio, "",
+        100 * f.worst_error, f.flips, f.min_area_ratio, f.status, f.iterations, ratio,
+        kept ? "kept" : "BROKEN", 100 * bound);
   }
   std::printf("mean time ratio fold-free / unlimited: %.2f (best of %d runs each)\n",
               ratio_sum / files.size(), repeats);
-  return 0;
+  std::printf("promise kept on %d of %zu sets\n", static_cast<int>(files.size()) - broken,
+              files.size());
+  return broken == 0 ? 0 : 1;
 }

@@ -74,7 +74,12 @@ int run_accuracy_rounds(const WarpSolution& s, size_t items, const std::vector<i
 
   // The rounds start with the lowered barrier threshold; a round that squashes a face
   // below the floor is repeated, once, with the caller's threshold, which then stays.
-  DeformOptions loose = options;
+  // Every round starts from the last one's result, so each needs less accuracy than a
+  // single solve: 100 x the caller's tolerance (not above 1e-3 unless the caller's is).
+  DeformOptions strict_options = options;
+  strict_options.tolerance =
+      std::min(100.0 * options.tolerance, std::max(options.tolerance, 1e-3));
+  DeformOptions loose = strict_options;
   loose.barrier_threshold = 0.4 * options.barrier_threshold;
   std::unique_ptr<FrameDeformer> deformer =
       std::make_unique<FrameDeformer>(s.mesh, s.field, weighted, pins, loose);
@@ -111,7 +116,8 @@ int run_accuracy_rounds(const WarpSolution& s, size_t items, const std::vector<i
     if (!(smallest_area_ratio(s.mesh, s.face_stretch, r.V) >= area_floor)) {
       if (strict) break;
       strict = true;
-      deformer = std::make_unique<FrameDeformer>(s.mesh, s.field, weighted, pins, options);
+      deformer =
+          std::make_unique<FrameDeformer>(s.mesh, s.field, weighted, pins, strict_options);
       deformer->set_face_weights(w);
       r = deformer->solve(V);
       total_iterations += r.iterations;

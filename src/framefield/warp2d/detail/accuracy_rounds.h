@@ -17,13 +17,17 @@
 ///    faces around the obstruction may shear (a shear 4 already reaches the default
 ///    threshold 0.25 in its short direction while its area does not change);
 ///
-/// and the deformation is solved again from the last result. It stops when every
-/// item is within kConstraintErrorWarning, after kAccuracyRounds rounds, or when a
-/// round does not lower the worst item's error by 0.1 points; the best result (worst
-/// item error) is kept, and a round that squashes a face below kAccuracyAreaFloor of
-/// its requested area is dropped. Only planar fold-free solves (options.deform.prevent_flips)
-/// with an item above the warning run rounds; every round is flip-free as the first
-/// solve.
+/// and the deformation is solved again from the last result, to 100 x the caller's
+/// tolerance, at most 1e-3 unless the caller's is larger (each round starts close to
+/// its answer). A round that squashes a face below kAccuracyAreaFloor of its
+/// requested area (or below the first solve's smallest ratio, if that is smaller) is
+/// solved again with the caller's threshold, which then stays; if that squashes one
+/// too, the rounds end there. They also end when every item is within
+/// kConstraintErrorWarning, after kAccuracyRounds rounds, or when a round does not
+/// lower the worst item's error by 0.1 points. The result with the smallest worst
+/// item error is kept. Only fold-free solves (options.prevent_flips, planar: image
+/// and planar mesh warps) with an item above the warning run rounds; every round is
+/// flip-free as the first solve. The live preview (live_warp.h) does not run them.
 
 #include <vector>
 
