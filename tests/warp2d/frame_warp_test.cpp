@@ -167,7 +167,11 @@ TEST(FrameWarpReport, DirectionErrorSeesTheSmallDirection) {
   const ConstraintSet c = parse(R"({"version": 1, "constraints": [
       {"point": [300, 200], "radius": 60, "scale": [0.01, 1]}]})",
                                 600, 400);
-  const WarpSolution s = solve_warp(600, 400, c);
+  // The paper's iteration, which leaves the small direction far off (the fold-free
+  // solve's accuracy rounds bring it to about 12%).
+  WarpOptions o;
+  o.deform.prevent_flips = false;
+  const WarpSolution s = solve_warp(600, 400, c, o);
   const ConstraintReport& r = s.reports[0];
   EXPECT_GT(r.direction_error, 1.0);  // the x stretch is more than twice the request
   EXPECT_GT(r.direction_error, 5.0 * r.error);

@@ -87,7 +87,7 @@ int run_accuracy_rounds(const WarpSolution& s, size_t items, const std::vector<i
   std::vector<double> gain(items, 1.0);
   int total_iterations = result.iterations, rounds = 0;
   MatXd V = result.V;
-  constexpr double kFloor = 0.02;  // error below which a face counts as met
+  constexpr double kFloor = 0.02;  // keeps the weights of faces near 0 error bounded
   for (int round = 1; round <= kAccuracyRounds; ++round) {
     for (size_t k = 0; k < items; ++k)
       if (errors[k] > kConstraintErrorWarning) gain[k] *= 3.0;
@@ -109,6 +109,7 @@ int run_accuracy_rounds(const WarpSolution& s, size_t items, const std::vector<i
       w(s.face_stretch.faces[i]) =
           options.fidelity * gain[k] * area[k] / (inv_sum[k] * (e[i] + kFloor));
     }
+    if (!w.allFinite()) break;  // a fidelity near the largest double
     deformer->set_face_weights(w);
     DeformResult r = deformer->solve(V);
     ++rounds;
