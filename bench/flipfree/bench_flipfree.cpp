@@ -3,7 +3,8 @@
 // default triangulation): per set, the worst per-direction stretch error of any
 // item (max |sigma - 1| over the singular values of J S^-1, area-weighted), flipped triangles, the smallest area ratio (det J over the requested
 // det S), the solver's status, iterations and seconds. Times are printed as the
-// ratio fold-free / unlimited measured in the same run, best of `repeats`.
+// ratio fold-free / unlimited measured in the same run, best of `repeats` (and the
+// fold-free solve's milliseconds, triangulation and interpolation included).
 // The last column checks the promise of issue 6 §1 (README "bench_flipfree"): no
 // flipped triangle, no triangle below 1e-3 of its requested area, and the error
 // within 6% wherever the unlimited solver gets there without flips, otherwise
@@ -91,7 +92,7 @@ int main(int argc, char** argv) {
 
   std::printf("%-18s | %-34s | %-44s | %-10s | %s\n", "constraints",
               "unlimited: error flips min-area", "fold-free: error flips min-area status it",
-              "time ratio", "promise (bound)");
+              "ms, ratio", "promise (bound)");
   double ratio_sum = 0.0;
   int broken = 0;
   for (const auto& path : files) {
@@ -105,9 +106,10 @@ int main(int argc, char** argv) {
     const bool kept = f.flips == 0 && f.min_area_ratio > 1e-3 && f.worst_error <= bound;
     if (!kept) ++broken;
     std::printf(
-        "%-18s | %6.1f%% %5d %9.2g %10s | %6.1f%% %5d %9.2g %-13s %4d | %10.2f | %s (%.1f%%)\n",
+        "%-18s | %6.1f%% %5d %9.2g %10s | %6.1f%% %5d %9.2g %-13s %4d | %4.0f %5.2f | %s (%.1f%%)\n",
         path.stem().c_str(), 100 * u.worst_error, u.flips, u.min_area_ratio, "",
-        100 * f.worst_error, f.flips, f.min_area_ratio, f.status, f.iterations, ratio,
+        100 * f.worst_error, f.flips, f.min_area_ratio, f.status, f.iterations, 1e3 * f.seconds,
+        ratio,
         kept ? "kept" : "BROKEN", 100 * bound);
   }
   std::printf("mean time ratio fold-free / unlimited: %.2f (best of %d runs each)\n",
