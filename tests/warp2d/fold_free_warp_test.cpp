@@ -91,6 +91,21 @@ TEST_P(FoldFree, NoFlipNoCollapseNoStallAndTheUnlimitedAccuracy) {
   }
 }
 
+TEST(FoldFreeAccuracyRounds, ASolveCutShortByTheIterationCapStaysAsTheCallerLimitedIt) {
+  // pins_near_region ends above 6% after its first solve, so it runs rounds by default.
+  const ConstraintSet set = read_constraints(
+      std::string(FRAMEFIELD_SOURCE_DIR) + "/tests/data/flipfree/pins_near_region.json", 600, 400);
+  WarpOptions o;
+  o.deform.max_iterations = 5;
+  const WarpSolution capped = solve_warp(600, 400, set, o);
+  EXPECT_EQ(capped.deformation.status, DeformStatus::iteration_cap);
+  EXPECT_EQ(capped.deformation.iterations, 5);
+  // With the default cap the rounds run, and their iterations are counted.
+  const WarpSolution s = solve_warp(600, 400, set);
+  EXPECT_GT(s.deformation.iterations, 100);  // the first solve alone converges in 68
+  EXPECT_LE(worst_direction_error(s, set.items.size()), 0.097);  // 15.2% without rounds
+}
+
 std::vector<std::string> configurations() {
   std::vector<std::string> names;
   for (const auto& e : std::filesystem::directory_iterator(std::string(FRAMEFIELD_SOURCE_DIR) +

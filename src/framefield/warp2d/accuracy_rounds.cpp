@@ -63,7 +63,11 @@ double smallest_area_ratio(const TriMesh& mesh, const FaceStretch& stretch, cons
 int run_accuracy_rounds(const WarpSolution& s, size_t items, const std::vector<int>& weighted,
                         const std::vector<Pin>& pins, const DeformOptions& options,
                         DeformResult& result) {
-  if (!options.prevent_flips || items == 0) return 0;
+  // A solve cut short by the iteration cap (or a stop request) stays as the caller
+  // limited it.
+  if (!options.prevent_flips || items == 0 || result.status == DeformStatus::iteration_cap ||
+      result.status == DeformStatus::stopped)
+    return 0;
   std::vector<double> errors = item_direction_errors(s.mesh, s.face_stretch, result.V, items);
   double best = worst_of(errors);
   if (!(best > kConstraintErrorWarning)) return 0;

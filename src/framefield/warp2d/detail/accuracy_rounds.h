@@ -26,8 +26,10 @@
 /// kConstraintErrorWarning, after kAccuracyRounds rounds, or when a round does not
 /// lower the worst item's error by 0.1 points. The result with the smallest worst
 /// item error is kept. Only fold-free solves (options.prevent_flips, planar: image
-/// and planar mesh warps) with an item above the warning run rounds; every round is
-/// flip-free as the first solve. The live preview (live_warp.h) does not run them.
+/// and planar mesh warps) that ended `converged` or `stalled` with an item above the
+/// warning run rounds (one cut short by the iteration cap stays as it is); each
+/// round has options.max_iterations of its own, and every round is flip-free as the
+/// first solve. The live preview (live_warp.h) does not run them.
 
 #include <vector>
 
