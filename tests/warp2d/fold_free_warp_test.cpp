@@ -80,13 +80,30 @@ TEST_P(FoldFree, NoFlipNoCollapseNoStallAndTheUnlimitedAccuracy) {
   for (double e : s.pin_error) EXPECT_LT(e, 1e-9);
   const double eu = worst_direction_error(u, set.items.size());
   const double ef = worst_direction_error(s, set.items.size());
+  // The promise (issue 6 §1): within 6% wherever the unlimited solver gets there
+  // without flips, and otherwise within 2 points of the unlimited solver's error, also
+  // where that one folds triangles to reach it.
   if (eu <= 0.06 && u.deformation.flipped_triangles == 0) {
     EXPECT_LE(ef, 0.06) << "unlimited " << eu;
+  } else {
+    EXPECT_LE(ef, eu + 0.02) << "unlimited " << eu << " with "
+                             << u.deformation.flipped_triangles << " flipped triangles";
   }
-  // Never far worse than the paper's energy where that one stays fold-free.
-  if (u.deformation.flipped_triangles == 0) {
-    EXPECT_LE(ef, eu + 0.02) << "unlimited " << eu;
-  }
+}
+
+TEST(FoldFreeAccuracyRounds, ASolveCutShortByTheIterationCapStaysAsTheCallerLimitedIt) {
+  // pins_near_region ends above 6% after its first solve, so it runs rounds by default.
+  const ConstraintSet set = read_constraints(
+      std::string(FRAMEFIELD_SOURCE_DIR) + "/tests/data/flipfree/pins_near_region.json", 600, 400);
+  WarpOptions o;
+  o.deform.max_iterations = 5;
+  const WarpSolution capped = solve_warp(600, 400, set, o);
+  EXPECT_EQ(capped.deformation.status, DeformStatus::iteration_cap);
+  EXPECT_EQ(capped.deformation.iterations, 5);
+  // With the default cap the rounds run, and their iterations are counted.
+  const WarpSolution s = solve_warp(600, 400, set);
+  EXPECT_GT(s.deformation.iterations, 100);  // the first solve alone converges in 68
+  EXPECT_LE(worst_direction_error(s, set.items.size()), 0.097);  // 15.2% without rounds
 }
 
 std::vector<std::string> configurations() {
