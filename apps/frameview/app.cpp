@@ -20,6 +20,8 @@ namespace {
 constexpr double kPanelWidth = 340.0;   // window pixels, on the right
 constexpr double kGrabTolerance = 9.0;  // window pixels
 constexpr double kWaitTimeout = 300.0;  // seconds a script's `wait` may take
+const Vec2 kNewScale(1.5, 1.5);         // a new point or polygon
+const Vec2 kNewStrokeScale(1.5, 1.0);   // a new stroke: stretched along it
 
 bool is_json(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
@@ -164,10 +166,24 @@ void App::fit() {
 Vec2 App::to_image(double wx, double wy) const { return Vec2((wx - ox_) / scale_, (wy - oy_) / scale_); }
 Vec2 App::to_window(const Vec2& p) const { return Vec2(ox_ + scale_ * p.x(), oy_ + scale_ * p.y()); }
 
-void App::mouse_press(double wx, double wy) {
+void App::mouse_press(double wx, double wy, bool double_click) {
   const Viewport v = source_pane();
   if (!source_ || mode_ == ViewMode::warped || wx < v.x0 || wx >= v.x0 + v.w) return;
   const Vec2 p = to_image(wx, wy);
+  if (editor_.drafting()) {
+    // Every click adds a point; a double click, or a click on a polygon's first
+    // vertex, ends the draft.
+    const std::vector<Vec2>& d = editor_.draft();
+    const bool closes = double_click ||
+                        (editor_.draft_kind() == ConstraintRegion::Kind::polygon && d.size() >= 3 &&
+                         (d.front() - p).norm() <= kGrabTolerance / scale_);
+    if (print_view_) std::printf("press %.17g %.17g %s\n", p.x(), p.y(), closes ? "close" : "vertex"), std::fflush(stdout);
+    if (closes)
+      finish_draft();
+    else
+      editor_.add_draft_point(p);
+    return;
+  }
   const Handle h = editor_.hit(p, kGrabTolerance / scale_);
   if (print_view_) std::printf("press %.17g %.17g %s\n", p.x(), p.y(), h.kind == Handle::Kind::none ? "add" : "grab"), std::fflush(stdout);
   if (h.kind != Handle::Kind::none) {
@@ -178,12 +194,43 @@ void App::mouse_press(double wx, double wy) {
     editor_.select(-1);
     return;
   }
-  if (pin_tool_)
-    editor_.add_pin(p);
-  else
-    editor_.add_point(p, std::min(editor_.width(), editor_.height()) / 8.0, Vec2(1.5, 1.5));
+  switch (tool_) {
+    case Tool::pin:
+      editor_.add_pin(p);
+      break;
+    case Tool::polygon:
+    case Tool::stroke:
+      editor_.begin_draft(tool_ == Tool::polygon ? ConstraintRegion::Kind::polygon
+                                                 : ConstraintRegion::Kind::stroke);
+      editor_.add_draft_point(p);
+      return;
+    case Tool::point:
+      editor_.add_point(p, std::min(editor_.width(), editor_.height()) / 8.0, kNewScale);
+      break;
+  }
   edited(LiveEdit::commit);
 }
+
+void App::finish_draft() {
+  if (!editor_.drafting()) return;
+  const bool stroke = editor_.draft_kind() == ConstraintRegion::Kind::stroke;
+  try {
+    editor_.finish_draft(default_stroke_width(), stroke ? kNewStrokeScale : kNewScale);
+    if (print_view_) std::printf("finished %s\n", stroke ? "stroke" : "polygon"), std::fflush(stdout);
+    edited(LiveEdit::commit);
+  } catch (const InvalidInput& e) {
+    message(e.what(), true);
+  }
+}
+
+void App::set_tool(Tool tool) {
+  editor_.cancel_draft();
+  tool_ = tool_ == tool ? Tool::point : tool;
+  static const char* const names[] = {"point", "pin", "polygon", "stroke"};
+  if (print_view_) std::printf("tool %s\n", names[static_cast<int>(tool_)]), std::fflush(stdout);
+}
+
+double App::default_stroke_width() const { return std::min(editor_.width(), editor_.height()) / 16.0; }
 
 void App::mouse_move(double wx, double wy) {
   if (editor_.dragging() && editor_.drag_to(to_image(wx, wy))) edited(LiveEdit::drag);
@@ -209,14 +256,26 @@ void App::key(const std::string& name) {
   } else if (name == "e") {
     show_error_ = !show_error_;
   } else if (name == "p") {
-    pin_tool_ = !pin_tool_;
+    set_tool(Tool::pin);
+  } else if (name == "g") {
+    set_tool(Tool::polygon);
+  } else if (name == "s") {
+    set_tool(Tool::stroke);
+  } else if (name == "enter") {
+    finish_draft();
   } else if (name == "escape") {
-    editor_.select(-1);
-  } else if (name == "delete") {
+    if (editor_.drafting())
+      editor_.cancel_draft();
+    else
+      editor_.select(-1);
+  } else if (name == "backspace" && editor_.drafting()) {
+    editor_.remove_draft_point();
+  } else if (name == "delete" || name == "backspace") {
     if (editor_.remove_selected()) edited(LiveEdit::commit);
   } else if (name == "ctrl+d") {
     if (editor_.duplicate_selected()) edited(LiveEdit::commit);
   } else if (name == "ctrl+z") {
+    editor_.cancel_draft();
     if (editor_.undo()) edited(LiveEdit::commit);
   } else if (name == "ctrl+shift+z" || name == "ctrl+y") {
     if (editor_.redo()) edited(LiveEdit::commit);
@@ -235,7 +294,8 @@ void App::handle_input() {
   ImGuiIO& io = ImGui::GetIO();
   const double mx = io.MousePos.x, my = io.MousePos.y;
   if (!io.WantCaptureMouse) {
-    if (ImGui::IsMouseClicked(ImGuiMouseButton_Left)) mouse_press(mx, my);
+    if (ImGui::IsMouseClicked(ImGuiMouseButton_Left))
+      mouse_press(mx, my, ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left));
     if (ImGui::IsMouseClicked(ImGuiMouseButton_Right) || ImGui::IsMouseClicked(ImGuiMouseButton_Middle)) {
       panning_ = true;
       pan_x_ = mx;
@@ -277,9 +337,12 @@ void App::handle_input() {
   const std::pair<int, const char*> plain[] = {{GLFW_KEY_F, "f"}, {GLFW_KEY_V, "v"},
                                                {GLFW_KEY_T, "t"}, {GLFW_KEY_H, "h"},
                                                {GLFW_KEY_E, "e"}, {GLFW_KEY_P, "p"},
+                                               {GLFW_KEY_G, "g"}, {GLFW_KEY_S, "s"},
+                                               {GLFW_KEY_ENTER, "enter"},
+                                               {GLFW_KEY_KP_ENTER, "enter"},
                                                {GLFW_KEY_ESCAPE, "escape"},
                                                {GLFW_KEY_DELETE, "delete"},
-                                               {GLFW_KEY_BACKSPACE, "delete"}};
+                                               {GLFW_KEY_BACKSPACE, "backspace"}};
   for (const auto& [k, name] : plain)
     if (pressed(k)) key(name);
 }
@@ -332,17 +395,29 @@ bool App::step_script() {
     if (!source_) {
       message(at + "add-point: no image is open", true);
     } else {
-      editor_.add_point(Vec2(n[0], n[1]), n[2], Vec2(1.5, 1.5));
+      editor_.add_point(Vec2(n[0], n[1]), n[2], kNewScale);
       edited(LiveEdit::commit);
+    }
+  } else if (c.name == "add-polygon" || c.name == "add-stroke") {
+    const bool stroke = c.name == "add-stroke";
+    std::vector<Vec2> points;
+    for (size_t k = stroke ? 1 : 0; k + 1 < n.size(); k += 2) points.emplace_back(n[k], n[k + 1]);
+    try {
+      if (!source_) throw InvalidInput("no image is open");
+      editor_.add_region(stroke ? ConstraintRegion::Kind::stroke : ConstraintRegion::Kind::polygon,
+                         points, stroke ? n[0] : 0.0, stroke ? kNewStrokeScale : kNewScale);
+      edited(LiveEdit::commit);
+    } catch (const InvalidInput& e) {
+      message(at + c.name + ": " + e.what(), true);
     }
   } else if (c.name == "add-pin") {
     if (source_) {
       editor_.add_pin(Vec2(n[0], n[1]));
       edited(LiveEdit::commit);
     }
-  } else if (c.name == "click") {
+  } else if (c.name == "click" || c.name == "double-click") {
     const Vec2 p = to_window(Vec2(n[0], n[1]));
-    mouse_press(p.x(), p.y());
+    mouse_press(p.x(), p.y(), c.name == "double-click");
     mouse_release();
   } else if (c.name == "key") {
     key(c.text);

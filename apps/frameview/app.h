@@ -24,6 +24,9 @@ namespace framefield::view {
 
 enum class ViewMode { source, warped, both };
 
+/// What a left click on empty ground does.
+enum class Tool { point, pin, polygon, stroke };
+
 /// What a session measured (written by --stats).
 struct SessionStats {
   int frames = 0;
@@ -68,7 +71,11 @@ class App {
   Viewport warped_pane() const;
   Vec2 to_image(double wx, double wy) const;
   Vec2 to_window(const Vec2& p) const;
-  void mouse_press(double wx, double wy);
+  /// A left press; `double_click` ends a polygon or stroke being drawn.
+  void mouse_press(double wx, double wy, bool double_click = false);
+  void finish_draft();
+  double default_stroke_width() const;
+  void set_tool(Tool tool);
   void mouse_move(double wx, double wy);
   void mouse_release();
   void key(const std::string& name);
@@ -95,7 +102,7 @@ class App {
                            export_path_ = "warped.png";
   ViewMode mode_ = ViewMode::both;
   bool show_mesh_ = false, show_field_ = true, show_error_ = false;
-  bool pin_tool_ = false;
+  Tool tool_ = Tool::point;
   int window_w_ = 1, window_h_ = 1;
   double scale_ = 1.0, ox_ = 0.0, oy_ = 0.0;  // source pane: window = o + scale * image
   bool fitted_ = false;

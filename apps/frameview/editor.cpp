@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "framefield/core/error.h"
+
 namespace framefield::view {
 namespace {
 
@@ -59,10 +61,10 @@ Handle Editor::hit(const Vec2& p, double tolerance) const {
   double best_d = tolerance;
   int best_rank = 99;
   // Lower rank wins at equal distance class: arrows and pins, then centres, then rings.
-  const auto consider = [&](Handle::Kind kind, int index, double d, int rank) {
+  const auto consider = [&](Handle::Kind kind, int index, double d, int rank, int vertex = -1) {
     if (d > tolerance) return;
     if (rank < best_rank || (rank == best_rank && d < best_d)) {
-      best = {kind, index};
+      best = {kind, index, vertex};
       best_d = d;
       best_rank = rank;
     }
@@ -79,6 +81,9 @@ Handle Editor::hit(const Vec2& p, double tolerance) const {
     }
     if (!item.where.points.empty())
       consider(Handle::Kind::centre, i, (centre(item) - p).norm(), 1);
+    if (i == selected_ && !is_disk(item))
+      for (int k = 0; k < static_cast<int>(item.where.points.size()); ++k)
+        consider(Handle::Kind::vertex, i, (item.where.points[k] - p).norm(), 0, k);
   }
   return best;
 }
@@ -123,6 +128,13 @@ bool Editor::drag_to(const Vec2& p) {
         for (size_t k = 0; k < item.where.points.size(); ++k)
           item.where.points[k] = clamp(start.where.points[k] + offset);
         for (size_t k = 0; k < item.pins.size(); ++k) item.pins[k] = clamp(start.pins[k] + offset);
+        break;
+      }
+      case Handle::Kind::vertex: {
+        // Only to a place where the item stays valid (else the vertex stays put).
+        ConstraintItem trial = item;
+        trial.where.points[drag_.vertex] = clamp(start.where.points[drag_.vertex] + (p - drag_start_));
+        if (check_item(trial).empty()) item = trial;
         break;
       }
       case Handle::Kind::ring:
@@ -188,6 +200,60 @@ int Editor::add_pin(const Vec2& p) {
   selected_pin_ = static_cast<int>(set_.pins.size()) - 1;
   checkpoint();
   return selected_pin_;
+}
+
+std::string Editor::check_item(const ConstraintItem& item) const {
+  ConstraintSet alone;
+  alone.items = {item};
+  alone.pins = item.pins;
+  try {
+    parse_constraints(constraints_to_json(alone), "new item", width_, height_);
+  } catch (const InvalidInput& e) {
+    return e.what();
+  }
+  return {};
+}
+
+int Editor::add_region(ConstraintRegion::Kind kind, const std::vector<Vec2>& points, double width,
+                       const Vec2& scale) {
+  ConstraintItem item;
+  item.where.kind = kind;
+  for (const Vec2& p : points) item.where.points.push_back(clamp(p));
+  if (kind == ConstraintRegion::Kind::stroke) item.where.width = width;
+  item.form = ConstraintItem::Form::scale;
+  item.scale = scale;
+  item.stretch = stretch_from_scale(scale, 0.0, 0.0);
+  const std::string problem = check_item(item);
+  if (!problem.empty()) throw InvalidInput(problem);
+  set_.items.push_back(item);
+  select(static_cast<int>(set_.items.size()) - 1);
+  checkpoint();
+  return selected_;
+}
+
+void Editor::begin_draft(ConstraintRegion::Kind kind) {
+  drafting_ = true;
+  draft_kind_ = kind;
+  draft_.clear();
+}
+
+void Editor::add_draft_point(const Vec2& p) {
+  if (!drafting_) return;
+  const Vec2 q = clamp(p);
+  if (draft_.empty() || draft_.back() != q) draft_.push_back(q);
+}
+
+bool Editor::remove_draft_point() {
+  if (!drafting_ || draft_.empty()) return false;
+  draft_.pop_back();
+  return true;
+}
+
+int Editor::finish_draft(double width, const Vec2& scale) {
+  const std::vector<Vec2> points = draft_;
+  const ConstraintRegion::Kind kind = draft_kind_;
+  cancel_draft();
+  return add_region(kind, points, width, scale);
 }
 
 void Editor::replace_item(int index, const ConstraintItem& item, bool commit_now) {

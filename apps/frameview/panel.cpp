@@ -21,6 +21,8 @@ const ImU32 kRing = IM_COL32(0, 200, 255, 255);
 const ImU32 kPin = IM_COL32(255, 0, 255, 255);
 const ImU32 kOutline = IM_COL32(0, 200, 255, 200);
 const ImU32 kSelected = IM_COL32(255, 255, 255, 255);
+const ImU32 kVertex = IM_COL32(255, 140, 0, 255);
+const ImU32 kDraft = IM_COL32(255, 140, 0, 220);
 const ImU32 kFieldU = IM_COL32(15, 15, 15, 230);
 const ImU32 kFieldV = IM_COL32(90, 160, 230, 230);
 
@@ -112,6 +114,23 @@ void App::draw_overlays() {
     }
     d->AddCircleFilled(im(to_window(c)), 6.0f, kCentre, 16);
     if (selected) d->AddCircle(im(to_window(c)), 8.0f, kSelected, 16, 1.5f);
+    if (selected && item.where.kind != ConstraintRegion::Kind::disk)
+      for (const Vec2& q : item.where.points) {
+        const Vec2 p = to_window(q);
+        d->AddRectFilled(ImVec2(float(p.x() - 4), float(p.y() - 4)),
+                         ImVec2(float(p.x() + 4), float(p.y() + 4)), kVertex);
+      }
+  }
+  // The polygon or stroke being drawn, with a rubber band to the cursor.
+  if (editor_.drafting() && !editor_.draft().empty()) {
+    std::vector<ImVec2> pts;
+    for (const Vec2& q : editor_.draft()) pts.push_back(im(to_window(q)));
+    const ImVec2 mouse = ImGui::GetIO().MousePos;
+    const bool stroke = editor_.draft_kind() == ConstraintRegion::Kind::stroke;
+    d->AddPolyline(pts.data(), static_cast<int>(pts.size()), kDraft, 0,
+                   stroke ? std::max(2.0f, float(default_stroke_width() * scale_)) : 2.0f);
+    if (script_pos_ >= script_.size()) d->AddLine(pts.back(), mouse, kDraft, 1.0f);
+    for (const ImVec2& p : pts) d->AddCircleFilled(p, 4.0f, kVertex, 12);
   }
   for (int k = 0; k < static_cast<int>(set.pins.size()); ++k) {
     const Vec2 p = to_window(set.pins[k]);
@@ -140,7 +159,12 @@ void App::draw_item_editor() {
   if (item.where.kind == ConstraintRegion::Kind::disk) {
     float r = float(item.where.radius);
     track(ImGui::SliderFloat("radius", &r, 2.0f, float(std::max(editor_.width(), editor_.height())), "%.1f px"));
-    item.where.radius = r;
+    if (changed) item.where.radius = r;
+  }
+  if (item.where.kind == ConstraintRegion::Kind::stroke) {
+    float wd = float(item.where.width);
+    track(ImGui::SliderFloat("width", &wd, 1.0f, float(std::min(editor_.width(), editor_.height())), "%.1f px"));
+    if (changed) item.where.width = wd;
   }
   if (item.form == ConstraintItem::Form::scale) {
     float s[2] = {float(item.scale.x()), float(item.scale.y())};
@@ -226,11 +250,20 @@ void App::draw_panel() {
   ImGui::Checkbox("frames", &show_field_);
   ImGui::SameLine();
   ImGui::Checkbox("E_d map", &show_error_);
-  int tool = pin_tool_ ? 1 : 0;
-  ImGui::RadioButton("add points", &tool, 0);
+  int tool = static_cast<int>(tool_);
+  ImGui::Text("click adds:");
   ImGui::SameLine();
-  ImGui::RadioButton("add pins", &tool, 1);
-  pin_tool_ = tool == 1;
+  ImGui::RadioButton("point", &tool, 0);
+  ImGui::SameLine();
+  ImGui::RadioButton("pin", &tool, 1);
+  ImGui::RadioButton("polygon", &tool, 2);
+  ImGui::SameLine();
+  ImGui::RadioButton("stroke", &tool, 3);
+  if (tool != static_cast<int>(tool_)) set_tool(static_cast<Tool>(tool));
+  if (editor_.drafting())
+    ImGui::TextWrapped("drawing a %s: %zu points (Enter or double click: done, Esc: cancel)",
+                       editor_.draft_kind() == ConstraintRegion::Kind::stroke ? "stroke" : "polygon",
+                       editor_.draft().size());
   int border = static_cast<int>(editor_.set().border);
   if (ImGui::Combo("border", &border, "fixed\0identity\0free\0") &&
       border != static_cast<int>(editor_.set().border)) {
@@ -269,11 +302,13 @@ void App::draw_panel() {
   draw_item_editor();
   ImGui::Separator();
   ImGui::TextWrapped(
-      "Left click: add a point (or a pin with the pin tool); drag a centre, the ring or "
-      "an arrow tip. Right or middle drag: pan; wheel: zoom. Keys: F fit, V view, T "
-      "triangles, H frames, E E_d map, P pin tool, Del delete, Ctrl+D duplicate, Ctrl+Z / "
-      "Ctrl+Shift+Z undo / redo, Ctrl+S save, Ctrl+E export, Ctrl+Q quit. Drop an image "
-      "or a .json on the window to open it.");
+      "Left click: add a point, a pin (P), or a polygon (G) or stroke (S) vertex by vertex "
+      "(Enter, a double click or, for a polygon, a click on its first vertex: done; "
+      "Backspace: drop the last vertex; Esc: cancel). Drag a centre, the ring, an arrow "
+      "tip, or a vertex of the selected polygon or stroke. Right or middle drag: pan; "
+      "wheel: zoom. Keys: F fit, V view, T triangles, H frames, E E_d map, Del delete, "
+      "Ctrl+D duplicate, Ctrl+Z / Ctrl+Shift+Z undo / redo, Ctrl+S save, Ctrl+E export, "
+      "Ctrl+Q quit. Drop an image or a .json on the window to open it.");
   ImGui::End();
 }
 

@@ -9,11 +9,15 @@
 namespace framefield::view {
 namespace {
 
-/// Numbers (minimum, maximum) and whether a text argument comes first.
+/// Numbers (minimum, maximum), whether a text argument comes first, and for point
+/// lists the count of leading numbers after which the rest come in (x, y) pairs.
 struct Arity {
   int min_numbers, max_numbers;
   bool text;
+  int pairs_after = -1;
 };
+
+constexpr int kMaxPointNumbers = 2 * 4096 + 1;
 
 const std::map<std::string, Arity>& commands() {
   static const std::map<std::string, Arity> table = {
@@ -21,7 +25,10 @@ const std::map<std::string, Arity>& commands() {
       {"click", {2, 2, false}},     {"drag", {4, 5, false}},      {"key", {0, 0, true}},
       {"set-scale", {3, 3, false}}, {"view", {0, 0, true}},       {"save", {0, 0, true}},
       {"export", {0, 0, true}},     {"screenshot", {0, 0, true}}, {"wait", {0, 0, false}},
-      {"sleep", {1, 1, false}},     {"quit", {0, 0, false}}};
+      {"sleep", {1, 1, false}},     {"quit", {0, 0, false}},
+      {"double-click", {2, 2, false}},
+      {"add-polygon", {6, kMaxPointNumbers - 1, false, 0}},
+      {"add-stroke", {5, kMaxPointNumbers, false, 1}}};
   return table;
 }
 
@@ -63,6 +70,9 @@ std::vector<ScriptCommand> parse_script(const std::string& text, const std::stri
       throw InvalidInput(where + c.name + " takes " + std::to_string(a.min_numbers) +
                          (a.max_numbers != a.min_numbers ? "-" + std::to_string(a.max_numbers) : "") +
                          " numbers (got " + std::to_string(n) + ")");
+    if (a.pairs_after >= 0 && (n - a.pairs_after) % 2 != 0)
+      throw InvalidInput(where + c.name + ": the points need an x and a y each (got " +
+                         std::to_string(n - a.pairs_after) + " coordinates)");
     out.push_back(std::move(c));
   }
   return out;

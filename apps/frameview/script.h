@@ -8,10 +8,16 @@
 ///   open FILE              an image, or a constraints file (.json)
 ///   add-point X Y R        a point constraint (scale 1.5 x 1.5) at (X, Y) with radius R
 ///   add-pin X Y            a pin
-///   click X Y              a left click (adds a point on empty ground, selects a handle)
-///   drag X0 Y0 X1 Y1 [N]   press at (X0, Y0), move to (X1, Y1) in N frames (10), release
-///   key NAME               a key binding: f, v, t, h, e, p, delete, ctrl+z, ctrl+shift+z,
-///                          ctrl+d, ctrl+s (see the panel)
+///   add-polygon X0 Y0 X1 Y1 X2 Y2 ...   a polygon region (scale 1.5 x 1.5), >= 3 vertices
+///   add-stroke W X0 Y0 X1 Y1 ...        a stroke of width W (scale 1.5 along, 1 across)
+///   click X Y              a left click (with the current tool on empty ground: adds a
+///                          point or pin, or a polygon or stroke vertex; grabs a handle)
+///   double-click X Y       a left double click (ends a polygon or stroke being drawn)
+///   drag X0 Y0 X1 Y1 [N]   press at (X0, Y0), move to (X1, Y1) in N frames (10), release;
+///                          grabs any handle, a vertex of the selected polygon or stroke too
+///   key NAME               a key binding: f, v, t, h, e, p, g, s, enter, escape,
+///                          backspace, delete, ctrl+z, ctrl+shift+z, ctrl+d, ctrl+s,
+///                          ctrl+e, ctrl+q (see the panel)
 ///   set-scale I SX SY      the scale of constraint I
 ///   view NAME              source, warped or both
 ///   save FILE              the constraints (JSON)

@@ -66,4 +66,9 @@ if(TARGET frameview)
     LIBS framefield::warp2d framefield::imageio
     TIMEOUT 600)
   add_dependencies(frameview_test frameview framewarp)
+  framefield_add_test(frameview_regions_test
+    SOURCES frameview_regions_test.cpp
+    LIBS framefield::warp2d framefield::imageio
+    TIMEOUT 600)
+  add_dependencies(frameview_regions_test frameview)
 endif()

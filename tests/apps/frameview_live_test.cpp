@@ -88,6 +88,27 @@ TEST(LiveWarp, ValuesReuseTheMeshAndTheDeformerAndOutlinesRetriangulateOnCommit)
   EXPECT_FALSE(again->refactored);
 }
 
+TEST(LiveWarp, AMovedPolygonVertexKeepsTheMeshUntilTheRelease) {
+  ff::LiveWarp live(kW, kH, small_options());
+  ff::ConstraintSet set = disk(100, 80, 35, 1.4, 1.4);
+  set.items[0].where.kind = ff::ConstraintRegion::Kind::polygon;
+  set.items[0].where.points = {ff::Vec2(60, 40), ff::Vec2(140, 50), ff::Vec2(120, 120), ff::Vec2(50, 110)};
+  const auto first = solve(live, set, ff::LiveEdit::commit);
+  ASSERT_TRUE(first->error.empty()) << first->error;
+  ASSERT_GT(first->item_faces[0], 0);
+  // Dragging a vertex outwards: the same mesh, more faces owned by the polygon.
+  set.items[0].where.points[1] = ff::Vec2(190, 30);
+  const auto dragged = solve(live, set, ff::LiveEdit::drag);
+  ASSERT_TRUE(dragged->error.empty()) << dragged->error;
+  EXPECT_FALSE(dragged->retriangulated);
+  EXPECT_EQ(dragged->mesh, first->mesh);
+  EXPECT_GT(dragged->item_faces[0], first->item_faces[0]);
+  // Released: the outline is new, so is the mesh.
+  const auto released = solve(live, set, ff::LiveEdit::commit);
+  EXPECT_TRUE(released->retriangulated);
+  EXPECT_NE(released->mesh, first->mesh);
+}
+
 TEST(LiveWarp, StaleRequestsAreDroppedAndTheLastOneIsShown) {
   ff::LiveWarp live(kW, kH, small_options());
   solve(live, disk(100, 80, 35, 1.5, 1.5), ff::LiveEdit::commit);
