@@ -1,7 +1,7 @@
 # frameview: the interactive 2D viewer (GLFW + OpenGL 3.3 core + Dear ImGui). Built only
 # where those are installed (scripts/setup.sh installs them from Debian packages).
-if(NOT TARGET framefield_warp2d OR NOT TARGET framefield_imageio)
-  message(STATUS "frameview: skipped (needs the warp2d and imageio modules)")
+if(NOT TARGET framefield_warp2d OR NOT TARGET framefield_render OR NOT TARGET framefield_imageio)
+  message(STATUS "frameview: skipped (needs the warp2d, render and imageio modules)")
   return()
 endif()
 find_package(glfw3 3.3 QUIET)
@@ -22,7 +22,7 @@ find_package(nlohmann_json REQUIRED)
 add_executable(frameview main.cpp app.cpp panel.cpp editor.cpp gl_view.cpp script.cpp)
 target_include_directories(frameview PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_CURRENT_SOURCE_DIR}/../common ${IMGUI_BACKENDS_DIR})
-target_link_libraries(frameview PRIVATE framefield::warp2d framefield::imageio CLI11::CLI11
+target_link_libraries(frameview PRIVATE framefield::warp2d framefield::render framefield::imageio CLI11::CLI11
   nlohmann_json::nlohmann_json PkgConfig::IMGUI glfw OpenGL::GL ${CMAKE_DL_LIBS})
 if(Freetype_FOUND)
   target_link_libraries(frameview PRIVATE Freetype::Freetype)

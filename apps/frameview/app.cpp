@@ -13,6 +13,8 @@
 #include "framefield/core/error.h"
 #include "framefield/core/file_io.h"
 #include "framefield/imageio/image_io.h"
+#include "framefield/render/hatch.h"
+#include "framefield/render/hatch_uv.h"
 
 namespace framefield::view {
 namespace {
@@ -73,7 +75,10 @@ void App::open(const std::string& path) {
     source_ = std::move(image);
     image_path_ = path;
     shown_.reset();
-    glyph_faces_.clear();
+    uploaded_.reset();
+    // A little coarser than the pictures of framewarp --hatch: the window shows the image shrunk.
+    hatch_spacing_ = 1.5 * picture_hatch_options(source_->width, source_->height).spacing;
+    if (print_view_) std::printf("hatch %.17g\n", hatch_spacing_), std::fflush(stdout);
     ConstraintSet empty;
     empty.source = constraints_path_;
     editor_.reset(empty, w, h);
@@ -253,6 +258,7 @@ void App::key(const std::string& name) {
     show_mesh_ = !show_mesh_;
   } else if (name == "h") {
     show_field_ = !show_field_;
+    uploaded_.reset();  // the hatch coordinates are made on the next frame
   } else if (name == "e") {
     show_error_ = !show_error_;
   } else if (name == "p") {
@@ -450,34 +456,48 @@ bool App::step_script() {
 void App::take_results() {
   if (!live_) return;
   std::shared_ptr<const LiveResult> r = live_->latest();
-  if (!r || r == shown_) return;
-  const bool new_error = !r->error.empty() && (!shown_ || shown_->error != r->error);
-  const bool new_mesh = r->mesh && (!shown_ || shown_->mesh != r->mesh);
-  shown_ = r;
-  ++stats_.results_shown;
-  if (new_error) message(r->error, true);
-  if (!r->mesh) return;
-  const TriMesh& m = *r->mesh;
+  if (r && r != shown_) {
+    const bool new_error = !r->error.empty() && (!shown_ || shown_->error != r->error);
+    shown_ = r;
+    ++stats_.results_shown;
+    if (new_error) message(r->error, true);
+  }
+  if (shown_ && shown_ != uploaded_) upload_meshes();
+}
+
+void App::upload_meshes() {
+  const LiveResult& r = *shown_;
+  uploaded_ = shown_;
+  hatched_ = false;
+  if (!r.mesh) return;
+  const TriMesh& m = *r.mesh;
   const double w = editor_.width(), h = editor_.height();
   MatXd rgb(m.num_faces(), 3);
   for (int f = 0; f < m.num_faces(); ++f) {
     // 0 (no error) blue -> 0.25 yellow -> 0.5 and above red.
-    const double t = std::clamp(r->face_error.size() > f ? r->face_error[f] / 0.5 : 0.0, 0.0, 1.0);
+    const double t = std::clamp(r.face_error.size() > f ? r.face_error[f] / 0.5 : 0.0, 0.0, 1.0);
     rgb.row(f) << std::min(1.0, 2.0 * t), t < 0.5 ? 2.0 * t : 2.0 - 2.0 * t, std::max(0.0, 1.0 - 2.0 * t);
   }
-  if (new_mesh) {
-    gl_->set_mesh(0, m.V, m.V, m.F, w, h, nullptr);
-    // The faces whose frames are drawn: one per cell of a grid over the image.
-    glyph_faces_.clear();
-    const double cell = std::max(w, h) / 28.0;
-    std::map<std::pair<int, int>, int> taken;
-    for (int f = 0; f < m.num_faces(); ++f) {
-      const Vec2 c = (m.V.row(m.F(f, 0)) + m.V.row(m.F(f, 1)) + m.V.row(m.F(f, 2))).head<2>() / 3.0;
-      if (taken.emplace(std::make_pair(int(c.x() / cell), int(c.y() / cell)), f).second)
-        glyph_faces_.push_back(f);
+  // The hatching of the field: per corner the coordinate whose iso-lines run along the
+  // first combed frame vector (layer 0) and the one along the second (layer 1); the
+  // same coordinates on the deformed mesh draw the field the warp carried.
+  MatXd hatch;
+  if (show_field_ && r.field.size() == m.num_faces()) {
+    try {
+      const HatchUV uv = hatch_uv(m, r.field, hatch_spacing_);
+      hatch.resize(m.num_faces(), 6);
+      for (int k = 0; k < 3; ++k) {
+        hatch.col(2 * k) = uv.layer[0].UV.col(2 * k + 1);
+        hatch.col(2 * k + 1) = uv.layer[1].UV.col(2 * k);
+      }
+      hatched_ = true;
+    } catch (const InvalidInput&) {
+      hatch.resize(0, 0);  // a field the hatching refuses is drawn without it
     }
   }
-  if (r->deformed.rows() == m.num_vertices()) gl_->set_mesh(1, r->deformed, m.V, m.F, w, h, &rgb);
+  const MatXd* hp = hatched_ ? &hatch : nullptr;
+  gl_->set_mesh(0, m.V, m.V, m.F, w, h, nullptr, hp);
+  if (r.deformed.rows() == m.num_vertices()) gl_->set_mesh(1, r.deformed, m.V, m.F, w, h, &rgb, hp);
 }
 
 bool App::frame() {

@@ -83,6 +83,7 @@ class App {
   bool step_script();
   bool caught_up() const;
   void take_results();
+  void upload_meshes();
   // panel.cpp: drawing
   void draw_scene();
   void draw_overlays();
@@ -96,7 +97,9 @@ class App {
   std::unique_ptr<LiveWarp> live_;
   Editor editor_;
   std::shared_ptr<const LiveResult> shown_;
-  std::vector<int> glyph_faces_;  // faces whose frame crosses are drawn
+  std::shared_ptr<const LiveResult> uploaded_;  // the result the GL meshes show
+  bool hatched_ = false;                        // they carry hatch coordinates
+  double hatch_spacing_ = 16.0;                 // image pixels between lines of a unit frame
 
   std::string image_path_, constraints_path_ = "constraints.json",
                            export_path_ = "warped.png";

@@ -15,37 +15,58 @@
 namespace framefield::view {
 namespace {
 
-// Vertex layout: position (2), texture coordinate (2), colour (3).
-constexpr int kFloats = 7;
+// Vertex layout: position (2), texture coordinate (2), colour (3), hatch coordinates (2).
+constexpr int kFloats = 9;
 
 const char* const kVertexShader = R"(#version 330 core
 layout(location = 0) in vec2 position;
 layout(location = 1) in vec2 uv;
 layout(location = 2) in vec3 colour;
+layout(location = 3) in vec2 hatch;
 uniform float scale;  // window pixels per image pixel
 uniform vec2 offset;
 uniform vec2 window;
 out vec2 v_uv;
 out vec3 v_colour;
+out vec2 v_hatch;
 void main() {
   vec2 w = offset + scale * position;
   gl_Position = vec4(2.0 * w.x / window.x - 1.0, 1.0 - 2.0 * w.y / window.y, 0.0, 1.0);
   v_uv = uv;
   v_colour = colour;
+  v_hatch = hatch;
 })";
 
 const char* const kFragmentShader = R"(#version 330 core
 in vec2 v_uv;
 in vec3 v_colour;
+in vec2 v_hatch;
 uniform sampler2D image;
-uniform int mode;      // 0 texture, 1 per-face colour, 2 one colour
+uniform int mode;      // 0 texture, 1 per-face colour, 2 one colour, 3 hatching
 uniform float alpha;
 uniform vec4 colour;
 out vec4 out_colour;
+// Coverage of the iso-lines of both hatch coordinates at integers, `width` window
+// pixels wide, anti-aliased over one pixel; zero where lines would be closer than
+// `min_gap` pixels (they would blur into a tone).
+float lines(vec2 h, float width, float min_gap) {
+  vec2 fw = max(fwidth(h), vec2(1e-6));
+  vec2 d = abs(fract(h + 0.5) - 0.5) / fw;  // window pixels to the nearest line
+  vec2 c = clamp(0.5 * width + 0.5 - d, 0.0, 1.0);
+  c *= clamp(1.0 / fw - min_gap, 0.0, 1.0);
+  return max(c.x, c.y);
+}
 void main() {
   if (mode == 0) out_colour = texture(image, v_uv);
   else if (mode == 1) out_colour = vec4(v_colour, alpha);
-  else out_colour = colour;
+  else if (mode == 2) out_colour = colour;
+  else {
+    // Paper 4: a thick black layer and a thin light-blue one at 0.2x the spacing.
+    float thick = lines(v_hatch, 1.6, 3.0);
+    float thin = lines(5.0 * v_hatch, 0.8, 4.0);
+    vec3 ink = mix(vec3(0.353, 0.627, 0.902), vec3(0.0), thick);
+    out_colour = vec4(ink, alpha * max(thick, 0.85 * thin));
+  }
 })";
 
 unsigned compile(GLenum type, const char* text, const char* name) {
@@ -72,6 +93,9 @@ void setup_attributes() {
   glEnableVertexAttribArray(2);
   glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, stride,
                         reinterpret_cast<const void*>(4 * sizeof(float)));
+  glEnableVertexAttribArray(3);
+  glVertexAttribPointer(3, 2, GL_FLOAT, GL_FALSE, stride,
+                        reinterpret_cast<const void*>(7 * sizeof(float)));
 }
 
 std::uint8_t encode_srgb(float linear) {
@@ -170,16 +194,16 @@ void GlView::set_image(const Image& image) {
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   const float w = static_cast<float>(image.width), h = static_cast<float>(image.height);
-  const float quad[6][kFloats] = {{0, 0, 0, 0, 0, 0, 0}, {w, 0, 1, 0, 0, 0, 0},
-                                  {w, h, 1, 1, 0, 0, 0}, {0, 0, 0, 0, 0, 0, 0},
-                                  {w, h, 1, 1, 0, 0, 0}, {0, h, 0, 1, 0, 0, 0}};
+  const float quad[6][kFloats] = {{0, 0, 0, 0}, {w, 0, 1, 0}, {w, h, 1, 1},
+                                  {0, 0, 0, 0}, {w, h, 1, 1}, {0, h, 0, 1}};
   glBindBuffer(GL_ARRAY_BUFFER, quad_vbo_);
   glBufferData(GL_ARRAY_BUFFER, sizeof quad, quad, GL_STATIC_DRAW);
   mesh_vertices_[0] = mesh_vertices_[1] = 0;
 }
 
 void GlView::set_mesh(int slot, const MatXd& positions, const MatXd& rest, const MatXi& F, double width,
-                      double height, const MatXd* face_rgb) {
+                      double height, const MatXd* face_rgb, const MatXd* hatch) {
+  const bool hatched = hatch && hatch->rows() == F.rows() && hatch->cols() == 6;
   std::vector<float> data(static_cast<std::size_t>(F.rows()) * 3 * kFloats);
   float* d = data.data();
   for (Eigen::Index f = 0; f < F.rows(); ++f)
@@ -190,7 +214,10 @@ void GlView::set_mesh(int slot, const MatXd& positions, const MatXd& rest, const
       *d++ = static_cast<float>(rest(v, 0) / width);
       *d++ = static_cast<float>(rest(v, 1) / height);
       for (int c = 0; c < 3; ++c) *d++ = face_rgb ? static_cast<float>((*face_rgb)(f, c)) : 0.0f;
+      *d++ = hatched ? static_cast<float>((*hatch)(f, 2 * k)) : 0.0f;
+      *d++ = hatched ? static_cast<float>((*hatch)(f, 2 * k + 1)) : 0.0f;
     }
+  mesh_hatched_[slot] = hatched;
   glBindBuffer(GL_ARRAY_BUFFER, mesh_vbo_[slot]);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)),
                data.data(), GL_DYNAMIC_DRAW);
@@ -245,6 +272,12 @@ void GlView::draw_warp(int slot, const Viewport& v, int window_w, int window_h) 
 void GlView::draw_colours(int slot, const Viewport& v, int window_w, int window_h, float alpha) {
   if (!mesh_vertices_[slot]) return;
   bind_view(v, window_w, window_h, 1, alpha, nullptr);
+  draw_buffer(mesh_vao_[slot], mesh_vertices_[slot]);
+}
+
+void GlView::draw_hatch(int slot, const Viewport& v, int window_w, int window_h, float alpha) {
+  if (!mesh_vertices_[slot] || !mesh_hatched_[slot]) return;
+  bind_view(v, window_w, window_h, 3, alpha, nullptr);
   draw_buffer(mesh_vao_[slot], mesh_vertices_[slot]);
 }
 

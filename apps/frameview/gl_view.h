@@ -2,7 +2,8 @@
 /// \file gl_view.h
 /// frameview's OpenGL 3.3 core drawing: the source image as a mipmapped texture, a
 /// triangle mesh textured with it (the GPU warp: deformed positions, source texture
-/// coordinates), the mesh's edges, per-face colours, and reading the window back.
+/// coordinates), the mesh's edges, per-face colours, hatching (the iso-lines of given
+/// per-corner hatch coordinates, paper §4), and reading the window back.
 /// It draws meshes and images and knows no algorithm. Needs a current GL 3.3 context.
 ///
 /// Positions are image pixels (x right, y down); a Viewport maps them to the window:
@@ -42,9 +43,11 @@ class GlView {
   /// Uploads mesh `slot` (0 or 1: e.g. the rest and the deformed mesh): `positions`
   /// #V x 2+ (drawn), `rest` #V x 2+ (texture coordinates rest / (width, height) of the
   /// image), `F` #F x 3. Optional `face_rgb` (#F x 3 in [0, 1]) colours the faces for
-  /// draw_colours().
+  /// draw_colours(); optional `hatch` (#F x 6: two hatch coordinates per corner, in
+  /// hatch units, e.g. from render/hatch_uv.h) gives the lines of draw_hatch().
   void set_mesh(int slot, const MatXd& positions, const MatXd& rest, const MatXi& F,
-                double width, double height, const MatXd* face_rgb = nullptr);
+                double width, double height, const MatXd* face_rgb = nullptr,
+                const MatXd* hatch = nullptr);
   bool has_mesh(int slot) const { return mesh_vertices_[slot] > 0; }
 
   /// Clears the window (w x h pixels) to the background colour.
@@ -55,6 +58,10 @@ class GlView {
   void draw_warp(int slot, const Viewport& v, int window_w, int window_h);
   /// Mesh `slot`'s per-face colours, blended at `alpha`.
   void draw_colours(int slot, const Viewport& v, int window_w, int window_h, float alpha);
+  /// Mesh `slot`'s hatching (if set_mesh had hatch coordinates): the iso-lines of both
+  /// coordinates at integers (black, 1.6 window pixels) and at multiples of 0.2 (light
+  /// blue, 0.8 px), each layer left out where its lines come closer than a few pixels.
+  void draw_hatch(int slot, const Viewport& v, int window_w, int window_h, float alpha);
   /// Mesh `slot`'s edges in one colour (RGBA in [0, 1]).
   void draw_edges(int slot, const Viewport& v, int window_w, int window_h, const float rgba[4]);
 
@@ -70,6 +77,7 @@ class GlView {
   unsigned quad_vao_ = 0, quad_vbo_ = 0;
   unsigned mesh_vao_[2] = {0, 0}, mesh_vbo_[2] = {0, 0};
   int mesh_vertices_[2] = {0, 0};
+  bool mesh_hatched_[2] = {false, false};
   int u_scale_ = -1, u_offset_ = -1, u_window_ = -1, u_mode_ = -1, u_alpha_ = -1, u_colour_ = -1;
 };
 

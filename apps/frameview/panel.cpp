@@ -1,5 +1,6 @@
-// frameview's drawing: the panes (GL), the handles and frame crosses over them (ImGui's
-// background draw list), and the panel with the numbers, the files and the bindings.
+// frameview's drawing: the panes (GL: the image, the warp, the hatching of the field),
+// the handles over them (ImGui's background draw list), and the panel with the numbers,
+// the files and the bindings.
 
 #include <imgui.h>
 #include <imgui_stdlib.h>
@@ -23,8 +24,6 @@ const ImU32 kOutline = IM_COL32(0, 200, 255, 200);
 const ImU32 kSelected = IM_COL32(255, 255, 255, 255);
 const ImU32 kVertex = IM_COL32(255, 140, 0, 255);
 const ImU32 kDraft = IM_COL32(255, 140, 0, 220);
-const ImU32 kFieldU = IM_COL32(15, 15, 15, 230);
-const ImU32 kFieldV = IM_COL32(90, 160, 230, 230);
 
 ImVec2 im(const Vec2& p) { return ImVec2(static_cast<float>(p.x()), static_cast<float>(p.y())); }
 
@@ -40,12 +39,14 @@ void App::draw_scene() {
   if (mode_ != ViewMode::warped) {
     const Viewport v = source_pane();
     gl_->draw_image(v, window_w_, window_h_, w, h);
+    if (show_field_) gl_->draw_hatch(0, v, window_w_, window_h_, 0.8f);
     if (show_mesh_) gl_->draw_edges(0, v, window_w_, window_h_, edges);
   }
   if (mode_ != ViewMode::source) {
     const Viewport v = warped_pane();
     gl_->draw_warp(1, v, window_w_, window_h_);
     if (show_error_) gl_->draw_colours(1, v, window_w_, window_h_, 0.55f);
+    if (show_field_) gl_->draw_hatch(1, v, window_w_, window_h_, 0.8f);
     if (show_mesh_) gl_->draw_edges(1, v, window_w_, window_h_, edges);
   }
 }
@@ -59,31 +60,6 @@ void App::draw_overlays() {
   if (!source_) {
     d->AddText(ImVec2(20, 20), IM_COL32(230, 230, 230, 255),
                "No image: open one in the panel or drop a file on the window.");
-  }
-  // Frame crosses of the field (source) and of the warped field (warped pane).
-  if (show_field_ && shown_ && shown_->mesh && shown_->frame_u.rows() == shown_->mesh->num_faces()) {
-    const TriMesh& m = *shown_->mesh;
-    const double cell = 0.45 * std::max(editor_.width(), editor_.height()) / 28.0;
-    const auto centroid = [&](const MatXd& V, int f) {
-      return Vec2((V.row(m.F(f, 0)) + V.row(m.F(f, 1)) + V.row(m.F(f, 2))).head<2>() / 3.0);
-    };
-    // One clip rectangle per pane (each change of it is a draw call).
-    const auto crosses = [&](const Viewport& v, const MatXd& V, const MatXd& U, const MatXd& W) {
-      const auto win = [&](const Vec2& p) {
-        return Vec2(v.ox + v.scale * p.x(), v.oy + v.scale * p.y());
-      };
-      d->PushClipRect(ImVec2(float(v.x0), float(v.y0)), ImVec2(float(v.x0 + v.w), float(v.y0 + v.h)));
-      for (int f : glyph_faces_) {
-        if (f >= m.num_faces()) continue;
-        const Vec2 c = centroid(V, f), u = U.row(f).transpose(), w = W.row(f).transpose();
-        d->AddLine(im(win(c - cell * u)), im(win(c + cell * u)), kFieldU, 1.6f);
-        d->AddLine(im(win(c - cell * w)), im(win(c + cell * w)), kFieldV, 1.6f);
-      }
-      d->PopClipRect();
-    };
-    if (mode_ != ViewMode::warped) crosses(source_pane(), m.V, shown_->frame_u, shown_->frame_v);
-    if (mode_ != ViewMode::source && shown_->deformed.rows() == m.num_vertices())
-      crosses(warped_pane(), shown_->deformed, shown_->warped_u, shown_->warped_v);
   }
   if (!source_ || mode_ == ViewMode::warped) return;
   const Viewport v = source_pane();
@@ -247,7 +223,7 @@ void App::draw_panel() {
   }
   ImGui::Checkbox("triangles", &show_mesh_);
   ImGui::SameLine();
-  ImGui::Checkbox("frames", &show_field_);
+  if (ImGui::Checkbox("hatching", &show_field_)) uploaded_.reset();
   ImGui::SameLine();
   ImGui::Checkbox("E_d map", &show_error_);
   int tool = static_cast<int>(tool_);
@@ -306,7 +282,7 @@ void App::draw_panel() {
       "(Enter, a double click or, for a polygon, a click on its first vertex: done; "
       "Backspace: drop the last vertex; Esc: cancel). Drag a centre, the ring, an arrow "
       "tip, or a vertex of the selected polygon or stroke. Right or middle drag: pan; "
-      "wheel: zoom. Keys: F fit, V view, T triangles, H frames, E E_d map, Del delete, "
+      "wheel: zoom. Keys: F fit, V view, T triangles, H hatching, E E_d map, Del delete, "
       "Ctrl+D duplicate, Ctrl+Z / Ctrl+Shift+Z undo / redo, Ctrl+S save, Ctrl+E export, "
       "Ctrl+Q quit. Drop an image or a .json on the window to open it.");
   ImGui::End();

@@ -71,4 +71,9 @@ if(TARGET frameview)
     LIBS framefield::warp2d framefield::imageio
     TIMEOUT 600)
   add_dependencies(frameview_regions_test frameview)
+  framefield_add_test(frameview_overlay_test
+    SOURCES frameview_overlay_test.cpp
+    LIBS framefield::warp2d framefield::imageio
+    TIMEOUT 600)
+  add_dependencies(frameview_overlay_test frameview)
 endif()
