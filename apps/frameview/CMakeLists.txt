@@ -19,7 +19,8 @@ if(NOT glfw3_FOUND OR NOT OpenGL_FOUND OR NOT IMGUI_FOUND OR NOT IMGUI_BACKENDS_
 endif()
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
-add_executable(frameview main.cpp app.cpp panel.cpp editor.cpp gl_view.cpp script.cpp)
+add_executable(frameview main.cpp app.cpp app_script.cpp panel.cpp editor.cpp gl_view.cpp
+  open_dialog.cpp script.cpp)
 target_include_directories(frameview PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_CURRENT_SOURCE_DIR}/../common ${IMGUI_BACKENDS_DIR})
 target_link_libraries(frameview PRIVATE framefield::warp2d framefield::render framefield::imageio CLI11::CLI11

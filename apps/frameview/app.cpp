@@ -21,9 +21,6 @@ namespace {
 
 constexpr double kPanelWidth = 340.0;   // window pixels, on the right
 constexpr double kGrabTolerance = 9.0;  // window pixels
-constexpr double kWaitTimeout = 300.0;  // seconds a script's `wait` may take
-const Vec2 kNewScale(1.5, 1.5);         // a new point or polygon
-const Vec2 kNewStrokeScale(1.5, 1.0);   // a new stroke: stretched along it
 
 bool is_json(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
@@ -48,7 +45,7 @@ void App::message(const std::string& text, bool error) {
   std::fprintf(stderr, "frameview: %s%s\n", error ? "error: " : "", text.c_str());
 }
 
-void App::open(const std::string& path) {
+bool App::open(const std::string& path) {
   try {
     if (is_json(path)) {
       constraints_path_ = path;
@@ -59,13 +56,13 @@ void App::open(const std::string& path) {
         editor_.reset(empty, editor_.width(), editor_.height());
         edited(LiveEdit::commit);
         message("new constraints file '" + path + "'", false);
-        return;
+        return true;
       }
       ConstraintSet set = read_constraints(path, editor_.width(), editor_.height());
       editor_.reset(set, editor_.width(), editor_.height());
       edited(LiveEdit::commit);
       message("opened '" + path + "': " + std::to_string(set.items.size()) + " constraints", false);
-      return;
+      return true;
     }
     Image image = read_image(path);
     const double w = static_cast<double>(image.width), h = static_cast<double>(image.height);
@@ -87,9 +84,16 @@ void App::open(const std::string& path) {
     message("opened '" + path + "': " + std::to_string(source_->width) + " x " +
                 std::to_string(source_->height),
             false);
+    return true;
   } catch (const std::exception& e) {
     message(e.what(), true);
+    return false;
   }
+}
+
+void App::show_open_dialog() {
+  const std::filesystem::path p(image_path_);
+  dialog_.show(source_ && p.has_parent_path() ? p.parent_path().string() : dialog_.directory());
 }
 
 void App::drop(const std::vector<std::string>& paths) {
@@ -289,6 +293,8 @@ void App::key(const std::string& name) {
     save(constraints_path_);
   } else if (name == "ctrl+e") {
     export_warp(export_path_);
+  } else if (name == "ctrl+o") {
+    show_open_dialog();
   } else if (name == "ctrl+q") {
     quit_ = true;
   } else {
@@ -299,6 +305,11 @@ void App::key(const std::string& name) {
 void App::handle_input() {
   ImGuiIO& io = ImGui::GetIO();
   const double mx = io.MousePos.x, my = io.MousePos.y;
+  if (dialog_.shown()) {
+    // The dialog has the mouse and the keys; Esc closes it.
+    if (!io.WantCaptureKeyboard && ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) dialog_.hide();
+    return;
+  }
   if (!io.WantCaptureMouse) {
     if (ImGui::IsMouseClicked(ImGuiMouseButton_Left))
       mouse_press(mx, my, ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left));
@@ -337,6 +348,7 @@ void App::handle_input() {
     if (pressed(GLFW_KEY_D)) key("ctrl+d");
     if (pressed(GLFW_KEY_S)) key("ctrl+s");
     if (pressed(GLFW_KEY_E)) key("ctrl+e");
+    if (pressed(GLFW_KEY_O)) key("ctrl+o");
     if (pressed(GLFW_KEY_Q)) key("ctrl+q");
     return;
   }
@@ -361,96 +373,6 @@ bool App::caught_up() const {
 bool App::busy() const {
   return (live_ && !caught_up()) || script_pos_ < script_.size() || !pending_screenshot_.empty() ||
          (!final_screenshot_.empty() && !final_shot_taken_);
-}
-
-bool App::step_script() {
-  if (script_pos_ >= script_.size()) return true;
-  const ScriptCommand& c = script_[script_pos_];
-  const std::string at = "script line " + std::to_string(c.line) + ": ";
-  const double now = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  const auto& n = c.numbers;
-  if (c.name == "drag") {
-    const int steps = n.size() > 4 ? std::max(1, static_cast<int>(n[4])) : 10;
-    const Vec2 a = to_window(Vec2(n[0], n[1])), b = to_window(Vec2(n[2], n[3]));
-    ++drag_step_;
-    if (drag_step_ == 0) {
-      mouse_press(a.x(), a.y());
-      if (!editor_.dragging()) message(at + "drag: no handle at the start point", true);
-    } else if (drag_step_ <= steps) {
-      const Vec2 p = a + (b - a) * (static_cast<double>(drag_step_) / steps);
-      mouse_move(p.x(), p.y());
-    } else {
-      mouse_release();
-      drag_step_ = -1;
-      ++script_pos_;
-    }
-    return false;
-  }
-  if (c.name == "wait") {
-    if (wait_started_ < 0.0) wait_started_ = now;
-    if (!caught_up() && now - wait_started_ < kWaitTimeout) return false;
-    if (!caught_up()) message(at + "wait: the solve did not finish in time", true);
-    wait_started_ = -1.0;
-  } else if (c.name == "sleep") {
-    if (wait_until_ < 0.0) wait_until_ = now + n[0];
-    if (now < wait_until_) return false;
-    wait_until_ = -1.0;
-  } else if (c.name == "open") {
-    open(c.text);
-  } else if (c.name == "add-point") {
-    if (!source_) {
-      message(at + "add-point: no image is open", true);
-    } else {
-      editor_.add_point(Vec2(n[0], n[1]), n[2], kNewScale);
-      edited(LiveEdit::commit);
-    }
-  } else if (c.name == "add-polygon" || c.name == "add-stroke") {
-    const bool stroke = c.name == "add-stroke";
-    std::vector<Vec2> points;
-    for (size_t k = stroke ? 1 : 0; k + 1 < n.size(); k += 2) points.emplace_back(n[k], n[k + 1]);
-    try {
-      if (!source_) throw InvalidInput("no image is open");
-      editor_.add_region(stroke ? ConstraintRegion::Kind::stroke : ConstraintRegion::Kind::polygon,
-                         points, stroke ? n[0] : 0.0, stroke ? kNewStrokeScale : kNewScale);
-      edited(LiveEdit::commit);
-    } catch (const InvalidInput& e) {
-      message(at + c.name + ": " + e.what(), true);
-    }
-  } else if (c.name == "add-pin") {
-    if (source_) {
-      editor_.add_pin(Vec2(n[0], n[1]));
-      edited(LiveEdit::commit);
-    }
-  } else if (c.name == "click" || c.name == "double-click") {
-    const Vec2 p = to_window(Vec2(n[0], n[1]));
-    mouse_press(p.x(), p.y(), c.name == "double-click");
-    mouse_release();
-  } else if (c.name == "key") {
-    key(c.text);
-  } else if (c.name == "set-scale") {
-    if (!(n[1] > 0.0 && n[2] > 0.0) || !editor_.set_scale(static_cast<int>(n[0]), Vec2(n[1], n[2])))
-      message(at + "set-scale: no constraint " + std::to_string(static_cast<int>(n[0])) +
-                  " or a scale <= 0",
-              true);
-    else
-      edited(LiveEdit::commit);
-  } else if (c.name == "view") {
-    if (c.text == "source") mode_ = ViewMode::source;
-    else if (c.text == "warped") mode_ = ViewMode::warped;
-    else if (c.text == "both") mode_ = ViewMode::both;
-    else message(at + "view: '" + c.text + "' is not source, warped or both", true);
-    fit();
-  } else if (c.name == "save") {
-    save(c.text);
-  } else if (c.name == "export") {
-    export_warp(c.text);
-  } else if (c.name == "screenshot") {
-    pending_screenshot_ = c.text;
-  } else if (c.name == "quit") {
-    quit_ = true;
-  }
-  ++script_pos_;
-  return script_pos_ >= script_.size();
 }
 
 void App::take_results() {
@@ -500,6 +422,15 @@ void App::upload_meshes() {
   if (r.deformed.rows() == m.num_vertices()) gl_->set_mesh(1, r.deformed, m.V, m.F, w, h, &rgb, hp);
 }
 
+void App::print_listing() {
+  if (!dialog_.take_listing_changed() || !print_view_) return;
+  std::printf("dialog %s :", dialog_.directory().c_str());
+  for (const OpenDialog::Entry& e : dialog_.entries())
+    std::printf(" %s%s", e.name.c_str(), e.directory ? "/" : "");
+  std::printf("\n");
+  std::fflush(stdout);
+}
+
 bool App::frame() {
   glfwGetFramebufferSize(window_, &window_w_, &window_h_);
   const int shown_before = stats_.results_shown;
@@ -509,6 +440,7 @@ bool App::frame() {
   ImGui_ImplOpenGL3_NewFrame();
   ImGui_ImplGlfw_NewFrame();
   ImGui::NewFrame();
+  print_listing();
   if (script_pos_ < script_.size()) {
     step_script();
   } else {
@@ -517,6 +449,9 @@ bool App::frame() {
   draw_scene();
   draw_overlays();
   draw_panel();
+  const std::string chosen = dialog_.draw(float(window_w_), float(window_h_));
+  if (!chosen.empty() && open(chosen)) dialog_.hide();
+  print_listing();
   ImGui::Render();
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
   ++stats_.frames;

@@ -16,6 +16,7 @@
 #include "editor.h"
 #include "framefield/warp2d/live_warp.h"
 #include "gl_view.h"
+#include "open_dialog.h"
 #include "script.h"
 
 struct GLFWwindow;
@@ -23,6 +24,10 @@ struct GLFWwindow;
 namespace framefield::view {
 
 enum class ViewMode { source, warped, both };
+
+/// The stretch a new point or polygon asks for, and a new stroke (along, across it).
+inline const Vec2 kNewScale{1.5, 1.5};
+inline const Vec2 kNewStrokeScale{1.5, 1.0};
 
 /// What a left click on empty ground does.
 enum class Tool { point, pin, polygon, stroke };
@@ -42,8 +47,10 @@ class App {
   ~App();
 
   /// Opens an image or (.json) a constraints file; a missing constraints file starts
-  /// a new one of that name. Errors are shown, not thrown.
-  void open(const std::string& path);
+  /// a new one of that name. Errors are shown, not thrown; false on one.
+  bool open(const std::string& path);
+  /// Shows the Open dialog in the directory of the image (the current one if none).
+  void show_open_dialog();
   void set_constraints_path(const std::string& path) { constraints_path_ = path; }
   void set_script(std::vector<ScriptCommand> script) { script_ = std::move(script); }
   /// With a script: written at its end; without: once the first solve is shown. Then quit.
@@ -61,7 +68,7 @@ class App {
   void drop(const std::vector<std::string>& paths);
 
  private:
-  // app.cpp: files, edits, input, script
+  // app.cpp: files, edits, input; app_script.cpp: the script
   void message(const std::string& text, bool error);
   void save(const std::string& path);
   void export_warp(const std::string& path);
@@ -84,6 +91,7 @@ class App {
   bool caught_up() const;
   void take_results();
   void upload_meshes();
+  void print_listing();
   // panel.cpp: drawing
   void draw_scene();
   void draw_overlays();
@@ -96,6 +104,7 @@ class App {
   std::optional<Image> source_;
   std::unique_ptr<LiveWarp> live_;
   Editor editor_;
+  OpenDialog dialog_;
   std::shared_ptr<const LiveResult> shown_;
   std::shared_ptr<const LiveResult> uploaded_;  // the result the GL meshes show
   bool hatched_ = false;                        // they carry hatch coordinates

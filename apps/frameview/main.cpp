@@ -83,6 +83,7 @@ int run(const Args& a) {
     app->set_print_view(a.print_view);
     if (!a.constraints.empty()) app->set_constraints_path(a.constraints);
     if (!a.image.empty()) app->open(a.image);
+    else app->show_open_dialog();
     if (!a.image.empty() && !a.constraints.empty()) app->open(a.constraints);
     app->set_script(std::move(script));
     if (!a.screenshot.empty()) app->set_final_screenshot(a.screenshot);

@@ -59,7 +59,7 @@ void App::draw_overlays() {
                IM_COL32(0, 0, 0, 255), 2.0f);
   if (!source_) {
     d->AddText(ImVec2(20, 20), IM_COL32(230, 230, 230, 255),
-               "No image: open one in the panel or drop a file on the window.");
+               "No image: open one (Ctrl+O, or the panel) or drop a file on the window.");
   }
   if (!source_ || mode_ == ViewMode::warped) return;
   const Viewport v = source_pane();
@@ -199,6 +199,7 @@ void App::draw_panel() {
     ImGui::PopStyleColor();
   }
   ImGui::Separator();
+  if (ImGui::Button("Open... (Ctrl+O)")) show_open_dialog();
   ImGui::InputText("image", &image_path_);
   ImGui::SameLine();
   if (ImGui::Button("open##image")) open(image_path_);
@@ -284,7 +285,7 @@ void App::draw_panel() {
       "tip, or a vertex of the selected polygon or stroke. Right or middle drag: pan; "
       "wheel: zoom. Keys: F fit, V view, T triangles, H hatching, E E_d map, Del delete, "
       "Ctrl+D duplicate, Ctrl+Z / Ctrl+Shift+Z undo / redo, Ctrl+S save, Ctrl+E export, "
-      "Ctrl+Q quit. Drop an image or a .json on the window to open it.");
+      "Ctrl+O open, Ctrl+Q quit. Drop an image or a .json on the window to open it.");
   ImGui::End();
 }
 

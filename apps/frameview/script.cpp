@@ -26,7 +26,8 @@ const std::map<std::string, Arity>& commands() {
       {"set-scale", {3, 3, false}}, {"view", {0, 0, true}},       {"save", {0, 0, true}},
       {"export", {0, 0, true}},     {"screenshot", {0, 0, true}}, {"wait", {0, 0, false}},
       {"sleep", {1, 1, false}},     {"quit", {0, 0, false}},
-      {"double-click", {2, 2, false}},
+      {"double-click", {2, 2, false}}, {"pick", {0, 0, true}},
+      {"dialog-filter", {0, 0, true}},
       {"add-polygon", {6, kMaxPointNumbers - 1, false, 0}},
       {"add-stroke", {5, kMaxPointNumbers, false, 1}}};
   return table;

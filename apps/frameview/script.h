@@ -17,7 +17,11 @@
 ///                          grabs any handle, a vertex of the selected polygon or stroke too
 ///   key NAME               a key binding: f, v, t, h, e, p, g, s, enter, escape,
 ///                          backspace, delete, ctrl+z, ctrl+shift+z, ctrl+d, ctrl+s,
-///                          ctrl+e, ctrl+q (see the panel)
+///                          ctrl+e, ctrl+o, ctrl+q (see the panel)
+///   pick NAME              in the Open dialog: enter the directory NAME (".." the
+///                          parent) or open the file NAME, as a double click does
+///   dialog-filter NAME     what the Open dialog lists: openable (images and .json),
+///                          images, json or all
 ///   set-scale I SX SY      the scale of constraint I
 ///   view NAME              source, warped or both
 ///   save FILE              the constraints (JSON)

@@ -122,3 +122,80 @@ TEST(FrameviewOverlay, TheHatchingIsDenseWhereTheFieldGrowsAndSquareOnceWarped) 
   // A picture compared with itself shows no lines (the measure sees only the hatching).
   EXPECT_TRUE(line_gaps(a, a, 0, 400, 1280 - 340, 400).empty());
 }
+
+namespace {
+
+/// The entries of every "dialog DIR : ENTRY ..." line printed, in order.
+std::vector<std::pair<std::string, std::string>> listings(const std::string& out) {
+  std::vector<std::pair<std::string, std::string>> found;
+  std::istringstream lines(out);
+  std::string line;
+  while (std::getline(lines, line))
+    if (line.rfind("dialog ", 0) == 0) {
+      const auto colon = line.find(" :");
+      found.emplace_back(line.substr(7, colon - 7), line.substr(colon + 2));
+    }
+  return found;
+}
+
+}  // namespace
+
+TEST(FrameviewOverlay, TheOpenDialogListsFiltersEntersAndOpens) {
+  Xvfb x;
+  if (!x.ok()) GTEST_SKIP() << "no display server: " << x.why();
+  // A directory with a folder of files; the viewer starts there without a file.
+  const fs::path root = fs::absolute(unique_name("dialog"));
+  fs::remove_all(root);
+  fs::create_directories(root / "pics" / "deeper");
+  fs::copy_file(kFrameviewImage, root / "pics" / "astronaut.png");
+  write_text_file((root / "pics" / "notes.txt").string(), "not openable\n");
+  write_text_file((root / "pics" / "c.json").string(),
+                  "{\"version\": 1, \"constraints\": [{\"point\": [100, 100], \"radius\": 30, "
+                  "\"scale\": [1.2, 1.2]}]}\n");
+  const std::string saved = (root / "saved.json").string(), shot = (root / "dialog.png").string();
+  const std::string script = write_text_file((root / "script.txt").string(),
+                                             "pick pics\n"
+                                             "screenshot " + shot + "\n"
+                                             "dialog-filter json\n"
+                                             "dialog-filter all\n"
+                                             "dialog-filter openable\n"
+                                             "pick astronaut.png\n"
+                                             "wait\n"
+                                             "key ctrl+o\n"
+                                             "pick c.json\n"
+                                             "wait\n"
+                                             "save " + saved + "\n"
+                                             "quit\n");
+  const ViewerRun r = frameview(x, "--print-view --script " + script, root.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto l = listings(r.out);
+  ASSERT_EQ(l.size(), 6u) << r.out;
+  const std::string pics = (root / "pics").string();
+  // Shown on start, in the current directory (the script is not an image or .json).
+  EXPECT_EQ(l[0].first, root.string());
+  EXPECT_EQ(l[0].second, " ../ pics/") << r.out;
+  // Entered; images and .json only, directories first.
+  EXPECT_EQ(l[1].first, pics);
+  EXPECT_EQ(l[1].second, " ../ deeper/ astronaut.png c.json");
+  EXPECT_EQ(l[2].second, " ../ deeper/ c.json");
+  EXPECT_EQ(l[3].second, " ../ deeper/ astronaut.png c.json notes.txt");
+  EXPECT_EQ(l[4].second, " ../ deeper/ astronaut.png c.json");
+  // Ctrl+O opens it again in the image's directory.
+  EXPECT_EQ(l[5].first, pics);
+  EXPECT_NE(r.err.find("opened '" + pics + "/astronaut.png'"), std::string::npos) << r.err;
+  // The constraints picked from it are the session's: saved back as they were.
+  const ff::ConstraintSet set = ff::read_constraints(saved, 512, 512);
+  ASSERT_EQ(set.items.size(), 1u) << read_text_file(saved);
+  EXPECT_EQ(set.items[0].where.points[0], ff::Vec2(100, 100));
+  EXPECT_EQ(set.items[0].scale, ff::Vec2(1.2, 1.2));
+  // The screenshot shows the dialog: the window's title bar colour in its middle.
+  const ff::Image s = ff::read_image(shot);
+  EXPECT_TRUE(colour_near(s, 640, 152, {41, 74, 122})) << "no dialog title bar in the middle";
+
+  // A name the dialog does not list is an error, not a crash.
+  const std::string bad = write_text_file((root / "bad.txt").string(), "pick pics\npick notes.txt\nquit\n");
+  const ViewerRun b = frameview(x, "--script " + bad, root.string());
+  EXPECT_EQ(b.code, 2) << b.err;
+  EXPECT_NE(b.err.find("pick: the Open dialog lists no 'notes.txt' in '" + pics + "'"), std::string::npos)
+      << b.err;
+}
