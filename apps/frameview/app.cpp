@@ -21,6 +21,7 @@ namespace {
 
 constexpr double kPanelWidth = 340.0;   // window pixels, on the right
 constexpr double kGrabTolerance = 9.0;  // window pixels
+constexpr int kFramesAfterChange = 3;   // frames drawn after input or a change (ImGui's hover)
 
 bool is_json(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
@@ -431,7 +432,23 @@ void App::print_listing() {
   std::fflush(stdout);
 }
 
-bool App::frame() {
+bool App::frame_due(bool input) const {
+  if (input || quiet_frames_ < kFramesAfterChange || !pending_screenshot_.empty()) return true;
+  if (live_ && live_->latest() != shown_) return true;
+  const bool script_done = script_pos_ >= script_.size();
+  if (!script_done) return !(script_[script_pos_].name == "wait" && !caught_up());
+  return !final_screenshot_.empty() && !final_shot_taken_ && (!script_.empty() || caught_up());
+}
+
+double App::wait_seconds() const {
+  if (frame_due(false)) return 0.0;
+  return busy() ? 0.004 : 0.1;
+}
+
+bool App::frame(bool input) {
+  if (input) quiet_frames_ = 0;
+  if (!frame_due(input)) return !quit_ && !glfwWindowShouldClose(window_);
+  ++quiet_frames_;
   glfwGetFramebufferSize(window_, &window_w_, &window_h_);
   const int shown_before = stats_.results_shown;
   take_results();

@@ -57,11 +57,18 @@ class App {
   void set_final_screenshot(const std::string& path) { final_screenshot_ = path; }
   void set_print_view(bool on) { print_view_ = on; }
 
-  /// One frame: input, script, live results, drawing. False once the session should end.
-  bool frame();
+  /// One frame: input, script, live results, drawing. `input`: the window had events
+  /// since the last call. A frame that would draw the same picture (no input, no new
+  /// result, a script waiting for the solve) is not drawn. False once the session
+  /// should end.
+  bool frame(bool input);
 
   /// True while something will change the picture without input (a solve, a script).
   bool busy() const;
+  /// How long the main loop may wait for events before the next frame (seconds, 0:
+  /// not at all): 0 while a script step, a screenshot or the last input's frames are
+  /// due; a few milliseconds while a solve runs; longer when idle.
+  double wait_seconds() const;
 
   const SessionStats& stats() const { return stats_; }
   /// Files dropped on the window.
@@ -89,6 +96,7 @@ class App {
   void handle_input();
   bool step_script();
   bool caught_up() const;
+  bool frame_due(bool input) const;
   void take_results();
   void upload_meshes();
   void print_listing();
@@ -131,6 +139,7 @@ class App {
   std::string final_screenshot_, pending_screenshot_;
   bool final_shot_taken_ = false;
   bool quit_ = false;
+  int quiet_frames_ = 0;  // frames drawn since the last input or change
   bool print_view_ = false;
 
   std::chrono::steady_clock::time_point start_;

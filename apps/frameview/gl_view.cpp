@@ -42,7 +42,7 @@ in vec2 v_uv;
 in vec3 v_colour;
 in vec2 v_hatch;
 uniform sampler2D image;
-uniform int mode;      // 0 texture, 1 per-face colour, 2 one colour, 3 hatching
+uniform int mode;      // 0 texture, 1 per-face colour, 2 one colour, 3 texture + hatching
 uniform float alpha;
 uniform vec4 colour;
 out vec4 out_colour;
@@ -65,7 +65,9 @@ void main() {
     float thick = lines(v_hatch, 1.6, 3.0);
     float thin = lines(5.0 * v_hatch, 0.8, 4.0);
     vec3 ink = mix(vec3(0.353, 0.627, 0.902), vec3(0.0), thick);
-    out_colour = vec4(ink, alpha * max(thick, 0.85 * thin));
+    float a = alpha * max(thick, 0.85 * thin);
+    vec4 t = texture(image, v_uv);  // one pass for the picture and its hatching
+    out_colour = vec4(mix(t.rgb, ink, a), t.a);
   }
 })";
 
@@ -263,21 +265,16 @@ void GlView::draw_image(const Viewport& v, int window_w, int window_h, double, d
   draw_buffer(quad_vao_, 6);
 }
 
-void GlView::draw_warp(int slot, const Viewport& v, int window_w, int window_h) {
+void GlView::draw_warp(int slot, const Viewport& v, int window_w, int window_h, float hatch_alpha) {
   if (!texture_ || !mesh_vertices_[slot]) return;
-  bind_view(v, window_w, window_h, 0, 1.0f, nullptr);
+  const bool hatch = hatch_alpha > 0.0f && mesh_hatched_[slot];
+  bind_view(v, window_w, window_h, hatch ? 3 : 0, hatch ? hatch_alpha : 1.0f, nullptr);
   draw_buffer(mesh_vao_[slot], mesh_vertices_[slot]);
 }
 
 void GlView::draw_colours(int slot, const Viewport& v, int window_w, int window_h, float alpha) {
   if (!mesh_vertices_[slot]) return;
   bind_view(v, window_w, window_h, 1, alpha, nullptr);
-  draw_buffer(mesh_vao_[slot], mesh_vertices_[slot]);
-}
-
-void GlView::draw_hatch(int slot, const Viewport& v, int window_w, int window_h, float alpha) {
-  if (!mesh_vertices_[slot] || !mesh_hatched_[slot]) return;
-  bind_view(v, window_w, window_h, 3, alpha, nullptr);
   draw_buffer(mesh_vao_[slot], mesh_vertices_[slot]);
 }
 

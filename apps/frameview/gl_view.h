@@ -44,7 +44,10 @@ class GlView {
   /// #V x 2+ (drawn), `rest` #V x 2+ (texture coordinates rest / (width, height) of the
   /// image), `F` #F x 3. Optional `face_rgb` (#F x 3 in [0, 1]) colours the faces for
   /// draw_colours(); optional `hatch` (#F x 6: two hatch coordinates per corner, in
-  /// hatch units, e.g. from render/hatch_uv.h) gives the lines of draw_hatch().
+  /// hatch units, e.g. from render/hatch_uv.h) gives the hatching of draw_warp(): the
+  /// iso-lines of both coordinates at integers (black, 1.6 window pixels) and at multiples
+  /// of 0.2 (light blue, 0.8 px), each layer left out where its lines come closer than
+  /// a few pixels.
   void set_mesh(int slot, const MatXd& positions, const MatXd& rest, const MatXi& F,
                 double width, double height, const MatXd* face_rgb = nullptr,
                 const MatXd* hatch = nullptr);
@@ -54,14 +57,12 @@ class GlView {
   void clear(int width, int height);
   /// The image as a rectangle.
   void draw_image(const Viewport& v, int window_w, int window_h, double width, double height);
-  /// Mesh `slot` textured with the image.
-  void draw_warp(int slot, const Viewport& v, int window_w, int window_h);
+  /// Mesh `slot` textured with the image; with `hatch_alpha` > 0 (and hatch coordinates
+  /// in set_mesh) its hatching is blended in by the same pass.
+  bool has_hatch(int slot) const { return mesh_vertices_[slot] > 0 && mesh_hatched_[slot]; }
+  void draw_warp(int slot, const Viewport& v, int window_w, int window_h, float hatch_alpha = 0.0f);
   /// Mesh `slot`'s per-face colours, blended at `alpha`.
   void draw_colours(int slot, const Viewport& v, int window_w, int window_h, float alpha);
-  /// Mesh `slot`'s hatching (if set_mesh had hatch coordinates): the iso-lines of both
-  /// coordinates at integers (black, 1.6 window pixels) and at multiples of 0.2 (light
-  /// blue, 0.8 px), each layer left out where its lines come closer than a few pixels.
-  void draw_hatch(int slot, const Viewport& v, int window_w, int window_h, float alpha);
   /// Mesh `slot`'s edges in one colour (RGBA in [0, 1]).
   void draw_edges(int slot, const Viewport& v, int window_w, int window_h, const float rgba[4]);
 

@@ -33,8 +33,21 @@ struct Args {
 };
 
 fv::App* g_app = nullptr;
+bool g_input = false;  // the window had events since the last frame
+
+// Installed before Dear ImGui's, which chain to them.
+void on_cursor(GLFWwindow*, double, double) { g_input = true; }
+void on_button(GLFWwindow*, int, int, int) { g_input = true; }
+void on_scroll(GLFWwindow*, double, double) { g_input = true; }
+void on_key(GLFWwindow*, int, int, int, int) { g_input = true; }
+void on_char(GLFWwindow*, unsigned) { g_input = true; }
+void on_focus(GLFWwindow*, int) { g_input = true; }
+void on_enter(GLFWwindow*, int) { g_input = true; }
+void on_size(GLFWwindow*, int, int) { g_input = true; }
+void on_refresh(GLFWwindow*) { g_input = true; }
 
 void on_drop(GLFWwindow*, int count, const char** paths) {
+  g_input = true;
   if (!g_app) return;
   std::vector<std::string> list(paths, paths + count);
   g_app->drop(list);
@@ -68,6 +81,15 @@ int run(const Args& a) {
   }
   glfwMakeContextCurrent(window);
   glfwSwapInterval(0);  // frames are paced by the event wait (a blocking swap stalls under Xvfb)
+  glfwSetCursorPosCallback(window, on_cursor);
+  glfwSetMouseButtonCallback(window, on_button);
+  glfwSetScrollCallback(window, on_scroll);
+  glfwSetKeyCallback(window, on_key);
+  glfwSetCharCallback(window, on_char);
+  glfwSetWindowFocusCallback(window, on_focus);
+  glfwSetCursorEnterCallback(window, on_enter);
+  glfwSetFramebufferSizeCallback(window, on_size);
+  glfwSetWindowRefreshCallback(window, on_refresh);
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
   ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini beside the user's files
@@ -88,11 +110,15 @@ int run(const Args& a) {
     app->set_script(std::move(script));
     if (!a.screenshot.empty()) app->set_final_screenshot(a.screenshot);
     for (;;) {
-      if (app->busy())
+      // Frames that would show the same picture are not drawn, so the solve has the CPU.
+      const double wait = app->wait_seconds();
+      if (wait <= 0.0)
         glfwPollEvents();
       else
-        glfwWaitEventsTimeout(0.1);
-      if (!app->frame()) break;
+        glfwWaitEventsTimeout(wait);
+      const bool input = g_input;
+      g_input = false;
+      if (!app->frame(input)) break;
     }
     errors = app->stats().errors;
     if (!a.stats.empty()) write_stats(a.stats, app->stats());
@@ -137,6 +163,9 @@ int main(int argc, char** argv) {
   app.add_option("--preview-iterations", a.live.preview_iterations,
                  "Iterations a solve runs before a newer edit may stop it")
       ->check(CLI::Range(1, 100000));
+  app.add_option("--drag-iterations", a.live.drag_iterations,
+                 "Iterations of a drag's preview before it is shown (then refined; 0: no cap)")
+      ->check(CLI::Range(0, 100000));
   app.add_flag("--print-view", a.print_view,
                "Print the view (scale, offset: window = offset + scale * image pixel) and "
                "every screenshot, mouse press and release on stdout (for tests)");

@@ -36,17 +36,20 @@ void App::draw_scene() {
   if (!source_) return;
   const double w = editor_.width(), h = editor_.height();
   const float edges[4] = {0.1f, 0.1f, 0.1f, 0.55f};
+  // The picture and its hatching in one pass where the mesh has hatch coordinates.
+  const float hatch = show_field_ ? 0.8f : 0.0f;
   if (mode_ != ViewMode::warped) {
     const Viewport v = source_pane();
-    gl_->draw_image(v, window_w_, window_h_, w, h);
-    if (show_field_) gl_->draw_hatch(0, v, window_w_, window_h_, 0.8f);
+    if (hatch > 0.0f && gl_->has_hatch(0))
+      gl_->draw_warp(0, v, window_w_, window_h_, hatch);  // the rest mesh: the image itself
+    else
+      gl_->draw_image(v, window_w_, window_h_, w, h);
     if (show_mesh_) gl_->draw_edges(0, v, window_w_, window_h_, edges);
   }
   if (mode_ != ViewMode::source) {
     const Viewport v = warped_pane();
-    gl_->draw_warp(1, v, window_w_, window_h_);
+    gl_->draw_warp(1, v, window_w_, window_h_, hatch);
     if (show_error_) gl_->draw_colours(1, v, window_w_, window_h_, 0.55f);
-    if (show_field_) gl_->draw_hatch(1, v, window_w_, window_h_, 0.8f);
     if (show_mesh_) gl_->draw_edges(1, v, window_w_, window_h_, edges);
   }
 }

@@ -2,9 +2,10 @@
 // 1024 x 1024), a mesh of about 10k triangles, and a replayed drag.
 //
 // 1. The live object alone (LiveWarp): a point constraint is dragged by 150 px (a centre
-//    drag: the faces' owners change, the deformer is refactored) and its arrow is
-//    dragged (values only: the deformer is kept), one event every 1/60 s; printed are the
-//    updates per second (results published during the drag) and the latency from an
+//    drag: the faces' owners change, the field's interpolation is refactored, the
+//    deformer kept) and its arrow is dragged (values only), one event every 1/60 s;
+//    printed are the updates per second (results of a new revision during the drag; the
+//    refinements of a capped preview are counted apart) and the latency from an
 //    event to the first result that includes it, against the baseline of a whole
 //    solve_warp per event measured in the same run.
 // 2. The window (if xvfb-run is installed): frameview under Xvfb with Mesa's software
@@ -12,6 +13,8 @@
 //    frames, the results shown per second and the latency from event to drawn frame.
 //
 // usage: bench_viewer [workdir (.)] [events (60)]
+
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
@@ -82,7 +85,8 @@ double percentile(std::vector<double> v, double q) {
 struct DragFigures {
   double updates_per_second = 0, latency_median = 0, latency_p90 = 0, seconds = 0;
   double cpu_per_update = 0;  ///< process CPU seconds per update (all threads)
-  int updates = 0;
+  int updates = 0;      ///< results of a new revision seen during the replay
+  int refinements = 0;  ///< results that refined a capped preview (not counted as updates)
 };
 
 /// CPU seconds of this process (all threads): on a machine shared with other jobs the
@@ -95,12 +99,13 @@ DragFigures replay(ff::LiveWarp& live, const std::vector<ff::ConstraintSet>& eve
   std::vector<double> latency;
   const auto t0 = Clock::now();
   const double c0 = cpu_seconds();
-  std::uint64_t seen = live.published();
   size_t answered = 0;  // events whose latency is known
-  std::shared_ptr<const ff::LiveResult> last;
+  std::shared_ptr<const ff::LiveResult> last = live.latest();
+  int updates = 0, refinements = 0;
   const auto poll = [&] {
     auto r = live.latest();
     if (r && r != last) {
+      (r->refined ? refinements : updates) += 1;
       last = r;
       const double now = since(t0);
       while (answered < revisions.size() && revisions[answered] <= r->revision)
@@ -122,12 +127,20 @@ DragFigures replay(ff::LiveWarp& live, const std::vector<ff::ConstraintSet>& eve
   }
   DragFigures f;
   f.seconds = since(t0);
-  f.updates = static_cast<int>(live.published() - seen);
+  f.updates = updates;
+  f.refinements = refinements;
   f.updates_per_second = f.updates / f.seconds;
   f.cpu_per_update = (cpu_seconds() - c0) / std::max(1, f.updates);
   f.latency_median = percentile(latency, 0.5);
   f.latency_p90 = percentile(latency, 0.9);
   return f;
+}
+
+/// CPU seconds of the finished child processes (user + system).
+double children_cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_CHILDREN, &u);
+  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
 double load_average() {
@@ -173,11 +186,12 @@ int main(int argc, char** argv) {
     live.submit(centre.back(), ff::LiveEdit::commit);
     live.wait_idle(600);
     const DragFigures b = replay(live, arrow);
-    for (const auto& [name, f] : {std::pair{"centre drag (refactors)", a}, std::pair{"arrow drag (values only)", b}})
-      std::printf("  LiveWarp %-26s %3d updates in %.2f s: %.1f updates/s (%.1fx the baseline), "
-                  "latency median %.0f ms, p90 %.0f ms; %.0f ms CPU per update (%.1fx less "
+    for (const auto& [name, f] : {std::pair{"centre drag (faces move)", a}, std::pair{"arrow drag (values only)", b}})
+      std::printf("  LiveWarp %-26s %3d updates (+%d refinements) in %.2f s: %.1f updates/s (%.1fx the "
+                  "baseline), latency median %.0f ms, p90 %.0f ms; %.0f ms CPU per update (%.1fx less "
                   "than the baseline: %.1f updates per CPU second)\n",
-                  name, f.updates, f.seconds, f.updates_per_second, f.updates_per_second * baseline,
+                  name, f.updates, f.refinements, f.seconds, f.updates_per_second,
+                  f.updates_per_second * baseline,
                   1000 * f.latency_median, 1000 * f.latency_p90, 1000 * f.cpu_per_update,
                   baseline_cpu / f.cpu_per_update, 1.0 / f.cpu_per_update);
 
@@ -196,8 +210,9 @@ int main(int argc, char** argv) {
                             " --triangles 10000 --script " + script + " --stats " + stats +
                             " > /dev/null 2>&1";
     t0 = Clock::now();
+    const double child_cpu0 = children_cpu_seconds();
     const int rc = std::system(cmd.c_str());
-    const double total = since(t0);
+    const double total = since(t0), window_cpu = children_cpu_seconds() - child_cpu0;
     std::ifstream in(stats);
     if (rc != 0 || !in) {
       std::printf("  window: frameview failed (exit %d)\n", rc);
@@ -208,10 +223,12 @@ int main(int argc, char** argv) {
     const double span = j["last_shown"].get<double>() - j["first_edit"].get<double>();
     // Results shown from the first drag event on (the first one solved the added point).
     const int shown = std::max(0, j["results_shown"].get<int>() - 2);
-    std::printf("  window (llvmpipe): %d frames in %.1f s; drag: %d results shown in %.2f s: %.1f "
-                "updates/s, event-to-frame latency median %.0f ms, p90 %.0f ms\n",
-                j["frames"].get<int>(), total, shown, span, span > 0 ? shown / span : 0.0,
-                1000 * percentile(lat, 0.5), 1000 * percentile(lat, 0.9));
+    const int frames = j["frames"].get<int>();
+    std::printf("  window (llvmpipe): %d frames in %.1f s, %.1f s CPU (frameview, Xvfb: %.0f ms per "
+                "frame); drag (one event a frame): %d results shown in %.2f s: %.1f updates/s, "
+                "event-to-frame latency median %.0f ms, p90 %.0f ms\n",
+                frames, total, window_cpu, 1000 * window_cpu / std::max(1, frames), shown, span,
+                span > 0 ? shown / span : 0.0, 1000 * percentile(lat, 0.5), 1000 * percentile(lat, 0.9));
     std::printf("  load average at the end %.1f\n", load_average());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_viewer: error: %s\n", e.what());

@@ -73,11 +73,13 @@ TEST(LiveWarp, ValuesReuseTheMeshAndTheDeformerAndOutlinesRetriangulateOnCommit)
   EXPECT_FALSE(value->refactored);
   EXPECT_EQ(value->mesh, first->mesh);
   EXPECT_NE(value->deformed, first->deformed);
-  // A moved centre during a drag: the same mesh, faces re-assigned (a new factorisation).
+  // A moved centre during a drag: the same mesh, faces re-assigned, the factorisation
+  // (and its weights) kept for the preview.
   const auto moved = solve(live, disk(130, 90, 35, 1.7, 1.3), ff::LiveEdit::drag);
   EXPECT_FALSE(moved->retriangulated);
-  EXPECT_TRUE(moved->refactored);
+  EXPECT_FALSE(moved->refactored);
   EXPECT_EQ(moved->mesh, first->mesh);
+  EXPECT_NE(moved->face_item, value->face_item);
   // Released: the outline moved, so the mesh is rebuilt on it.
   const auto released = solve(live, disk(130, 90, 35, 1.7, 1.3), ff::LiveEdit::commit);
   EXPECT_TRUE(released->retriangulated);
@@ -107,6 +109,31 @@ TEST(LiveWarp, AMovedPolygonVertexKeepsTheMeshUntilTheRelease) {
   const auto released = solve(live, set, ff::LiveEdit::commit);
   EXPECT_TRUE(released->retriangulated);
   EXPECT_NE(released->mesh, first->mesh);
+}
+
+TEST(LiveWarp, ADragPreviewIsCappedThenRefinedToTheStoppingRule) {
+  ff::LiveWarpOptions o = small_options();
+  o.drag_iterations = 1;
+  ff::LiveWarp live(kW, kH, o);
+  solve(live, disk(100, 80, 35, 1.5, 1.5), ff::LiveEdit::commit);
+  const std::uint64_t before = live.published();
+  const auto r = solve(live, disk(100, 80, 35, 2.0, 1.2), ff::LiveEdit::drag);
+  // The capped preview, then its refinement under the same revision.
+  EXPECT_EQ(live.published() - before, 2u);
+  EXPECT_TRUE(r->refined);
+  EXPECT_TRUE(r->complete);
+  EXPECT_GT(r->iterations, 1);
+  EXPECT_NE(r->status, ff::DeformStatus::stopped);
+  // Without a cap, one solve to the stopping rule: the same positions.
+  o.drag_iterations = 0;
+  ff::LiveWarp uncapped(kW, kH, o);
+  solve(uncapped, disk(100, 80, 35, 1.5, 1.5), ff::LiveEdit::commit);
+  const std::uint64_t b2 = uncapped.published();
+  const auto u = solve(uncapped, disk(100, 80, 35, 2.0, 1.2), ff::LiveEdit::drag);
+  EXPECT_EQ(uncapped.published() - b2, 1u);
+  EXPECT_FALSE(u->refined);
+  EXPECT_TRUE(u->complete);
+  EXPECT_LT((u->deformed - r->deformed).cwiseAbs().maxCoeff(), 0.5) << "the refinement ends elsewhere";
 }
 
 TEST(LiveWarp, StaleRequestsAreDroppedAndTheLastOneIsShown) {
@@ -142,6 +169,9 @@ TEST(LiveWarp, RefusesABadSizeOrOptions) {
   EXPECT_THROW(ff::LiveWarp(0.0, 10.0), ff::InvalidInput);
   ff::LiveWarpOptions o;
   o.preview_iterations = 0;
+  EXPECT_THROW(ff::LiveWarp(10.0, 10.0, o), ff::InvalidInput);
+  o.preview_iterations = 1;
+  o.drag_iterations = -1;
   EXPECT_THROW(ff::LiveWarp(10.0, 10.0, o), ff::InvalidInput);
 }
 

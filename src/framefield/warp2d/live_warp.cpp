@@ -22,6 +22,7 @@ struct Request {
   ConstraintSet set;
   LiveEdit edit = LiveEdit::commit;
   std::uint64_t revision = 0;
+  bool refine = false;  ///< go on from the capped preview of the same revision
 };
 
 /// What a triangulation was built on: the outlines and the pins.
@@ -84,6 +85,7 @@ struct LiveWarp::Impl {
   MatXd positions;  // the last deformed positions on `mesh`
   std::uint64_t solving = 0;
   int iterations = 0;
+  int cap = 0;  // iterations after which this solve stops (0: none)
 
   std::thread worker;
 
@@ -92,7 +94,8 @@ struct LiveWarp::Impl {
     ++self->iterations;
     const bool overtaken = self->newest.load() > self->solving &&
                            self->iterations >= self->options.preview_iterations;
-    if ((self->stopping.load() || overtaken) && self->deformer) self->deformer->request_stop();
+    const bool capped = self->cap > 0 && self->iterations >= self->cap;
+    if ((self->stopping.load() || overtaken || capped) && self->deformer) self->deformer->request_stop();
   }
 
   void run() {
@@ -109,6 +112,10 @@ struct LiveWarp::Impl {
       std::shared_ptr<LiveResult> result = solve(request);
       {
         std::lock_guard<std::mutex> lock(mutex);
+        // A capped drag preview that nothing newer replaces is refined next.
+        if (!result->complete && result->error.empty() && request.edit == LiveEdit::drag &&
+            !request.refine && !pending && !quit)
+          pending = Request{std::move(request.set), LiveEdit::drag, request.revision, true};
         latest = std::move(result);
         ++published;
         busy = false;
@@ -194,7 +201,14 @@ struct LiveWarp::Impl {
       for (int v : stretch.pin_vertex) add_pin(v);
       for (int v : stretch.border_vertices) add_pin(v);
       bool from_rest = fresh;
-      if (deformer && deformer_key && !(key == *deformer_key)) {
+      bool kept_weights = false;
+      if (deformer && deformer_key && !(key == *deformer_key) && request.edit == LiveEdit::drag &&
+          key.pin_vertices == deformer_key->pin_vertices) {
+        // A drag moved the faces under a region: the preview keeps the weights (and the
+        // factorisation); the commit re-weights.
+        deformer->set_field(r->field);
+        kept_weights = true;
+      } else if (deformer && deformer_key && !(key == *deformer_key)) {
         // Same mesh, other weighted faces or pins: the matrices keep their pattern, so the
         // deformer is refactored numerically rather than built again.
         try {
@@ -211,20 +225,22 @@ struct LiveWarp::Impl {
           deformer.reset();  // an unusable deformer is built afresh below
         }
       }
-      if (!deformer || !deformer_key || !(key == *deformer_key)) {
+      if (!kept_weights && (!deformer || !deformer_key || !(key == *deformer_key))) {
         DeformOptions o = options.warp.deform;
         o.progress = &Impl::on_iteration;
         o.progress_user = this;
         deformer = std::make_unique<FrameDeformer>(*mesh, r->field, key.weighted, pins, o);
         deformer_key = std::move(key);
         r->refactored = true;
-      } else if (!r->refactored) {
+      } else if (!kept_weights && !r->refactored) {
         deformer->set_field(r->field);
       }
       if (positions.rows() != mesh->num_vertices()) from_rest = true;
 
       solving = request.revision;
       iterations = 0;
+      cap = request.edit == LiveEdit::drag && !request.refine ? options.drag_iterations : 0;
+      r->refined = request.refine;
       DeformResult d;
       if (from_rest) {
         d = deformer->solve();
@@ -303,6 +319,9 @@ LiveWarp::LiveWarp(double width, double height, const LiveWarpOptions& options)
   if (options.preview_iterations < 1)
     throw InvalidInput("LiveWarp: preview_iterations must be >= 1 (got " +
                        std::to_string(options.preview_iterations) + ")");
+  if (options.drag_iterations < 0)
+    throw InvalidInput("LiveWarp: drag_iterations must be >= 0 (got " +
+                       std::to_string(options.drag_iterations) + ")");
   impl_->width = width;
   impl_->height = height;
   impl_->options = options;

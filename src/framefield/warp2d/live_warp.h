@@ -11,6 +11,14 @@
 /// * the FrameDeformer (its factorised global matrix) is kept while the constrained
 ///   faces, their fidelity weights and the pins stay the same: then only the field is
 ///   replaced (FrameDeformer::set_field) and the solve starts from the previous result;
+///   during a drag it is kept even when the faces under a moved region change (the
+///   fidelity weights stay on the faces of the last commit, so the preview costs no
+///   refactorisation); the commit then re-weights (a numeric refactorisation) or, on a
+///   new mesh, builds it afresh;
+/// * a drag's solve is published as a preview after LiveWarpOptions::drag_iterations
+///   iterations; once no newer request waits, the worker goes on from that preview to
+///   the deformation's stopping rule and publishes the result again under the same
+///   revision, so a drag that pauses converges;
 /// * a request that a newer one replaces before the worker takes it is dropped; a solve
 ///   that a newer request overtakes is stopped once it has done
 ///   LiveWarpOptions::preview_iterations iterations and published as a preview, so the
@@ -55,14 +63,19 @@ struct LiveWarpOptions {
   WarpOptions warp;
   /// Iterations a solve may not be stopped before, when a newer request is waiting, >= 1.
   int preview_iterations = 6;
+  /// Iterations after which a drag's solve (LiveEdit::drag) is published as a preview
+  /// and then refined (see the header), >= 0; 0: a drag's solve is not capped.
+  int drag_iterations = 2;
 };
 
 /// One finished solve. Every array is on `mesh` (the rest mesh, image pixels, z = 0).
 struct LiveResult {
   std::uint64_t revision = 0;  ///< the submit() it solved
   /// True when the solve ran to the deformation's stopping rule (status converged,
-  /// iteration_cap or stalled); false for a preview stopped by a newer request.
+  /// iteration_cap or stalled); false for a preview stopped by a newer request or by
+  /// LiveWarpOptions::drag_iterations.
   bool complete = false;
+  bool refined = false;  ///< this result went on from the preview of the same revision
   bool retriangulated = false;  ///< this solve built a new mesh
   bool refactored = false;      ///< this solve built a new FrameDeformer
   std::shared_ptr<const TriMesh> mesh;
