@@ -31,6 +31,7 @@
 
 #include "framefield/imageio/image_io.h"
 #include "framefield/warp2d/live_warp.h"
+#include "frameview_scene.h"
 
 namespace ff = framefield;
 using Clock = std::chrono::steady_clock;
@@ -63,16 +64,7 @@ ff::Image upscale2(const ff::Image& s) {
 }
 
 ff::ConstraintSet point_set(double x, double y, double r, double sx, double sy) {
-  ff::ConstraintSet set;
-  set.source = "bench";
-  ff::ConstraintItem item;
-  item.where.points = {ff::Vec2(x, y)};
-  item.where.radius = r;
-  item.form = ff::ConstraintItem::Form::scale;
-  item.scale = ff::Vec2(sx, sy);
-  item.stretch = ff::stretch_from_scale(item.scale, 0.0, 0.0);
-  set.items.push_back(item);
-  return set;
+  return ff::test::point_scene(x, y, r, sx, sy, "bench");
 }
 
 double percentile(std::vector<double> v, double q) {

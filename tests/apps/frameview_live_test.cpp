@@ -6,6 +6,7 @@
 #include <string>
 
 #include "framefield/warp2d/live_warp.h"
+#include "frameview_scene.h"
 
 namespace ff = framefield;
 
@@ -14,16 +15,7 @@ namespace {
 constexpr double kW = 240.0, kH = 160.0;
 
 ff::ConstraintSet disk(double x, double y, double r, double sx, double sy) {
-  ff::ConstraintSet set;
-  set.source = "live";
-  ff::ConstraintItem item;
-  item.where.points = {ff::Vec2(x, y)};
-  item.where.radius = r;
-  item.form = ff::ConstraintItem::Form::scale;
-  item.scale = ff::Vec2(sx, sy);
-  item.stretch = ff::stretch_from_scale(item.scale, 0.0, 0.0);
-  set.items.push_back(item);
-  return set;
+  return ff::test::point_scene(x, y, r, sx, sy);
 }
 
 ff::LiveWarpOptions small_options() {
