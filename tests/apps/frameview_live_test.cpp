@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <utility>
 
 #include "framefield/warp2d/live_warp.h"
 #include "frameview_scene.h"
@@ -104,25 +105,27 @@ TEST(LiveWarp, AMovedPolygonVertexKeepsTheMeshUntilTheRelease) {
 }
 
 TEST(LiveWarp, ADragPreviewIsCappedThenRefinedToTheStoppingRule) {
-  ff::LiveWarpOptions o = small_options();
-  o.drag_iterations = 1;
-  ff::LiveWarp live(kW, kH, o);
-  solve(live, disk(100, 80, 35, 1.5, 1.5), ff::LiveEdit::commit);
-  const std::uint64_t before = live.published();
-  const auto r = solve(live, disk(100, 80, 35, 2.0, 1.2), ff::LiveEdit::drag);
+  // One drag event after a commit, with a cap of `cap` iterations: its last result and
+  // the results published for it.
+  const auto drag_once = [](int cap) {
+    ff::LiveWarpOptions o = small_options();
+    o.drag_iterations = cap;
+    ff::LiveWarp live(kW, kH, o);
+    solve(live, disk(100, 80, 35, 1.5, 1.5), ff::LiveEdit::commit);
+    const std::uint64_t before = live.published();
+    const auto r = solve(live, disk(100, 80, 35, 2.0, 1.2), ff::LiveEdit::drag);
+    return std::make_pair(r, live.published() - before);
+  };
   // The capped preview, then its refinement under the same revision.
-  EXPECT_EQ(live.published() - before, 2u);
+  const auto [r, published] = drag_once(1);
+  EXPECT_EQ(published, 2u);
   EXPECT_TRUE(r->refined);
   EXPECT_TRUE(r->complete);
   EXPECT_GT(r->iterations, 1);
   EXPECT_NE(r->status, ff::DeformStatus::stopped);
-  // Without a cap, one solve to the stopping rule: the same positions.
-  o.drag_iterations = 0;
-  ff::LiveWarp uncapped(kW, kH, o);
-  solve(uncapped, disk(100, 80, 35, 1.5, 1.5), ff::LiveEdit::commit);
-  const std::uint64_t b2 = uncapped.published();
-  const auto u = solve(uncapped, disk(100, 80, 35, 2.0, 1.2), ff::LiveEdit::drag);
-  EXPECT_EQ(uncapped.published() - b2, 1u);
+  // Without a cap, one solve to the stopping rule: nearly the same positions.
+  const auto [u, published_uncapped] = drag_once(0);
+  EXPECT_EQ(published_uncapped, 1u);
   EXPECT_FALSE(u->refined);
   EXPECT_TRUE(u->complete);
   EXPECT_LT((u->deformed - r->deformed).cwiseAbs().maxCoeff(), 0.5) << "the refinement ends elsewhere";
