@@ -13,13 +13,15 @@
 #include "framefield/core/error.h"
 #include "framefield/core/file_io.h"
 #include "framefield/imageio/image_io.h"
+#include "framefield/render/hatch.h"
+#include "framefield/render/hatch_uv.h"
 
 namespace framefield::view {
 namespace {
 
 constexpr double kPanelWidth = 340.0;   // window pixels, on the right
 constexpr double kGrabTolerance = 9.0;  // window pixels
-constexpr double kWaitTimeout = 300.0;  // seconds a script's `wait` may take
+constexpr int kFramesAfterChange = 3;   // frames drawn after input or a change (ImGui's hover)
 
 bool is_json(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
@@ -44,7 +46,7 @@ void App::message(const std::string& text, bool error) {
   std::fprintf(stderr, "frameview: %s%s\n", error ? "error: " : "", text.c_str());
 }
 
-void App::open(const std::string& path) {
+bool App::open(const std::string& path) {
   try {
     if (is_json(path)) {
       constraints_path_ = path;
@@ -55,13 +57,13 @@ void App::open(const std::string& path) {
         editor_.reset(empty, editor_.width(), editor_.height());
         edited(LiveEdit::commit);
         message("new constraints file '" + path + "'", false);
-        return;
+        return true;
       }
       ConstraintSet set = read_constraints(path, editor_.width(), editor_.height());
       editor_.reset(set, editor_.width(), editor_.height());
       edited(LiveEdit::commit);
       message("opened '" + path + "': " + std::to_string(set.items.size()) + " constraints", false);
-      return;
+      return true;
     }
     Image image = read_image(path);
     const double w = static_cast<double>(image.width), h = static_cast<double>(image.height);
@@ -71,7 +73,10 @@ void App::open(const std::string& path) {
     source_ = std::move(image);
     image_path_ = path;
     shown_.reset();
-    glyph_faces_.clear();
+    uploaded_.reset();
+    // A little coarser than the pictures of framewarp --hatch: the window shows the image shrunk.
+    hatch_spacing_ = 1.5 * picture_hatch_options(source_->width, source_->height).spacing;
+    if (print_view_) std::printf("hatch %.17g\n", hatch_spacing_), std::fflush(stdout);
     ConstraintSet empty;
     empty.source = constraints_path_;
     editor_.reset(empty, w, h);
@@ -80,9 +85,16 @@ void App::open(const std::string& path) {
     message("opened '" + path + "': " + std::to_string(source_->width) + " x " +
                 std::to_string(source_->height),
             false);
+    return true;
   } catch (const std::exception& e) {
     message(e.what(), true);
+    return false;
   }
+}
+
+void App::show_open_dialog() {
+  const std::filesystem::path p(image_path_);
+  dialog_.show(source_ && p.has_parent_path() ? p.parent_path().string() : dialog_.directory());
 }
 
 void App::drop(const std::vector<std::string>& paths) {
@@ -164,10 +176,24 @@ void App::fit() {
 Vec2 App::to_image(double wx, double wy) const { return Vec2((wx - ox_) / scale_, (wy - oy_) / scale_); }
 Vec2 App::to_window(const Vec2& p) const { return Vec2(ox_ + scale_ * p.x(), oy_ + scale_ * p.y()); }
 
-void App::mouse_press(double wx, double wy) {
+void App::mouse_press(double wx, double wy, bool double_click) {
   const Viewport v = source_pane();
   if (!source_ || mode_ == ViewMode::warped || wx < v.x0 || wx >= v.x0 + v.w) return;
   const Vec2 p = to_image(wx, wy);
+  if (editor_.drafting()) {
+    // Every click adds a point; a double click, or a click on a polygon's first
+    // vertex, ends the draft.
+    const std::vector<Vec2>& d = editor_.draft();
+    const bool closes = double_click ||
+                        (editor_.draft_kind() == ConstraintRegion::Kind::polygon && d.size() >= 3 &&
+                         (d.front() - p).norm() <= kGrabTolerance / scale_);
+    if (print_view_) std::printf("press %.17g %.17g %s\n", p.x(), p.y(), closes ? "close" : "vertex"), std::fflush(stdout);
+    if (closes)
+      finish_draft();
+    else
+      editor_.add_draft_point(p);
+    return;
+  }
   const Handle h = editor_.hit(p, kGrabTolerance / scale_);
   if (print_view_) std::printf("press %.17g %.17g %s\n", p.x(), p.y(), h.kind == Handle::Kind::none ? "add" : "grab"), std::fflush(stdout);
   if (h.kind != Handle::Kind::none) {
@@ -178,12 +204,43 @@ void App::mouse_press(double wx, double wy) {
     editor_.select(-1);
     return;
   }
-  if (pin_tool_)
-    editor_.add_pin(p);
-  else
-    editor_.add_point(p, std::min(editor_.width(), editor_.height()) / 8.0, Vec2(1.5, 1.5));
+  switch (tool_) {
+    case Tool::pin:
+      editor_.add_pin(p);
+      break;
+    case Tool::polygon:
+    case Tool::stroke:
+      editor_.begin_draft(tool_ == Tool::polygon ? ConstraintRegion::Kind::polygon
+                                                 : ConstraintRegion::Kind::stroke);
+      editor_.add_draft_point(p);
+      return;
+    case Tool::point:
+      editor_.add_point(p, std::min(editor_.width(), editor_.height()) / 8.0, kNewScale);
+      break;
+  }
   edited(LiveEdit::commit);
 }
+
+void App::finish_draft() {
+  if (!editor_.drafting()) return;
+  const bool stroke = editor_.draft_kind() == ConstraintRegion::Kind::stroke;
+  try {
+    editor_.finish_draft(default_stroke_width(), stroke ? kNewStrokeScale : kNewScale);
+    if (print_view_) std::printf("finished %s\n", stroke ? "stroke" : "polygon"), std::fflush(stdout);
+    edited(LiveEdit::commit);
+  } catch (const InvalidInput& e) {
+    message(e.what(), true);
+  }
+}
+
+void App::set_tool(Tool tool) {
+  editor_.cancel_draft();
+  tool_ = tool_ == tool ? Tool::point : tool;
+  static const char* const names[] = {"point", "pin", "polygon", "stroke"};
+  if (print_view_) std::printf("tool %s\n", names[static_cast<int>(tool_)]), std::fflush(stdout);
+}
+
+double App::default_stroke_width() const { return std::min(editor_.width(), editor_.height()) / 16.0; }
 
 void App::mouse_move(double wx, double wy) {
   if (editor_.dragging() && editor_.drag_to(to_image(wx, wy))) edited(LiveEdit::drag);
@@ -206,17 +263,30 @@ void App::key(const std::string& name) {
     show_mesh_ = !show_mesh_;
   } else if (name == "h") {
     show_field_ = !show_field_;
+    uploaded_.reset();  // the hatch coordinates are made on the next frame
   } else if (name == "e") {
     show_error_ = !show_error_;
   } else if (name == "p") {
-    pin_tool_ = !pin_tool_;
+    set_tool(Tool::pin);
+  } else if (name == "g") {
+    set_tool(Tool::polygon);
+  } else if (name == "s") {
+    set_tool(Tool::stroke);
+  } else if (name == "enter") {
+    finish_draft();
   } else if (name == "escape") {
-    editor_.select(-1);
-  } else if (name == "delete") {
+    if (editor_.drafting())
+      editor_.cancel_draft();
+    else
+      editor_.select(-1);
+  } else if (name == "backspace" && editor_.drafting()) {
+    editor_.remove_draft_point();
+  } else if (name == "delete" || name == "backspace") {
     if (editor_.remove_selected()) edited(LiveEdit::commit);
   } else if (name == "ctrl+d") {
     if (editor_.duplicate_selected()) edited(LiveEdit::commit);
   } else if (name == "ctrl+z") {
+    editor_.cancel_draft();
     if (editor_.undo()) edited(LiveEdit::commit);
   } else if (name == "ctrl+shift+z" || name == "ctrl+y") {
     if (editor_.redo()) edited(LiveEdit::commit);
@@ -224,6 +294,8 @@ void App::key(const std::string& name) {
     save(constraints_path_);
   } else if (name == "ctrl+e") {
     export_warp(export_path_);
+  } else if (name == "ctrl+o") {
+    show_open_dialog();
   } else if (name == "ctrl+q") {
     quit_ = true;
   } else {
@@ -234,8 +306,14 @@ void App::key(const std::string& name) {
 void App::handle_input() {
   ImGuiIO& io = ImGui::GetIO();
   const double mx = io.MousePos.x, my = io.MousePos.y;
+  if (dialog_.shown()) {
+    // The dialog has the mouse and the keys; Esc closes it.
+    if (!io.WantCaptureKeyboard && ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) dialog_.hide();
+    return;
+  }
   if (!io.WantCaptureMouse) {
-    if (ImGui::IsMouseClicked(ImGuiMouseButton_Left)) mouse_press(mx, my);
+    if (ImGui::IsMouseClicked(ImGuiMouseButton_Left))
+      mouse_press(mx, my, ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left));
     if (ImGui::IsMouseClicked(ImGuiMouseButton_Right) || ImGui::IsMouseClicked(ImGuiMouseButton_Middle)) {
       panning_ = true;
       pan_x_ = mx;
@@ -271,15 +349,19 @@ void App::handle_input() {
     if (pressed(GLFW_KEY_D)) key("ctrl+d");
     if (pressed(GLFW_KEY_S)) key("ctrl+s");
     if (pressed(GLFW_KEY_E)) key("ctrl+e");
+    if (pressed(GLFW_KEY_O)) key("ctrl+o");
     if (pressed(GLFW_KEY_Q)) key("ctrl+q");
     return;
   }
   const std::pair<int, const char*> plain[] = {{GLFW_KEY_F, "f"}, {GLFW_KEY_V, "v"},
                                                {GLFW_KEY_T, "t"}, {GLFW_KEY_H, "h"},
                                                {GLFW_KEY_E, "e"}, {GLFW_KEY_P, "p"},
+                                               {GLFW_KEY_G, "g"}, {GLFW_KEY_S, "s"},
+                                               {GLFW_KEY_ENTER, "enter"},
+                                               {GLFW_KEY_KP_ENTER, "enter"},
                                                {GLFW_KEY_ESCAPE, "escape"},
                                                {GLFW_KEY_DELETE, "delete"},
-                                               {GLFW_KEY_BACKSPACE, "delete"}};
+                                               {GLFW_KEY_BACKSPACE, "backspace"}};
   for (const auto& [k, name] : plain)
     if (pressed(k)) key(name);
 }
@@ -294,118 +376,79 @@ bool App::busy() const {
          (!final_screenshot_.empty() && !final_shot_taken_);
 }
 
-bool App::step_script() {
-  if (script_pos_ >= script_.size()) return true;
-  const ScriptCommand& c = script_[script_pos_];
-  const std::string at = "script line " + std::to_string(c.line) + ": ";
-  const double now = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  const auto& n = c.numbers;
-  if (c.name == "drag") {
-    const int steps = n.size() > 4 ? std::max(1, static_cast<int>(n[4])) : 10;
-    const Vec2 a = to_window(Vec2(n[0], n[1])), b = to_window(Vec2(n[2], n[3]));
-    ++drag_step_;
-    if (drag_step_ == 0) {
-      mouse_press(a.x(), a.y());
-      if (!editor_.dragging()) message(at + "drag: no handle at the start point", true);
-    } else if (drag_step_ <= steps) {
-      const Vec2 p = a + (b - a) * (static_cast<double>(drag_step_) / steps);
-      mouse_move(p.x(), p.y());
-    } else {
-      mouse_release();
-      drag_step_ = -1;
-      ++script_pos_;
-    }
-    return false;
-  }
-  if (c.name == "wait") {
-    if (wait_started_ < 0.0) wait_started_ = now;
-    if (!caught_up() && now - wait_started_ < kWaitTimeout) return false;
-    if (!caught_up()) message(at + "wait: the solve did not finish in time", true);
-    wait_started_ = -1.0;
-  } else if (c.name == "sleep") {
-    if (wait_until_ < 0.0) wait_until_ = now + n[0];
-    if (now < wait_until_) return false;
-    wait_until_ = -1.0;
-  } else if (c.name == "open") {
-    open(c.text);
-  } else if (c.name == "add-point") {
-    if (!source_) {
-      message(at + "add-point: no image is open", true);
-    } else {
-      editor_.add_point(Vec2(n[0], n[1]), n[2], Vec2(1.5, 1.5));
-      edited(LiveEdit::commit);
-    }
-  } else if (c.name == "add-pin") {
-    if (source_) {
-      editor_.add_pin(Vec2(n[0], n[1]));
-      edited(LiveEdit::commit);
-    }
-  } else if (c.name == "click") {
-    const Vec2 p = to_window(Vec2(n[0], n[1]));
-    mouse_press(p.x(), p.y());
-    mouse_release();
-  } else if (c.name == "key") {
-    key(c.text);
-  } else if (c.name == "set-scale") {
-    if (!(n[1] > 0.0 && n[2] > 0.0) || !editor_.set_scale(static_cast<int>(n[0]), Vec2(n[1], n[2])))
-      message(at + "set-scale: no constraint " + std::to_string(static_cast<int>(n[0])) +
-                  " or a scale <= 0",
-              true);
-    else
-      edited(LiveEdit::commit);
-  } else if (c.name == "view") {
-    if (c.text == "source") mode_ = ViewMode::source;
-    else if (c.text == "warped") mode_ = ViewMode::warped;
-    else if (c.text == "both") mode_ = ViewMode::both;
-    else message(at + "view: '" + c.text + "' is not source, warped or both", true);
-    fit();
-  } else if (c.name == "save") {
-    save(c.text);
-  } else if (c.name == "export") {
-    export_warp(c.text);
-  } else if (c.name == "screenshot") {
-    pending_screenshot_ = c.text;
-  } else if (c.name == "quit") {
-    quit_ = true;
-  }
-  ++script_pos_;
-  return script_pos_ >= script_.size();
-}
-
 void App::take_results() {
   if (!live_) return;
   std::shared_ptr<const LiveResult> r = live_->latest();
-  if (!r || r == shown_) return;
-  const bool new_error = !r->error.empty() && (!shown_ || shown_->error != r->error);
-  const bool new_mesh = r->mesh && (!shown_ || shown_->mesh != r->mesh);
-  shown_ = r;
-  ++stats_.results_shown;
-  if (new_error) message(r->error, true);
-  if (!r->mesh) return;
-  const TriMesh& m = *r->mesh;
+  if (r && r != shown_) {
+    const bool new_error = !r->error.empty() && (!shown_ || shown_->error != r->error);
+    shown_ = r;
+    ++stats_.results_shown;
+    if (new_error) message(r->error, true);
+  }
+  if (shown_ && shown_ != uploaded_) upload_meshes();
+}
+
+void App::upload_meshes() {
+  const LiveResult& r = *shown_;
+  uploaded_ = shown_;
+  hatched_ = false;
+  if (!r.mesh) return;
+  const TriMesh& m = *r.mesh;
   const double w = editor_.width(), h = editor_.height();
   MatXd rgb(m.num_faces(), 3);
   for (int f = 0; f < m.num_faces(); ++f) {
     // 0 (no error) blue -> 0.25 yellow -> 0.5 and above red.
-    const double t = std::clamp(r->face_error.size() > f ? r->face_error[f] / 0.5 : 0.0, 0.0, 1.0);
+    const double t = std::clamp(r.face_error.size() > f ? r.face_error[f] / 0.5 : 0.0, 0.0, 1.0);
     rgb.row(f) << std::min(1.0, 2.0 * t), t < 0.5 ? 2.0 * t : 2.0 - 2.0 * t, std::max(0.0, 1.0 - 2.0 * t);
   }
-  if (new_mesh) {
-    gl_->set_mesh(0, m.V, m.V, m.F, w, h, nullptr);
-    // The faces whose frames are drawn: one per cell of a grid over the image.
-    glyph_faces_.clear();
-    const double cell = std::max(w, h) / 28.0;
-    std::map<std::pair<int, int>, int> taken;
-    for (int f = 0; f < m.num_faces(); ++f) {
-      const Vec2 c = (m.V.row(m.F(f, 0)) + m.V.row(m.F(f, 1)) + m.V.row(m.F(f, 2))).head<2>() / 3.0;
-      if (taken.emplace(std::make_pair(int(c.x() / cell), int(c.y() / cell)), f).second)
-        glyph_faces_.push_back(f);
+  // The hatching of the field: per corner the coordinate whose iso-lines run along the
+  // first combed frame vector (layer 0) and the one along the second (layer 1); the
+  // same coordinates on the deformed mesh draw the field the warp carried.
+  MatXd hatch;
+  if (show_field_ && r.field.size() == m.num_faces()) {
+    try {
+      const HatchUV uv = hatch_uv(m, r.field, hatch_spacing_);
+      hatch.resize(m.num_faces(), 6);
+      for (int k = 0; k < 3; ++k) {
+        hatch.col(2 * k) = uv.layer[0].UV.col(2 * k + 1);
+        hatch.col(2 * k + 1) = uv.layer[1].UV.col(2 * k);
+      }
+      hatched_ = true;
+    } catch (const InvalidInput&) {
+      hatch.resize(0, 0);  // a field the hatching refuses is drawn without it
     }
   }
-  if (r->deformed.rows() == m.num_vertices()) gl_->set_mesh(1, r->deformed, m.V, m.F, w, h, &rgb);
+  const MatXd* hp = hatched_ ? &hatch : nullptr;
+  gl_->set_mesh(0, m.V, m.V, m.F, w, h, nullptr, hp);
+  if (r.deformed.rows() == m.num_vertices()) gl_->set_mesh(1, r.deformed, m.V, m.F, w, h, &rgb, hp);
 }
 
-bool App::frame() {
+void App::print_listing() {
+  if (!dialog_.take_listing_changed() || !print_view_) return;
+  std::printf("dialog %s :", dialog_.directory().c_str());
+  for (const OpenDialog::Entry& e : dialog_.entries())
+    std::printf(" %s%s", e.name.c_str(), e.directory ? "/" : "");
+  std::printf("\n");
+  std::fflush(stdout);
+}
+
+bool App::frame_due(bool input) const {
+  if (input || quiet_frames_ < kFramesAfterChange || !pending_screenshot_.empty()) return true;
+  if (live_ && live_->latest() != shown_) return true;
+  const bool script_done = script_pos_ >= script_.size();
+  if (!script_done) return !(script_[script_pos_].name == "wait" && !caught_up());
+  return !final_screenshot_.empty() && !final_shot_taken_ && (!script_.empty() || caught_up());
+}
+
+double App::wait_seconds() const {
+  if (frame_due(false)) return 0.0;
+  return busy() ? 0.004 : 0.1;
+}
+
+bool App::frame(bool input) {
+  if (input) quiet_frames_ = 0;
+  if (!frame_due(input)) return !quit_ && !glfwWindowShouldClose(window_);
+  ++quiet_frames_;
   glfwGetFramebufferSize(window_, &window_w_, &window_h_);
   const int shown_before = stats_.results_shown;
   take_results();
@@ -414,6 +457,7 @@ bool App::frame() {
   ImGui_ImplOpenGL3_NewFrame();
   ImGui_ImplGlfw_NewFrame();
   ImGui::NewFrame();
+  print_listing();
   if (script_pos_ < script_.size()) {
     step_script();
   } else {
@@ -422,6 +466,9 @@ bool App::frame() {
   draw_scene();
   draw_overlays();
   draw_panel();
+  const std::string chosen = dialog_.draw(float(window_w_), float(window_h_));
+  if (!chosen.empty() && open(chosen)) dialog_.hide();
+  print_listing();
   ImGui::Render();
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
   ++stats_.frames;

@@ -1,5 +1,6 @@
-// frameview's drawing: the panes (GL), the handles and frame crosses over them (ImGui's
-// background draw list), and the panel with the numbers, the files and the bindings.
+// frameview's drawing: the panes (GL: the image, the warp, the hatching of the field),
+// the handles over them (ImGui's background draw list), and the panel with the numbers,
+// the files and the bindings.
 
 #include <imgui.h>
 #include <imgui_stdlib.h>
@@ -21,8 +22,8 @@ const ImU32 kRing = IM_COL32(0, 200, 255, 255);
 const ImU32 kPin = IM_COL32(255, 0, 255, 255);
 const ImU32 kOutline = IM_COL32(0, 200, 255, 200);
 const ImU32 kSelected = IM_COL32(255, 255, 255, 255);
-const ImU32 kFieldU = IM_COL32(15, 15, 15, 230);
-const ImU32 kFieldV = IM_COL32(90, 160, 230, 230);
+const ImU32 kVertex = IM_COL32(255, 140, 0, 255);
+const ImU32 kDraft = IM_COL32(255, 140, 0, 220);
 
 ImVec2 im(const Vec2& p) { return ImVec2(static_cast<float>(p.x()), static_cast<float>(p.y())); }
 
@@ -35,14 +36,19 @@ void App::draw_scene() {
   if (!source_) return;
   const double w = editor_.width(), h = editor_.height();
   const float edges[4] = {0.1f, 0.1f, 0.1f, 0.55f};
+  // The picture and its hatching in one pass where the mesh has hatch coordinates.
+  const float hatch = show_field_ ? 0.8f : 0.0f;
   if (mode_ != ViewMode::warped) {
     const Viewport v = source_pane();
-    gl_->draw_image(v, window_w_, window_h_, w, h);
+    if (hatch > 0.0f && gl_->has_hatch(0))
+      gl_->draw_warp(0, v, window_w_, window_h_, hatch);  // the rest mesh: the image itself
+    else
+      gl_->draw_image(v, window_w_, window_h_, w, h);
     if (show_mesh_) gl_->draw_edges(0, v, window_w_, window_h_, edges);
   }
   if (mode_ != ViewMode::source) {
     const Viewport v = warped_pane();
-    gl_->draw_warp(1, v, window_w_, window_h_);
+    gl_->draw_warp(1, v, window_w_, window_h_, hatch);
     if (show_error_) gl_->draw_colours(1, v, window_w_, window_h_, 0.55f);
     if (show_mesh_) gl_->draw_edges(1, v, window_w_, window_h_, edges);
   }
@@ -56,32 +62,7 @@ void App::draw_overlays() {
                IM_COL32(0, 0, 0, 255), 2.0f);
   if (!source_) {
     d->AddText(ImVec2(20, 20), IM_COL32(230, 230, 230, 255),
-               "No image: open one in the panel or drop a file on the window.");
-  }
-  // Frame crosses of the field (source) and of the warped field (warped pane).
-  if (show_field_ && shown_ && shown_->mesh && shown_->frame_u.rows() == shown_->mesh->num_faces()) {
-    const TriMesh& m = *shown_->mesh;
-    const double cell = 0.45 * std::max(editor_.width(), editor_.height()) / 28.0;
-    const auto centroid = [&](const MatXd& V, int f) {
-      return Vec2((V.row(m.F(f, 0)) + V.row(m.F(f, 1)) + V.row(m.F(f, 2))).head<2>() / 3.0);
-    };
-    // One clip rectangle per pane (each change of it is a draw call).
-    const auto crosses = [&](const Viewport& v, const MatXd& V, const MatXd& U, const MatXd& W) {
-      const auto win = [&](const Vec2& p) {
-        return Vec2(v.ox + v.scale * p.x(), v.oy + v.scale * p.y());
-      };
-      d->PushClipRect(ImVec2(float(v.x0), float(v.y0)), ImVec2(float(v.x0 + v.w), float(v.y0 + v.h)));
-      for (int f : glyph_faces_) {
-        if (f >= m.num_faces()) continue;
-        const Vec2 c = centroid(V, f), u = U.row(f).transpose(), w = W.row(f).transpose();
-        d->AddLine(im(win(c - cell * u)), im(win(c + cell * u)), kFieldU, 1.6f);
-        d->AddLine(im(win(c - cell * w)), im(win(c + cell * w)), kFieldV, 1.6f);
-      }
-      d->PopClipRect();
-    };
-    if (mode_ != ViewMode::warped) crosses(source_pane(), m.V, shown_->frame_u, shown_->frame_v);
-    if (mode_ != ViewMode::source && shown_->deformed.rows() == m.num_vertices())
-      crosses(warped_pane(), shown_->deformed, shown_->warped_u, shown_->warped_v);
+               "No image: open one (Ctrl+O, or the panel) or drop a file on the window.");
   }
   if (!source_ || mode_ == ViewMode::warped) return;
   const Viewport v = source_pane();
@@ -112,6 +93,23 @@ void App::draw_overlays() {
     }
     d->AddCircleFilled(im(to_window(c)), 6.0f, kCentre, 16);
     if (selected) d->AddCircle(im(to_window(c)), 8.0f, kSelected, 16, 1.5f);
+    if (selected && item.where.kind != ConstraintRegion::Kind::disk)
+      for (const Vec2& q : item.where.points) {
+        const Vec2 p = to_window(q);
+        d->AddRectFilled(ImVec2(float(p.x() - 4), float(p.y() - 4)),
+                         ImVec2(float(p.x() + 4), float(p.y() + 4)), kVertex);
+      }
+  }
+  // The polygon or stroke being drawn, with a rubber band to the cursor.
+  if (editor_.drafting() && !editor_.draft().empty()) {
+    std::vector<ImVec2> pts;
+    for (const Vec2& q : editor_.draft()) pts.push_back(im(to_window(q)));
+    const ImVec2 mouse = ImGui::GetIO().MousePos;
+    const bool stroke = editor_.draft_kind() == ConstraintRegion::Kind::stroke;
+    d->AddPolyline(pts.data(), static_cast<int>(pts.size()), kDraft, 0,
+                   stroke ? std::max(2.0f, float(default_stroke_width() * scale_)) : 2.0f);
+    if (script_pos_ >= script_.size()) d->AddLine(pts.back(), mouse, kDraft, 1.0f);
+    for (const ImVec2& p : pts) d->AddCircleFilled(p, 4.0f, kVertex, 12);
   }
   for (int k = 0; k < static_cast<int>(set.pins.size()); ++k) {
     const Vec2 p = to_window(set.pins[k]);
@@ -140,7 +138,12 @@ void App::draw_item_editor() {
   if (item.where.kind == ConstraintRegion::Kind::disk) {
     float r = float(item.where.radius);
     track(ImGui::SliderFloat("radius", &r, 2.0f, float(std::max(editor_.width(), editor_.height())), "%.1f px"));
-    item.where.radius = r;
+    if (changed) item.where.radius = r;
+  }
+  if (item.where.kind == ConstraintRegion::Kind::stroke) {
+    float wd = float(item.where.width);
+    track(ImGui::SliderFloat("width", &wd, 1.0f, float(std::min(editor_.width(), editor_.height())), "%.1f px"));
+    if (changed) item.where.width = wd;
   }
   if (item.form == ConstraintItem::Form::scale) {
     float s[2] = {float(item.scale.x()), float(item.scale.y())};
@@ -199,6 +202,7 @@ void App::draw_panel() {
     ImGui::PopStyleColor();
   }
   ImGui::Separator();
+  if (ImGui::Button("Open... (Ctrl+O)")) show_open_dialog();
   ImGui::InputText("image", &image_path_);
   ImGui::SameLine();
   if (ImGui::Button("open##image")) open(image_path_);
@@ -223,14 +227,23 @@ void App::draw_panel() {
   }
   ImGui::Checkbox("triangles", &show_mesh_);
   ImGui::SameLine();
-  ImGui::Checkbox("frames", &show_field_);
+  if (ImGui::Checkbox("hatching", &show_field_)) uploaded_.reset();
   ImGui::SameLine();
   ImGui::Checkbox("E_d map", &show_error_);
-  int tool = pin_tool_ ? 1 : 0;
-  ImGui::RadioButton("add points", &tool, 0);
+  int tool = static_cast<int>(tool_);
+  ImGui::Text("click adds:");
   ImGui::SameLine();
-  ImGui::RadioButton("add pins", &tool, 1);
-  pin_tool_ = tool == 1;
+  ImGui::RadioButton("point", &tool, 0);
+  ImGui::SameLine();
+  ImGui::RadioButton("pin", &tool, 1);
+  ImGui::RadioButton("polygon", &tool, 2);
+  ImGui::SameLine();
+  ImGui::RadioButton("stroke", &tool, 3);
+  if (tool != static_cast<int>(tool_)) set_tool(static_cast<Tool>(tool));
+  if (editor_.drafting())
+    ImGui::TextWrapped("drawing a %s: %zu points (Enter or double click: done, Esc: cancel)",
+                       editor_.draft_kind() == ConstraintRegion::Kind::stroke ? "stroke" : "polygon",
+                       editor_.draft().size());
   int border = static_cast<int>(editor_.set().border);
   if (ImGui::Combo("border", &border, "fixed\0identity\0free\0") &&
       border != static_cast<int>(editor_.set().border)) {
@@ -269,11 +282,13 @@ void App::draw_panel() {
   draw_item_editor();
   ImGui::Separator();
   ImGui::TextWrapped(
-      "Left click: add a point (or a pin with the pin tool); drag a centre, the ring or "
-      "an arrow tip. Right or middle drag: pan; wheel: zoom. Keys: F fit, V view, T "
-      "triangles, H frames, E E_d map, P pin tool, Del delete, Ctrl+D duplicate, Ctrl+Z / "
-      "Ctrl+Shift+Z undo / redo, Ctrl+S save, Ctrl+E export, Ctrl+Q quit. Drop an image "
-      "or a .json on the window to open it.");
+      "Left click: add a point, a pin (P), or a polygon (G) or stroke (S) vertex by vertex "
+      "(Enter, a double click or, for a polygon, a click on its first vertex: done; "
+      "Backspace: drop the last vertex; Esc: cancel). Drag a centre, the ring, an arrow "
+      "tip, or a vertex of the selected polygon or stroke. Right or middle drag: pan; "
+      "wheel: zoom. Keys: F fit, V view, T triangles, H hatching, E E_d map, Del delete, "
+      "Ctrl+D duplicate, Ctrl+Z / Ctrl+Shift+Z undo / redo, Ctrl+S save, Ctrl+E export, "
+      "Ctrl+O open, Ctrl+Q quit. Drop an image or a .json on the window to open it.");
   ImGui::End();
 }
 

@@ -66,6 +66,16 @@ if(TARGET frameview)
     LIBS framefield::warp2d framefield::imageio
     TIMEOUT 600)
   add_dependencies(frameview_test frameview framewarp)
+  framefield_add_test(frameview_regions_test
+    SOURCES frameview_regions_test.cpp
+    LIBS framefield::warp2d framefield::imageio
+    TIMEOUT 600)
+  add_dependencies(frameview_regions_test frameview)
+  framefield_add_test(frameview_overlay_test
+    SOURCES frameview_overlay_test.cpp
+    LIBS framefield::warp2d framefield::imageio
+    TIMEOUT 600)
+  add_dependencies(frameview_overlay_test frameview)
 endif()
 
 # The options' ranges (each options struct's validate()) refused by the command lines

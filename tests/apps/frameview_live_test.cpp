@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <utility>
 
 #include "framefield/warp2d/live_warp.h"
+#include "frameview_scene.h"
 
 namespace ff = framefield;
 
@@ -14,16 +16,7 @@ namespace {
 constexpr double kW = 240.0, kH = 160.0;
 
 ff::ConstraintSet disk(double x, double y, double r, double sx, double sy) {
-  ff::ConstraintSet set;
-  set.source = "live";
-  ff::ConstraintItem item;
-  item.where.points = {ff::Vec2(x, y)};
-  item.where.radius = r;
-  item.form = ff::ConstraintItem::Form::scale;
-  item.scale = ff::Vec2(sx, sy);
-  item.stretch = ff::stretch_from_scale(item.scale, 0.0, 0.0);
-  set.items.push_back(item);
-  return set;
+  return ff::test::point_scene(x, y, r, sx, sy);
 }
 
 ff::LiveWarpOptions small_options() {
@@ -73,11 +66,13 @@ TEST(LiveWarp, ValuesReuseTheMeshAndTheDeformerAndOutlinesRetriangulateOnCommit)
   EXPECT_FALSE(value->refactored);
   EXPECT_EQ(value->mesh, first->mesh);
   EXPECT_NE(value->deformed, first->deformed);
-  // A moved centre during a drag: the same mesh, faces re-assigned (a new factorisation).
+  // A moved centre during a drag: the same mesh, faces re-assigned, the factorisation
+  // (and its weights) kept for the preview.
   const auto moved = solve(live, disk(130, 90, 35, 1.7, 1.3), ff::LiveEdit::drag);
   EXPECT_FALSE(moved->retriangulated);
-  EXPECT_TRUE(moved->refactored);
+  EXPECT_FALSE(moved->refactored);
   EXPECT_EQ(moved->mesh, first->mesh);
+  EXPECT_NE(moved->face_item, value->face_item);
   // Released: the outline moved, so the mesh is rebuilt on it.
   const auto released = solve(live, disk(130, 90, 35, 1.7, 1.3), ff::LiveEdit::commit);
   EXPECT_TRUE(released->retriangulated);
@@ -86,6 +81,54 @@ TEST(LiveWarp, ValuesReuseTheMeshAndTheDeformerAndOutlinesRetriangulateOnCommit)
   const auto again = solve(live, disk(130, 90, 35, 1.7, 1.3), ff::LiveEdit::commit);
   EXPECT_FALSE(again->retriangulated);
   EXPECT_FALSE(again->refactored);
+}
+
+TEST(LiveWarp, AMovedPolygonVertexKeepsTheMeshUntilTheRelease) {
+  ff::LiveWarp live(kW, kH, small_options());
+  ff::ConstraintSet set = disk(100, 80, 35, 1.4, 1.4);
+  set.items[0].where.kind = ff::ConstraintRegion::Kind::polygon;
+  set.items[0].where.points = {ff::Vec2(60, 40), ff::Vec2(140, 50), ff::Vec2(120, 120), ff::Vec2(50, 110)};
+  const auto first = solve(live, set, ff::LiveEdit::commit);
+  ASSERT_TRUE(first->error.empty()) << first->error;
+  ASSERT_GT(first->item_faces[0], 0);
+  // Dragging a vertex outwards: the same mesh, more faces owned by the polygon.
+  set.items[0].where.points[1] = ff::Vec2(190, 30);
+  const auto dragged = solve(live, set, ff::LiveEdit::drag);
+  ASSERT_TRUE(dragged->error.empty()) << dragged->error;
+  EXPECT_FALSE(dragged->retriangulated);
+  EXPECT_EQ(dragged->mesh, first->mesh);
+  EXPECT_GT(dragged->item_faces[0], first->item_faces[0]);
+  // Released: the outline is new, so is the mesh.
+  const auto released = solve(live, set, ff::LiveEdit::commit);
+  EXPECT_TRUE(released->retriangulated);
+  EXPECT_NE(released->mesh, first->mesh);
+}
+
+TEST(LiveWarp, ADragPreviewIsCappedThenRefinedToTheStoppingRule) {
+  // One drag event after a commit, with a cap of `cap` iterations: its last result and
+  // the results published for it.
+  const auto drag_once = [](int cap) {
+    ff::LiveWarpOptions o = small_options();
+    o.drag_iterations = cap;
+    ff::LiveWarp live(kW, kH, o);
+    solve(live, disk(100, 80, 35, 1.5, 1.5), ff::LiveEdit::commit);
+    const std::uint64_t before = live.published();
+    const auto r = solve(live, disk(100, 80, 35, 2.0, 1.2), ff::LiveEdit::drag);
+    return std::make_pair(r, live.published() - before);
+  };
+  // The capped preview, then its refinement under the same revision.
+  const auto [r, published] = drag_once(1);
+  EXPECT_EQ(published, 2u);
+  EXPECT_TRUE(r->refined);
+  EXPECT_TRUE(r->complete);
+  EXPECT_GT(r->iterations, 1);
+  EXPECT_NE(r->status, ff::DeformStatus::stopped);
+  // Without a cap, one solve to the stopping rule: nearly the same positions.
+  const auto [u, published_uncapped] = drag_once(0);
+  EXPECT_EQ(published_uncapped, 1u);
+  EXPECT_FALSE(u->refined);
+  EXPECT_TRUE(u->complete);
+  EXPECT_LT((u->deformed - r->deformed).cwiseAbs().maxCoeff(), 0.5) << "the refinement ends elsewhere";
 }
 
 TEST(LiveWarp, StaleRequestsAreDroppedAndTheLastOneIsShown) {
@@ -121,6 +164,9 @@ TEST(LiveWarp, RefusesABadSizeOrOptions) {
   EXPECT_THROW(ff::LiveWarp(0.0, 10.0), ff::InvalidInput);
   ff::LiveWarpOptions o;
   o.preview_iterations = 0;
+  EXPECT_THROW(ff::LiveWarp(10.0, 10.0, o), ff::InvalidInput);
+  o.preview_iterations = 1;
+  o.drag_iterations = -1;
   EXPECT_THROW(ff::LiveWarp(10.0, 10.0, o), ff::InvalidInput);
 }
 
