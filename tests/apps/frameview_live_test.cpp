@@ -56,6 +56,27 @@ TEST(LiveWarp, ACommitOnAFreshMeshIsFramewarpsSolution) {
   EXPECT_EQ(r->item_faces[0], s.reports[0].faces);
 }
 
+TEST(LiveWarp, ACommitRunsFramewarpsAccuracyRounds) {
+  // Three pins 10 px from a 1.6x disk: the fold-free solve alone ends near 15% in the
+  // disk's worst direction, framewarp's accuracy rounds bring it under 9.7%. A commit
+  // shows that result, not the first solve's.
+  const ff::ConstraintSet set = ff::read_constraints(
+      std::string(FRAMEFIELD_SOURCE_DIR) + "/tests/data/flipfree/pins_near_region.json", 600,
+      400);
+  ff::LiveWarp live(600, 400, {});
+  const auto r = solve(live, set, ff::LiveEdit::commit);
+  ASSERT_TRUE(r->error.empty()) << r->error;
+  const ff::WarpSolution s = ff::solve_warp(600, 400, set);
+  ASSERT_EQ(r->mesh->F, s.mesh.F);
+  EXPECT_EQ(r->deformed, s.deformation.V);
+  EXPECT_EQ(r->iterations, s.deformation.iterations);
+  ASSERT_EQ(r->item_error.size(), s.reports.size());
+  for (size_t k = 0; k < s.reports.size(); ++k)
+    EXPECT_NEAR(r->item_error[k], s.reports[k].direction_error, 1e-12) << "item " << k;
+  EXPECT_LE(r->item_error[0], 0.097);
+  EXPECT_EQ(r->flipped_triangles, 0);
+}
+
 TEST(LiveWarp, ValuesReuseTheMeshAndTheDeformerAndOutlinesRetriangulateOnCommit) {
   ff::LiveWarp live(kW, kH, small_options());
   const auto first = solve(live, disk(100, 80, 35, 1.5, 1.5), ff::LiveEdit::commit);

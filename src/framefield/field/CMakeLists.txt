@@ -11,4 +11,4 @@ framefield_add_module(field
     curvature_field.cpp
     deformed_cross_field.cpp
   PUBLIC_DEPS framefield::core
-  PRIVATE_DEPS nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS nlohmann_json::nlohmann_json Threads::Threads)

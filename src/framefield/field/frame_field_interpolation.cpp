@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <future>
 #include <string>
 #include <utility>
 #include <vector>
@@ -319,21 +320,35 @@ FrameFieldInterpolator::FrameFieldInterpolator(const TriMesh& mesh, const std::v
       m.couplings.push_back({i1, slot[f0], m.ff.w(e), -mesh.transport(e)});
   }
   if (m.ff.count > 0) {
+    // The three systems share the ordering and nothing else: the tensor's two are
+    // assembled and factored on a second thread while this one does the cross field's
+    // (the largest share of an interpolator's set-up; a live drag builds one per step).
+    std::future<void> tensor = std::async(std::launch::async, [&] {
+      const VecXc zc = VecXc::Zero(m.num_faces);
+      const VecXd zr = VecXd::Zero(m.num_faces);
+      SpMatC A;
+      VecXc b;
+      assemble(
+          mesh, m.ff, zc, [](double k) { return std::polar(1.0, 2.0 * k); }, A, b);
+      m.connection.factor(A, "harmonic_tensor_field system");
+      SpMat As;
+      VecXd bs;
+      assemble(
+          mesh, m.ff, zr, [](double) { return 1.0; }, As, bs);
+      m.scalar.factor(As, "harmonic_tensor_field system");
+    });
     const VecXc zc = VecXc::Zero(m.num_faces);
-    const VecXd zr = VecXd::Zero(m.num_faces);
     SpMatC A;
     VecXc b;
     assemble(
         mesh, m.ff, zc, [](double k) { return std::polar(1.0, 4.0 * k); }, A, b);
-    m.cross.factor(A, "smooth_cross_field system");
-    assemble(
-        mesh, m.ff, zc, [](double k) { return std::polar(1.0, 2.0 * k); }, A, b);
-    m.connection.factor(A, "harmonic_tensor_field system");
-    SpMat As;
-    VecXd bs;
-    assemble(
-        mesh, m.ff, zr, [](double) { return 1.0; }, As, bs);
-    m.scalar.factor(As, "harmonic_tensor_field system");
+    try {
+      m.cross.factor(A, "smooth_cross_field system");
+    } catch (...) {
+      tensor.wait();
+      throw;
+    }
+    tensor.get();
   }
   m.smoothest = VecXc::Zero(m.num_faces);
   smoothest_unconstrained(mesh, m.ff, m.smoothest, "smooth_cross_field");

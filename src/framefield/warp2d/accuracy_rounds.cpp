@@ -60,7 +60,8 @@ double smallest_area_ratio(const TriMesh& mesh, const FaceStretch& stretch, cons
 
 }  // namespace
 
-int run_accuracy_rounds(const WarpSolution& s, size_t items, const std::vector<int>& weighted,
+int run_accuracy_rounds(const TriMesh& mesh, const FrameField& field, const FaceStretch& stretch,
+                        size_t items, const std::vector<int>& weighted,
                         const std::vector<Pin>& pins, const DeformOptions& options,
                         DeformResult& result) {
   // A solve cut short by the iteration cap (or a stop request) stays as the caller
@@ -68,13 +69,13 @@ int run_accuracy_rounds(const WarpSolution& s, size_t items, const std::vector<i
   if (!options.prevent_flips || items == 0 || result.status == DeformStatus::iteration_cap ||
       result.status == DeformStatus::stopped)
     return 0;
-  std::vector<double> errors = item_direction_errors(s.mesh, s.face_stretch, result.V, items);
+  std::vector<double> errors = item_direction_errors(mesh, stretch, result.V, items);
   double best = worst_of(errors);
   if (!(best > kConstraintErrorWarning)) return 0;
   // A round may not squash a face below this fraction of its requested area (nor
   // below what the first solve left).
   const double area_floor =
-      std::min(kAccuracyAreaFloor, smallest_area_ratio(s.mesh, s.face_stretch, result.V));
+      std::min(kAccuracyAreaFloor, smallest_area_ratio(mesh, stretch, result.V));
 
   // The rounds start with the lowered barrier threshold; a round that squashes a face
   // below the floor is repeated, once, with the caller's threshold, which then stays.
@@ -86,7 +87,7 @@ int run_accuracy_rounds(const WarpSolution& s, size_t items, const std::vector<i
   DeformOptions loose = strict_options;
   loose.barrier_threshold = 0.4 * options.barrier_threshold;
   std::unique_ptr<FrameDeformer> deformer =
-      std::make_unique<FrameDeformer>(s.mesh, s.field, weighted, pins, loose);
+      std::make_unique<FrameDeformer>(mesh, field, weighted, pins, loose);
   bool strict = false;
   std::vector<double> gain(items, 1.0);
   int total_iterations = result.iterations, rounds = 0;
@@ -97,20 +98,20 @@ int run_accuracy_rounds(const WarpSolution& s, size_t items, const std::vector<i
       if (errors[k] > kConstraintErrorWarning) gain[k] *= 3.0;
     // Mean of 1 / (e_f + floor) over each item's area, so that the item's mean weight
     // is fidelity x gain.
-    const std::vector<double> e = face_errors(s.mesh, s.face_stretch, V);
+    const std::vector<double> e = face_errors(mesh, stretch, V);
     std::vector<double> inv_sum(items, 0.0), area(items, 0.0);
     for (size_t i = 0; i < e.size(); ++i) {
-      const int k = s.face_stretch.item[i];
+      const int k = stretch.item[i];
       if (k < 0) continue;
-      const double a = s.mesh.area(s.face_stretch.faces[i]);
+      const double a = mesh.area(stretch.faces[i]);
       inv_sum[k] += a / (e[i] + kFloor);
       area[k] += a;
     }
-    VecXd w = VecXd::Ones(s.mesh.num_faces());
+    VecXd w = VecXd::Ones(mesh.num_faces());
     for (size_t i = 0; i < e.size(); ++i) {
-      const int k = s.face_stretch.item[i];
+      const int k = stretch.item[i];
       if (k < 0) continue;
-      w(s.face_stretch.faces[i]) =
+      w(stretch.faces[i]) =
           options.fidelity * gain[k] * area[k] / (inv_sum[k] * (e[i] + kFloor));
     }
     if (!w.allFinite()) break;  // a fidelity near the largest double
@@ -118,19 +119,19 @@ int run_accuracy_rounds(const WarpSolution& s, size_t items, const std::vector<i
     DeformResult r = deformer->solve(V);
     ++rounds;
     total_iterations += r.iterations;
-    if (!(smallest_area_ratio(s.mesh, s.face_stretch, r.V) >= area_floor)) {
+    if (!(smallest_area_ratio(mesh, stretch, r.V) >= area_floor)) {
       if (strict) break;
       strict = true;
       deformer =
-          std::make_unique<FrameDeformer>(s.mesh, s.field, weighted, pins, strict_options);
+          std::make_unique<FrameDeformer>(mesh, field, weighted, pins, strict_options);
       deformer->set_face_weights(w);
       r = deformer->solve(V);
       total_iterations += r.iterations;
-      if (!(smallest_area_ratio(s.mesh, s.face_stretch, r.V) >= area_floor)) break;
+      if (!(smallest_area_ratio(mesh, stretch, r.V) >= area_floor)) break;
     }
     const DeformStatus status = r.status;
     V = r.V;
-    errors = item_direction_errors(s.mesh, s.face_stretch, V, items);
+    errors = item_direction_errors(mesh, stretch, V, items);
     const double worst = worst_of(errors);
     const bool improved = worst < best - 1e-3;
     if (worst < best) {

@@ -185,7 +185,8 @@ void finish_warp(WarpSolution& s, const ConstraintSet& constraints, const WarpOp
   }
   try {
     s.deformation = deform_to_frame_field(s.mesh, s.field, weighted, pins, deform);
-    detail::run_accuracy_rounds(s, constraints.items.size(), weighted, pins, deform,
+    detail::run_accuracy_rounds(s.mesh, s.field, s.face_stretch, constraints.items.size(),
+                                weighted, pins, deform,
                                 s.deformation);
   } catch (const SolverError& e) {
     throw_stage_failure(constraints, "deformation", e.what());

@@ -12,6 +12,7 @@
 
 #include "framefield/core/error.h"
 #include "framefield/field/frame_field_interpolation.h"
+#include "framefield/warp2d/detail/accuracy_rounds.h"
 
 namespace framefield {
 namespace {
@@ -251,6 +252,11 @@ struct LiveWarp::Impl {
           d = deformer->solve();  // the last result does not suit this mesh's pins
         }
       }
+      if (request.edit == LiveEdit::commit && d.status != DeformStatus::stopped)
+        // As solve_warp: an item the fold-free solve left above 6% gets the accuracy
+        // rounds, so a finished edit shows what framewarp writes for the saved file.
+        detail::run_accuracy_rounds(*mesh, r->field, stretch, set.items.size(),
+                                    deformer_key->weighted, pins, options.warp.deform, d);
       positions = d.V;
       r->complete = d.status != DeformStatus::stopped;
       r->status = d.status;

@@ -23,7 +23,9 @@
 ///   that a newer request overtakes is stopped once it has done
 ///   LiveWarpOptions::preview_iterations iterations and published as a preview, so the
 ///   picture follows a drag; a solve that nothing overtakes runs to the deformation's own
-///   stopping rule.
+///   stopping rule;
+/// * a commit's solve also runs solve_warp's accuracy rounds (docs/deformation.md) when
+///   an item ends above 6% in its worst direction; a drag's previews do not.
 ///
 /// The last finished result is exposed (latest()); results are published in the order
 /// of their revisions, so a newer one never gives way to an older one.

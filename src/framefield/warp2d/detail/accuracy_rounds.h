@@ -29,7 +29,8 @@
 /// and planar mesh warps) that ended `converged` or `stalled` with an item above the
 /// warning run rounds (one cut short by the iteration cap stays as it is); each
 /// round has options.max_iterations of its own, and every round is flip-free as the
-/// first solve. The live preview (live_warp.h) does not run them.
+/// first solve. The live warp (live_warp.h) runs them on a commit, not on a drag's
+/// previews.
 
 #include <vector>
 
@@ -53,12 +54,14 @@ constexpr double kAccuracyAreaFloor = 1e-3;
 std::vector<double> item_direction_errors(const TriMesh& mesh, const FaceStretch& stretch,
                                           const MatXd& V, size_t items);
 
-/// Runs the accuracy rounds on `result` (the first solve's, with `weighted` and
-/// `pins` as given to it) and replaces it by the best one; `result.iterations`
+/// Runs the accuracy rounds on `result` (the first solve's on `mesh` towards `field`,
+/// with `weighted` and `pins` as given to it, `stretch` the faces' requests) and
+/// replaces it by the best one; `result.iterations`
 /// becomes the total over the solves. Returns the number of rounds run (0 when
 /// nothing was above the warning or the solve was not fold-free).
 /// \throw SolverError as FrameDeformer::solve.
-int run_accuracy_rounds(const WarpSolution& s, size_t items, const std::vector<int>& weighted,
+int run_accuracy_rounds(const TriMesh& mesh, const FrameField& field, const FaceStretch& stretch,
+                        size_t items, const std::vector<int>& weighted,
                         const std::vector<Pin>& pins, const DeformOptions& options,
                         DeformResult& result);
 
