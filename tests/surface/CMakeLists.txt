@@ -12,3 +12,13 @@ framefield_add_test(surface_remesh_test
   SOURCES surface_remesh_test.cpp
   LIBS framefield::surface
   TIMEOUT 600)
+
+# Fold-free curvature-field deformations on shared meshes the paper's iteration folds
+# (skipped when the shared data set is absent).
+set(FRAMEFIELD_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
+    "The shared data set (meshes/*.off) read by the tests on large real meshes")
+framefield_add_test(surface_folds_test
+  SOURCES surface_folds_test.cpp
+  LIBS framefield::surface)
+target_compile_definitions(surface_folds_test PRIVATE
+  FRAMEFIELD_SHARED_DATA_DIR="${FRAMEFIELD_SHARED_DATA_DIR}")

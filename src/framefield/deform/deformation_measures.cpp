@@ -3,11 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include <Eigen/SVD>
-
 #include "framefield/core/error.h"
 #include "framefield/core/frame.h"
 #include "framefield/deform/detail/deform_checks.h"
+#include "framefield/deform/detail/rotation_fit.h"
 
 namespace framefield {
 
@@ -75,35 +74,10 @@ int count_flipped_triangles(const TriMesh& rest, const MatXd& V_deformed) {
     return flipped;
   }
   for (int f = 0; f < nf; ++f) {
-    int ids[6];
-    int k = 0;
-    for (int i = 0; i < 3; ++i) ids[k++] = rest.F(f, i);
-    for (int i = 0; i < 3; ++i) {
-      const int g = rest.TT(f, i);
-      if (g < 0) continue;
-      for (int j = 0; j < 3; ++j) {
-        const int v = rest.F(g, j);
-        if (v != rest.F(f, i) && v != rest.F(f, (i + 1) % 3)) ids[k++] = v;
-      }
-    }
-    Vec3 c = Vec3::Zero(), c0 = Vec3::Zero();
-    for (int i = 0; i < k; ++i) {
-      c += vertex_of(V_deformed, ids[i]);
-      c0 += rest.V.row(ids[i]).transpose();
-    }
-    c /= k;
-    c0 /= k;
-    Mat3 H = Mat3::Zero();  // sum (q - c)(p0 - c0)^T: rest -> deformed
-    for (int i = 0; i < k; ++i)
-      H += (vertex_of(V_deformed, ids[i]) - c) * (rest.V.row(ids[i]).transpose() - c0).transpose();
-    Eigen::JacobiSVD<Mat3> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Mat3 D = Mat3::Identity();
-    D(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
-    const Mat3 R = svd.matrixU() * D * svd.matrixV().transpose();
     const Vec3 p0 = vertex_of(V_deformed, rest.F(f, 0));
     const Vec3 n =
         (vertex_of(V_deformed, rest.F(f, 1)) - p0).cross(vertex_of(V_deformed, rest.F(f, 2)) - p0);
-    if (!(n.dot(R * rest.N.row(f).transpose()) > 0.0)) ++flipped;
+    if (!(n.dot(detail::carried_rest_normal(rest, V_deformed, f)) > 0.0)) ++flipped;
   }
   return flipped;
 }

@@ -9,6 +9,7 @@
 
 #include "framefield/deform/barrier.h"
 #include "framefield/deform/detail/deformer_state.h"
+#include "framefield/deform/detail/rotation_fit.h"
 
 namespace framefield {
 namespace detail {
@@ -30,34 +31,65 @@ Mat32 DeformerState::orientation_frame(int t) const {
   return Fr;
 }
 
-void DeformerState::update_frame_normals(const MatXd& P) {
-  // The area-weighted mean normal of each face's edge neighbours at P (so a face
-  // cannot turn over against its neighbourhood); the face's own normal where that
-  // mean is undefined or already more than ~84 degrees away.
-  if (planar) return;
+MatXd DeformerState::carried_normals(const MatXd& P) const {
+  // Each face's rest normal carried by the best rotation of its edge neighbourhood
+  // at P: the very test of count_flipped_triangles, so a face kept oriented in this
+  // plane is not flipped by that count.
   MatXd N(nf, 3);
+  for (int t = 0; t < nf; ++t) N.row(t) = carried_normal(neighbourhoods[t], P).transpose();
+  return N;
+}
+
+void DeformerState::update_frame_normals(const MatXd& P) {
+  if (!planar) frame_normal = carried_normals(P);
+}
+
+bool DeformerState::oriented_in(const MatXd& P, const MatXd& N) const {
   for (int t = 0; t < nf; ++t) {
     const Vec3 p0 = P.row(mesh.F(t, 0)).transpose();
     const Vec3 e1 = P.row(mesh.F(t, 1)).transpose() - p0;
     const Vec3 e2 = P.row(mesh.F(t, 2)).transpose() - p0;
-    N.row(t) = e1.cross(e2).transpose();
+    const Vec3 n = e1.cross(e2);
+    // A margin, so that a rigid motion of the result (rounding) cannot tip a face.
+    if (!(n.dot(N.row(t).transpose()) > 1e-6 * n.norm())) return false;
   }
-  frame_normal.resize(nf, 3);
+  return true;
+}
+
+MatXd DeformerState::scaled_to_fit(const MatXd& P) const {
+  // E(s) = sum_t w_t ||s J_t - T_t||^2 + lambda sum_v m_v |s (K P)_v - (K P0)_v|^2, with
+  // T_t = Q_t W_t^-1 from P (Q_t does not change with s > 0) and K's rows summing to 0
+  // (the regulariser does not see the anchor's translation): s = B / A.
+  std::vector<Mat32> T(nf);
+  local_step(P, T, nullptr);
+  double A = 0.0, B = 0.0;
   for (int t = 0; t < nf; ++t) {
-    Vec3 own = N.row(t).transpose(), mean = Vec3::Zero();
-    for (int i = 0; i < 3; ++i)
-      if (mesh.TT(t, i) >= 0) mean += N.row(mesh.TT(t, i)).transpose();
-    const double on = own.norm(), mn = mean.norm();
-    Vec3 n = own;
-    if (mn > 0.0 && on > 0.0 && own.dot(mean) > 0.1 * on * mn) n = mean;
-    frame_normal.row(t) = (n.norm() > 0.0 ? n.normalized() : Vec3::UnitZ()).transpose();
+    const Mat32 J = jacobian(P, t);
+    A += data_weight(t) * J.squaredNorm();
+    B += data_weight(t) * (J.array() * T[t].array()).sum();
   }
+  if (opt.lambda > 0.0) {
+    const MatXd KP = stiffness * P, KP0 = stiffness * P0;
+    A += opt.lambda * (reg_inv_mass.asDiagonal() * KP.cwiseAbs2()).sum();
+    B += opt.lambda * (reg_inv_mass.asDiagonal() * KP.cwiseProduct(KP0)).sum();
+  }
+  const double s = B / A;
+  if (!std::isfinite(s) || !(s > 0.0)) return P;
+  MatXd S = P;
+  for (int v = 0; v < nv; ++v) {
+    const int a = anchor_of[v];
+    if (a >= 0) S.row(v) = P.row(a) + s * (P.row(v) - P.row(a));
+  }
+  return S;
 }
 
 void DeformerState::find_hinges() {
   hinges.clear();
   hinge_threshold.clear();
+  neighbourhoods.clear();
   if (planar) return;
+  neighbourhoods.reserve(nf);
+  for (int f = 0; f < nf; ++f) neighbourhoods.push_back(face_neighbourhood(mesh, f));
   for (int f = 0; f < nf; ++f)
     for (int i = 0; i < 3; ++i) {
       const int g = mesh.TT(f, i);

@@ -27,12 +27,27 @@ void DeformerState::solve_fold_free(MatXd& P, DeformResult& res) {
     refactor_preconditioner(precond_weight);
   }
   std::vector<Mat32> T(nf), Tc(nf);
-  MatXd grad, grad_c, data_grad;
+  MatXd grad, grad_c;
   update_frame_normals(P);
   double E = objective(P, T, &grad);
   if (!std::isfinite(E))
     throw SolverError(
         "FrameDeformer::solve: the start shape has a degenerate or inverted triangle");
+  if (!planar && pins.empty() && n_free > 0 && o.max_iterations > 0) {
+    // Surfaces: first the size the frames ask for (a scaling folds nothing).
+    MatXd S = scaled_to_fit(P);
+    MatXd grad_s;
+    update_frame_normals(S);
+    const double Es = objective(S, Tc, &grad_s);
+    if (std::isfinite(Es) && Es < E) {
+      P.swap(S);
+      T.swap(Tc);
+      grad.swap(grad_s);
+      E = Es;
+    } else {
+      update_frame_normals(P);
+    }
+  }
   res.initial_energy = E;
   if (n_free == 0 || o.max_iterations == 0) {
     res.status = n_free == 0 ? DeformStatus::converged : DeformStatus::iteration_cap;
@@ -66,8 +81,9 @@ void DeformerState::solve_fold_free(MatXd& P, DeformResult& res) {
     }
     // Refactor the preconditioner where the barrier's curvature has changed a face's
     // weight by more than 2x since the last factorisation, at most every fourth
-    // iteration unless the last line search had to shorten its step.
-    if (it - last_refactor >= 4 || !last_step_full) {
+    // iteration unless the last line search had to shorten its step (on surfaces, whose
+    // line searches are often shortened by the hinges, at most every eighth).
+    if (it - last_refactor >= (planar ? 4 : 8) || (planar && !last_step_full)) {
       const VecXd omega = barrier_curvature_weights(P);
       if (((omega.array() / precond_weight.array()).log().abs() > std::log(2.0)).any()) {
         precond_weight = omega;
@@ -94,10 +110,20 @@ void DeformerState::solve_fold_free(MatXd& P, DeformResult& res) {
     const MatXd D = full_motion(d);
     const double a_max = planar ? max_step_keeping_orientation_2d(P, D, mesh.F)
                                 : max_step_keeping_orientation(P, D, mesh.F, frame_normal);
-    MatXd C;
-    const LineSearchResult step = backtracking_before_inversion(a_max, E, g.dot(d), [&](double a) {
+    MatXd C, Nc;
+    const double slope = g.dot(d);
+    // On surfaces a trial must also keep every face oriented in the planes carried to
+    // the trial itself (a_max only bounds the step in the planes at P), so that no
+    // accepted iterate has a flipped face; the step is measured in the planes at P,
+    // which then move to the new positions. Trials are valued without a gradient, and
+    // the planes of those that fail the decrease test are not computed.
+    const LineSearchResult step = backtracking_before_inversion(a_max, E, slope, [&](double a) {
       C = P + a * D;
-      return objective(C, Tc, &grad_c, &data_grad);
+      if (planar) return objective(C, Tc, &grad_c);
+      const double e = objective(C, Tc, nullptr);
+      if (!std::isfinite(e) || e > E + armijo_c1 * a * slope) return e;
+      Nc = carried_normals(C);
+      return oriented_in(C, Nc) ? e : std::numeric_limits<double>::infinity();
     });
     if (!step.found) {
       if (history.size() > 0) {  // retry once along the preconditioned gradient
@@ -110,14 +136,10 @@ void DeformerState::solve_fold_free(MatXd& P, DeformResult& res) {
     }
     double Ec = step.energy;
     check_finite(Ec, C, it);
-    // The decrease is measured in the orientation planes of this step; on surfaces
-    // the planes then move with the surface, which changes the barrier's value.
     const double decrease = E - Ec;
     if (!planar) {
-      const double old_barrier = face_barrier_term(C, nullptr);
-      update_frame_normals(C);
-      grad_c = data_grad;
-      Ec += face_barrier_term(C, &grad_c) - old_barrier + hinge_term(C, &grad_c);
+      frame_normal.swap(Nc);
+      Ec = objective(C, Tc, &grad_c);
       check_finite(Ec, C, it);
     }
     const VecXd gc = flatten(grad_c);
@@ -134,9 +156,13 @@ void DeformerState::solve_fold_free(MatXd& P, DeformResult& res) {
       o.progress("deform", static_cast<double>(it) / o.max_iterations, o.progress_user);
     // A quiet full step has converged; a step the line search had to shorten only
     // counts if the next one is quiet too (it may have followed a poor direction).
+    // On surfaces a quiet step cut to a millionth of its first trial is blocked by the
+    // barriers, not converged: stalled.
     if (decrease <= o.tolerance * std::abs(E_before)) {
       if (step.first_trial || ++quiet_iterations >= 2) {
-        res.status = DeformStatus::converged;
+        const bool blocked = !planar && !step.first_trial &&
+                             step.step < 1e-6 * std::min(1.0, 0.9 * a_max);
+        res.status = blocked ? DeformStatus::stalled : DeformStatus::converged;
         return;
       }
     } else {

@@ -13,7 +13,7 @@ LineSearchResult backtracking_before_inversion(double a_max, double energy, doub
   for (int k = 0; k < 60 && a > 0.0; ++k, a *= 0.5) {
     const double e = energy_at(a);
     r.energy = e;
-    if (std::isfinite(e) && e <= energy + 1e-4 * a * slope) {
+    if (std::isfinite(e) && e <= energy + armijo_c1 * a * slope) {
       r.found = true;
       r.first_trial = k == 0;
       r.step = a;

@@ -47,13 +47,17 @@ void DeformerState::set_targets(const FrameField& f) {
     // The barrier measures a face against the smaller of its rest size and its
     // requested size in each direction: W with its eigenvalues raised to >= 1
     // (a frame that asks a face to grow does not move the barrier closer).
+    // On surfaces W itself: a face is measured against the size its frame asks for,
+    // so that the barrier acts long before a face that must grow (a curvature field
+    // asks for 10x) comes near collapse in its orientation plane.
+    const double floor = planar ? 1.0 : 0.0;
     const Eigen::SelfAdjointEigenSolver<Mat2> eig(W);
-    barrier_tensor[t] = eig.eigenvectors() * eig.eigenvalues().cwiseMax(1.0).asDiagonal() *
+    barrier_tensor[t] = eig.eigenvectors() * eig.eigenvalues().cwiseMax(floor).asDiagonal() *
                         eig.eigenvectors().transpose();
     // ||Wt^-1||^2 / 2 is the scale of J per unit of M = J Wt (1 / k^2 for k I), so
     // the barrier weighs like the data term.
     barrier_scale[t] = 0.5 * barrier_tensor[t].inverse().squaredNorm();
-    barrier_tensor_max[t] = eig.eigenvalues().cwiseMax(1.0).maxCoeff();
+    barrier_tensor_max[t] = eig.eigenvalues().cwiseMax(floor).maxCoeff();
   }
 }
 

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "framefield/core/sparse_solver.h"
+#include "framefield/deform/detail/rotation_fit.h"
 #include "framefield/deform/frame_deformer.h"
 
 namespace framefield {
@@ -80,6 +81,7 @@ struct DeformerState {
   /// Surfaces: interior edges below 90 degrees at rest, as (face, face) pairs, with the
   /// cosine below which their hinge barrier acts.
   std::vector<std::array<int, 2>> hinges;
+  std::vector<FaceNeighbourhood> neighbourhoods;  ///< surfaces: of every face (find_hinges)
   std::vector<double> hinge_threshold;
 
   std::atomic<bool> stop_requested{false};
@@ -147,8 +149,19 @@ struct DeformerState {
   }
   /// Orthonormal 3 x 2 basis of the plane normal to frame_normal.row(t); planar: (x, y).
   Mat32 orientation_frame(int t) const;
-  /// Surfaces: the orientation planes for the next line search at P.
+  /// Surfaces: the orientation planes at P (carried_rest_normal of every face, #F x 3).
+  MatXd carried_normals(const MatXd& P) const;
+  /// frame_normal = carried_normals(P) (nothing on planar meshes).
   void update_frame_normals(const MatXd& P);
+  /// True if every face of P has a positive signed area in the plane normal to N.row(f)
+  /// (its unit normal more than 1e-6 on the positive side).
+  bool oriented_in(const MatXd& P, const MatXd& N) const;
+  /// Surfaces without pins: P scaled about each component's anchor by the factor s > 0
+  /// that minimises the energy of local_step (data and regulariser, rotations of P),
+  /// in closed form. A scaling flips no face and bends no edge, and the frames of a
+  /// field often ask for another size than the mesh's (a curvature field on a mesh of
+  /// size 1.5 asks for 10x), which the fold-free steps would otherwise reach slowly.
+  MatXd scaled_to_fit(const MatXd& P) const;
   /// The hinges of the rest mesh (surfaces only).
   void find_hinges();
   /// Face weights for the preconditioner at P (1 + the barrier's relative curvature).

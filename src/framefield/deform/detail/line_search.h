@@ -10,6 +10,9 @@
 namespace framefield {
 namespace detail {
 
+/// The sufficient-decrease constant c1 of the Armijo test.
+constexpr double armijo_c1 = 1e-4;
+
 struct LineSearchResult {
   bool found = false;        ///< a step with a sufficient decrease was found
   bool first_trial = false;  ///< it was the first (longest) step tried

@@ -1,0 +1,59 @@
+// The fold-free deformation of framequad's curvature fields (issue 6 §1) on shared meshes
+// that the paper's local/global iteration folds: with DeformOptions::prevent_flips (the
+// default of framequad) no triangle is flipped, no edge below 90 degrees at rest is bent
+// past 90 degrees, E_d stays within a few percent of the unlimited iteration's and the
+// status is honest. Skipped, naming the directory, when the shared data set is absent.
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <string>
+
+#include "framefield/core/mesh_io.h"
+#include "framefield/field/curvature_field.h"
+#include "framefield/surface/surface_pipeline.h"
+
+using namespace framefield;
+
+namespace {
+
+std::string shared_mesh(const std::string& name) {
+  const char* env = std::getenv("FRAMEFIELD_SHARED_DATA");
+  const std::string p = std::string(env ? env : FRAMEFIELD_SHARED_DATA_DIR) + "/meshes/" + name;
+  return std::ifstream(p).good() ? p : std::string();
+}
+
+SurfaceSolution solve(const TriMesh& mesh, const FrameConstraints& c, bool prevent_flips) {
+  SurfaceOptions o;
+  o.deform.prevent_flips = prevent_flips;
+  return solve_surface(mesh, c, o);
+}
+
+}  // namespace
+
+TEST(SurfaceFolds, CurvatureFieldsDeformWithoutFlipsOrFolds) {
+  int tested = 0, folded_by_local_global = 0;
+  for (const char* name : {"decimated_knight.off", "hand.off", "three_peaks.off"}) {
+    const std::string path = shared_mesh(name);
+    if (path.empty()) continue;
+    SCOPED_TRACE(name);
+    const TriMesh mesh = read_mesh(path);
+    const FrameConstraints c = curvature_constraints(mesh);
+    const DeformResult paper = solve(mesh, c, false).deformation;
+    const DeformResult r = solve(mesh, c, true).deformation;
+    // Counted afresh from the positions, not only as the solver reports them.
+    EXPECT_EQ(count_flipped_triangles(mesh, r.V), 0);
+    EXPECT_EQ(count_folded_edges(mesh, r.V), 0);
+    EXPECT_EQ(r.flipped_triangles, 0);
+    EXPECT_EQ(r.folded_edges, 0);
+    EXPECT_LE(r.E_d, 1.05 * paper.E_d) << "local/global: " << paper.E_d;
+    EXPECT_EQ(r.status, DeformStatus::converged);
+    EXPECT_EQ(r.converged, true);
+    if (paper.flipped_triangles + paper.folded_edges > 0) ++folded_by_local_global;
+    ++tested;
+  }
+  if (tested == 0)
+    GTEST_SKIP() << "no mesh of the shared data set (" FRAMEFIELD_SHARED_DATA_DIR ")";
+  // The meshes are ones the unlimited iteration folds, so the test has something to show.
+  EXPECT_EQ(folded_by_local_global, tested);
+}
