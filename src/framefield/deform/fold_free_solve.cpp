@@ -156,12 +156,14 @@ void DeformerState::solve_fold_free(MatXd& P, DeformResult& res) {
       o.progress("deform", static_cast<double>(it) / o.max_iterations, o.progress_user);
     // A quiet full step has converged; a step the line search had to shorten only
     // counts if the next one is quiet too (it may have followed a poor direction).
-    // On surfaces a quiet step cut to a millionth of its first trial is blocked by the
-    // barriers, not converged: stalled.
-    if (decrease <= o.tolerance * std::abs(E_before)) {
+    // On surfaces a quiet step cut to a millionth of a first trial that promised a
+    // real decrease is blocked by the barriers, not converged: stalled.
+    const double tol = o.tolerance * std::abs(E_before);
+    if (decrease <= tol) {
       if (step.first_trial || ++quiet_iterations >= 2) {
-        const bool blocked = !planar && !step.first_trial &&
-                             step.step < 1e-6 * std::min(1.0, 0.9 * a_max);
+        const double a0 = std::min(1.0, 0.9 * a_max);
+        const bool blocked = !planar && !step.first_trial && step.step < 1e-6 * a0 &&
+                             -slope * a0 > std::max(tol, 1e-14);
         res.status = blocked ? DeformStatus::stalled : DeformStatus::converged;
         return;
       }
