@@ -86,13 +86,9 @@ void add_flags(CLI::App& app, Args& a) {
   app.add_option("--stats", a.stats,
                  "Write sizes, E_d, singularities, the quad metrics and timings as JSON");
   ff::app::add_deform_flags(app, a.options.deform);
-  a.options.deform.prevent_flips = true;  // framequad's default: no flip, no fold
-  auto* pf = app.add_flag("--prevent-flips", a.options.deform.prevent_flips,
-                          "Fold-free deformation with the injectivity barrier (the default)");
-  app.add_flag("!--allow-flips", a.options.deform.prevent_flips,
-               "The paper's local/global deformation, which may flip triangles and fold "
-               "edges (faster on some meshes)")
-      ->excludes(pf);
+  app.add_flag("--prevent-flips", a.options.deform.prevent_flips,
+               "Fold-free deformation with the injectivity barrier: no flipped triangle, no "
+               "edge bent past 90 degrees (2-30x slower than the default on curvature fields)");
   app.add_option("--uv-scale", a.uv_scale, "UV length of one cell for --uv-jacobian")
       ->check(ff::app::finite_range(1e-9, 1e9));
   app.add_option("--anisotropy", a.curvature_options.anisotropy,

@@ -7,7 +7,7 @@
 #   bench/surface_folds/surface_folds.sh [FRAMEQUAD] [MESH_DIR] [TIMEOUT_S] -- "FLAGS A" "FLAGS B" ...
 #
 # Defaults: build/bin/framequad, ../shared/data/meshes, 600 s per run, settings
-# "--allow-flips" (the paper's local/global iteration) and "" (framequad's default).
+# "" (framequad's default, the paper's local/global iteration) and "--prevent-flips".
 # A run that fails (exit != 0, e.g. no curved face) or times out is shown as such.
 # Needs jq.
 set -u
@@ -18,7 +18,7 @@ limit=${3:-600}
 shift $(( $# < 3 ? $# : 3 ))
 [ "${1:-}" = "--" ] && shift
 settings=("$@")
-[ ${#settings[@]} -eq 0 ] && settings=("--allow-flips" "")
+[ ${#settings[@]} -eq 0 ] && settings=("" "--prevent-flips")
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 printf '%-20s %-16s %7s %6s %7s %8s %-14s %6s %8s %6s %6s\n' mesh setting faces flips folded E_d status iters deform_s E_d/b t/b

@@ -5,7 +5,10 @@
 #include <random>
 
 #include "framefield/core/error.h"
+#include <Eigen/SVD>
+
 #include "framefield/deform/barrier.h"
+#include "framefield/deform/detail/rotation_fit.h"
 #include "framefield/deform/injectivity.h"
 #include "framefield/deform/lbfgs.h"
 
@@ -17,6 +20,30 @@ Mat2 random_matrix(std::mt19937& rng) {
   Mat2 M;
   M << u(rng), u(rng), u(rng), u(rng);
   return M;
+}
+
+TEST(NearestRotation, IsTheKabschRotationOfAnySign) {
+  // As from an SVD with the smallest singular value's sign turned where det H < 0,
+  // for general, reflecting and nearly planar H (a surface patch: one tiny singular
+  // value) with strong anisotropy.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int i = 0; i < 300; ++i) {
+    Mat3 H;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) H(r, c) = u(rng);
+    if (i % 3 == 1) H.col(2) *= 1e-7;  // nearly planar points
+    if (i % 5 == 2) H.col(0) *= 25.0;  // anisotropic
+    Eigen::JacobiSVD<Mat3> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Mat3 D = Mat3::Identity();
+    D(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
+    const Mat3 expected = svd.matrixU() * D * svd.matrixV().transpose();
+    const Mat3 R = detail::nearest_rotation(H);
+    EXPECT_LT((R - expected).norm(), 1e-7) << "case " << i;
+    EXPECT_NEAR(R.determinant(), 1.0, 1e-12);
+    EXPECT_LT((R.transpose() * R - Mat3::Identity()).norm(), 1e-12);
+  }
+  EXPECT_LT((detail::nearest_rotation(Mat3::Zero()) - Mat3::Identity()).norm(), 1e-15);
 }
 
 TEST(SignedSvd, ReconstructsAndKeepsTheSign) {

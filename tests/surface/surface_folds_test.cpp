@@ -1,6 +1,6 @@
 // The fold-free deformation of framequad's curvature fields (issue 6 §1) on shared meshes
-// that the paper's local/global iteration folds: with DeformOptions::prevent_flips (the
-// default of framequad) no triangle is flipped, no edge below 90 degrees at rest is bent
+// that the paper's local/global iteration folds: with DeformOptions::prevent_flips
+// (framequad --prevent-flips) no triangle is flipped, no edge below 90 degrees at rest is bent
 // past 90 degrees, E_d stays within a few percent of the unlimited iteration's and the
 // status is honest. Skipped, naming the directory, when the shared data set is absent.
 

@@ -113,6 +113,9 @@ VecXd DeformerState::barrier_curvature_weights(const MatXd& P) const {
     const double phi2 = 2.0 * t0 / (s * s * s) * (3.0 * t0 / s - 2.0);
     const double wmax = barrier_tensor_max[t];
     omega(t) += 0.5 * opt.barrier_weight * barrier_scale[t] * wmax * wmax * phi2;
+    // Surfaces: a face close to collapse in its plane would otherwise outweigh the
+    // others by so much that the preconditioner cannot be factored.
+    if (!planar) omega(t) = std::min(omega(t), 1e6);
   }
   return omega;
 }

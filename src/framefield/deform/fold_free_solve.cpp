@@ -74,6 +74,7 @@ void DeformerState::solve_fold_free(MatXd& P, DeformResult& res) {
   VecXd g = flatten(grad);
   int quiet_iterations = 0, last_refactor = 0;
   bool last_step_full = true;
+  double last_step = 0.0;  // surfaces: the previous accepted step length
   for (int it = 1; it <= o.max_iterations; ++it) {
     if (stop_requested) {
       res.status = DeformStatus::stopped;
@@ -117,7 +118,11 @@ void DeformerState::solve_fold_free(MatXd& P, DeformResult& res) {
     // accepted iterate has a flipped face; the step is measured in the planes at P,
     // which then move to the new positions. Trials are valued without a gradient, and
     // the planes of those that fail the decrease test are not computed.
-    const LineSearchResult step = backtracking_before_inversion(a_max, E, slope, [&](double a) {
+    // Surfaces: the first trial is at most 4x the previous step, which the hinges
+    // often cut far below a_max (it saves the halvings down to it); such a capped
+    // first trial does not count as a full step.
+    const double a_try = !planar && last_step > 0.0 ? std::min(a_max, 4.0 * last_step / 0.9) : a_max;
+    const LineSearchResult step = backtracking_before_inversion(a_try, E, slope, [&](double a) {
       C = P + a * D;
       if (planar) return objective(C, Tc, &grad_c);
       const double e = objective(C, Tc, nullptr);
@@ -126,6 +131,11 @@ void DeformerState::solve_fold_free(MatXd& P, DeformResult& res) {
       return oriented_in(C, Nc) ? e : std::numeric_limits<double>::infinity();
     });
     if (!step.found) {
+      if (a_try < a_max) {  // retry without the cap
+        last_step = 0.0;
+        --it;
+        continue;
+      }
       if (history.size() > 0) {  // retry once along the preconditioned gradient
         history.clear();
         --it;
@@ -144,7 +154,9 @@ void DeformerState::solve_fold_free(MatXd& P, DeformResult& res) {
     }
     const VecXd gc = flatten(grad_c);
     history.push(step.step * d, gc - g);
-    last_step_full = step.first_trial;
+    const bool full_step = step.first_trial && a_try == a_max;
+    last_step_full = full_step;
+    last_step = step.step;
     res.energy.push_back(Ec);
     res.iterations = it;
     P.swap(C);
@@ -160,9 +172,9 @@ void DeformerState::solve_fold_free(MatXd& P, DeformResult& res) {
     // real decrease is blocked by the barriers, not converged: stalled.
     const double tol = o.tolerance * std::abs(E_before);
     if (decrease <= tol) {
-      if (step.first_trial || ++quiet_iterations >= 2) {
+      if (full_step || ++quiet_iterations >= 2) {
         const double a0 = std::min(1.0, 0.9 * a_max);
-        const bool blocked = !planar && !step.first_trial && step.step < 1e-6 * a0 &&
+        const bool blocked = !planar && !full_step && step.step < 1e-6 * a0 &&
                              -slope * a0 > std::max(tol, 1e-14);
         res.status = blocked ? DeformStatus::stalled : DeformStatus::converged;
         return;
