@@ -52,8 +52,9 @@ struct DeformOptions {
   /// injectivity barrier (barrier.h), minimised by L-BFGS preconditioned with the
   /// global matrix, every step limited to before the first inversion (Smith &
   /// Schaefer 2015). Planar meshes keep every triangle's orientation; on surfaces each
-  /// face keeps its orientation against the mean normal of its edge neighbours, and
-  /// edges below 90 degrees at rest stay below. The start shape (rest shape with hard
+  /// face keeps its orientation against its rest normal carried by the best rotation
+  /// of its edge neighbourhood (so count_flipped_triangles finds none), and edges
+  /// below 90 degrees at rest stay below. The start shape (rest shape with hard
   /// pins at their targets) must be flip-free (planar meshes: InvalidInput otherwise).
   /// Off: the paper's local/global iteration, which may fold.
   bool prevent_flips = false;
