@@ -86,7 +86,8 @@ void add_flags(CLI::App& app, Args& a) {
                  "Write sizes, E_d, singularities, the quad metrics and timings as JSON");
   ff::app::add_deform_flags(app, a.options.deform);
   app.add_flag("--prevent-flips", a.options.deform.prevent_flips,
-               "Fold-free deformation with the injectivity barrier (experimental on surfaces)");
+               "Fold-free deformation with the injectivity barrier: no flipped triangle, no "
+               "edge bent past 90 degrees (2-30x slower than the default on curvature fields)");
   app.add_option("--uv-scale", a.uv_scale, "UV length of one cell for --uv-jacobian")
       ->check(ff::app::finite_range(1e-9, 1e9));
   app.add_option("--anisotropy", a.curvature_options.anisotropy,
