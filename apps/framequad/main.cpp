@@ -85,9 +85,13 @@ void add_flags(CLI::App& app, Args& a) {
   app.add_option("--stats", a.stats,
                  "Write sizes, E_d, singularities, the quad metrics and timings as JSON");
   ff::app::add_deform_flags(app, a.options.deform);
-  app.add_flag("--prevent-flips", a.options.deform.prevent_flips,
-               "Fold-free deformation with the injectivity barrier: no flipped triangle, no "
-               "edge bent past 90 degrees (2-30x slower than the default on curvature fields)");
+  auto* pf = app.add_flag("--prevent-flips", a.options.deform.prevent_flips,
+                          "Always the fold-free deformation with the injectivity barrier (by "
+                          "default it runs only where the paper's iteration folds; 2-30x slower)");
+  auto* af = app.add_flag("!--allow-flips", a.options.repair_folds,
+                          "Keep the paper's local/global result even where it flips triangles or "
+                          "folds edges (no fold-free repair)");
+  pf->excludes(af);
   app.add_option("--uv-scale", a.uv_scale, "UV length of one cell for --uv-jacobian")
       ->check(ff::app::finite_range(1e-9, 1e9));
   app.add_option("--anisotropy", a.curvature_options.anisotropy,
@@ -190,6 +194,18 @@ int run(const Args& a) {
   const ff::TriMesh mesh = load_mesh(a, report);
   const ff::FrameConstraints constraints = load_constraints(a, mesh, report);
   ff::SurfaceSolution s = ff::solve_surface(mesh, constraints, options);
+  if (const auto& fr = s.fold_repair; fr.ran && !a.quiet) {
+    if (!fr.error.empty())
+      std::fprintf(stderr,
+                   "framequad: warning: the deformation flips %d triangles and folds %d edges; "
+                   "its fold-free repair failed: %s\n",
+                   fr.flipped_triangles, fr.folded_edges, fr.error.c_str());
+    else if (a.verbose)
+      std::fprintf(stderr,
+                   "  the paper's iteration flipped %d triangles and folded %d edges (%d "
+                   "iterations): solved again fold-free\n",
+                   fr.flipped_triangles, fr.folded_edges, fr.iterations);
+  }
 
   if (!a.deformed_out.empty()) ff::write_surface_deformed_mesh(a.deformed_out, s);
   if (!a.field_out.empty()) ff::write_surface_field(a.field_out, s);

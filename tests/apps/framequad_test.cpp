@@ -86,6 +86,28 @@ TEST(Framequad, HatchPictures) {
   EXPECT_GT(read_json("knight.json")["timings"]["hatch"].get<double>(), 0.0);
 }
 
+TEST(Framequad, WhatThePapersIterationFoldsIsRepairedUnlessFlipsAreAllowed) {
+  // The knight's curvature field: the local/global iteration bends 5 edges past 90 degrees.
+  const std::string knight = kMeshes + "/decimated_knight.off --curvature --field-only --stats ";
+  const std::string repaired = unique_name("repaired.json"), allowed = unique_name("allowed.json");
+  Outcome r = framequad(knight + repaired);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json a = read_json(repaired);
+  ASSERT_TRUE(a["fold_repair"].is_object()) << a.dump();
+  EXPECT_GT(a["fold_repair"]["folded_edges"].get<int>() +
+                a["fold_repair"]["flipped_triangles"].get<int>(),
+            0);
+  EXPECT_FALSE(a["fold_repair"].contains("error"));
+  EXPECT_EQ(a["folded_edges"].get<int>(), 0);
+  EXPECT_EQ(a["flipped_triangles"].get<int>(), 0);
+  r = framequad(knight + allowed + " --allow-flips");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json b = read_json(allowed);
+  EXPECT_TRUE(b["fold_repair"].is_null());
+  EXPECT_EQ(b["folded_edges"].get<int>(), a["fold_repair"]["folded_edges"].get<int>());
+  EXPECT_EQ(framequad(knight + allowed + " --allow-flips --prevent-flips").code, 1);
+}
+
 TEST(Framequad, UsageErrors) {
   EXPECT_EQ(framequad("--help").code, 0);
   EXPECT_EQ(framequad("--version").code, 0);

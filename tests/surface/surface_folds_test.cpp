@@ -23,9 +23,12 @@ std::string shared_mesh(const std::string& name) {
   return std::ifstream(p).good() ? p : std::string();
 }
 
+// The paper's local/global iteration as it is (framequad --allow-flips), or fold-free from
+// the start (--prevent-flips).
 SurfaceSolution solve(const TriMesh& mesh, const FrameConstraints& c, bool prevent_flips) {
   SurfaceOptions o;
   o.deform.prevent_flips = prevent_flips;
+  o.repair_folds = false;
   return solve_surface(mesh, c, o);
 }
 
@@ -56,4 +59,34 @@ TEST(SurfaceFolds, CurvatureFieldsDeformWithoutFlipsOrFolds) {
     GTEST_SKIP() << "no mesh of the shared data set (" FRAMEFIELD_SHARED_DATA_DIR ")";
   // The meshes are ones the unlimited iteration folds, so the test has something to show.
   EXPECT_EQ(folded_by_local_global, tested);
+}
+
+TEST(SurfaceFolds, TheDefaultRepairsWhatThePapersIterationFoldsAndNothingElse) {
+  int tested = 0;
+  for (const char* name : {"decimated_knight.off", "hand.off", "bunny_npm.off"}) {
+    const std::string path = shared_mesh(name);
+    if (path.empty()) continue;
+    SCOPED_TRACE(name);
+    const TriMesh mesh = read_mesh(path);
+    const FrameConstraints c = curvature_constraints(mesh);
+    const SurfaceSolution paper = solve(mesh, c, false);
+    const SurfaceSolution s = solve_surface(mesh, c, SurfaceOptions{});  // framequad's default
+    const bool folded =
+        paper.deformation.flipped_triangles + paper.deformation.folded_edges > 0;
+    EXPECT_EQ(s.fold_repair.ran, folded);
+    EXPECT_EQ(count_flipped_triangles(mesh, s.deformation.V), 0);
+    EXPECT_EQ(count_folded_edges(mesh, s.deformation.V), 0);
+    if (folded) {
+      EXPECT_TRUE(s.fold_repair.error.empty()) << s.fold_repair.error;
+      EXPECT_EQ(s.fold_repair.flipped_triangles, paper.deformation.flipped_triangles);
+      EXPECT_EQ(s.fold_repair.folded_edges, paper.deformation.folded_edges);
+      EXPECT_EQ(s.fold_repair.iterations, paper.deformation.iterations);
+      EXPECT_EQ(s.deformation.V, solve(mesh, c, true).deformation.V);  // the fold-free result
+    } else {
+      EXPECT_EQ(s.deformation.V, paper.deformation.V);  // nothing to repair: the paper's result
+    }
+    ++tested;
+  }
+  if (tested == 0)
+    GTEST_SKIP() << "no mesh of the shared data set (" FRAMEFIELD_SHARED_DATA_DIR ")";
 }

@@ -52,6 +52,15 @@ nlohmann::json surface_stats(const SurfaceSolution& s, const MeshReport& report)
   j["status"] = to_string(d.status);
   j["folded_edges"] = d.folded_edges;
   j["refactorisations"] = d.refactorisations;
+  if (s.fold_repair.ran) {
+    // The paper's iteration folded, so the deformation above is the fold-free one.
+    j["fold_repair"] = {{"flipped_triangles", s.fold_repair.flipped_triangles},
+                        {"folded_edges", s.fold_repair.folded_edges},
+                        {"iterations", s.fold_repair.iterations}};
+    if (!s.fold_repair.error.empty()) j["fold_repair"]["error"] = s.fold_repair.error;
+  } else {
+    j["fold_repair"] = nullptr;
+  }
   j["singularities"] = {{"positive", s.singularities.positive},
                         {"negative", s.singularities.negative},
                         {"index_sum", s.singularities.index_sum}};

@@ -60,6 +60,20 @@ SurfaceSolution solve_surface(const TriMesh& mesh, const FrameConstraints& const
   }
   t0 = Clock::now();
   s.deformation = deform_to_frame_field(mesh, s.field, constraints.faces, {}, deform);
+  if (options.repair_folds && !deform.prevent_flips &&
+      (s.deformation.flipped_triangles > 0 || s.deformation.folded_edges > 0)) {
+    SurfaceSolution::FoldRepair& r = s.fold_repair;
+    r.ran = true;
+    r.flipped_triangles = s.deformation.flipped_triangles;
+    r.folded_edges = s.deformation.folded_edges;
+    r.iterations = s.deformation.iterations;
+    deform.prevent_flips = true;
+    try {
+      s.deformation = deform_to_frame_field(mesh, s.field, constraints.faces, {}, deform);
+    } catch (const SolverError& e) {
+      r.error = e.what();  // the first result stays, with its folds counted
+    }
+  }
   s.timings.deform = seconds_since(t0);
   report(options.progress, options.progress_user, "deform", 1.0);
   return s;

@@ -41,6 +41,13 @@ struct SurfaceOptions {
   /// reports through this callback.
   ProgressCallback progress = nullptr;
   void* progress_user = nullptr;  ///< passed to `progress`
+  /// With deform.prevent_flips false: when the paper's local/global iteration leaves a
+  /// flipped triangle or a newly folded edge (DeformResult::flipped_triangles,
+  /// folded_edges), the deformation is solved again fold-free (prevent_flips, from the
+  /// rest shape) and that result is kept (SurfaceSolution::fold_repair says what it
+  /// repaired). A mesh the paper's iteration does not fold costs nothing more. false:
+  /// the paper's result as it is (framequad --allow-flips).
+  bool repair_folds = true;
   /// Skip the deformation (uniform remeshing, surface_remesh.h): deformation.V is the
   /// input V, E_d that of the input field on it, no "deform" stage is reported.
   bool skip_deform = false;
@@ -72,6 +79,17 @@ struct SurfaceSolution {
   /// The deformation: `V` the #V x 3 deformed positions (the faces are mesh.F), E_d,
   /// flipped triangles, folded edges, iterations and why it stopped (`status`).
   DeformResult deformation;
+  /// What SurfaceOptions::repair_folds did: `ran` when the first deformation folded,
+  /// with that deformation's counts and iterations (deformation.iterations are the
+  /// fold-free solve's); `error` the fold-free solver's message if it failed, in which
+  /// case `deformation` is the first, folded result.
+  struct FoldRepair {
+    bool ran = false;
+    int flipped_triangles = 0;  ///< of the first deformation
+    int folded_edges = 0;       ///< of the first deformation
+    int iterations = 0;         ///< of the first deformation
+    std::string error;
+  } fold_repair;
   SurfaceTimings timings;
 };
 
@@ -112,7 +130,9 @@ void write_surface_field(const std::string& path, const SurfaceSolution& solutio
 
 /// Writes the --stats JSON: `faces`, `vertices`, `constrained_faces`, `E_d`,
 /// `flipped_triangles`, `iterations`, `converged`, `status` (to_string(DeformStatus)),
-/// `folded_edges`, `refactorisations`, `singularities` {`positive`, `negative`,
+/// `folded_edges`, `refactorisations`, `fold_repair` (null, or the first deformation's
+/// `flipped_triangles`, `folded_edges`, `iterations` [and `error`] when
+/// SurfaceOptions::repair_folds solved again), `singularities` {`positive`, `negative`,
 /// `index_sum`}, `euler_characteristic`, `boundary_loops`, `repairs` (from the reader's
 /// `report`: `unused_vertices_removed`, `polygons_split`, `components_dropped`) and
 /// `timings` (seconds: `interpolate`, `deform`, `hatch`). \throw IoError
