@@ -74,6 +74,8 @@ void add_flags(CLI::App& app, Args& a) {
   app.add_option("--singular-fan-weight", a.remesh.grid.singular_fan_weight,
                  "Parametrisation: initial weight of the faces around singular vertices")
       ->check(ff::app::finite_range(1.0, 1e6));
+  app.add_flag("--no-untangle{false}", a.remesh.grid.untangle,
+               "Parametrisation: no fold-free repair of flipped UV triangles (stiffening only)");
   app.add_option("--render", a.render,
                  "Write a picture of the quads over the surface (faces coloured by area, "
                  "irregular vertices marked)");

@@ -95,7 +95,7 @@ TEST(FramequadRemesh, AFailedParametrisationIsExitThreeWithoutOutput) {
   const std::string obj = unique_name("quads.obj"), stats = unique_name("stats.json");
   fs::remove(obj);
   const Outcome r = framequad(kCube + " -o " + obj + " --stats " + stats +
-                              " --stiffening-rounds 0 --singular-fan-weight 1");
+                              " --stiffening-rounds 0 --singular-fan-weight 1 --no-untangle");
   EXPECT_EQ(r.code, 3) << r.err;
   EXPECT_NE(r.err.find("flipped"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("faces "), std::string::npos) << r.err;

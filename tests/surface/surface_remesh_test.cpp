@@ -190,6 +190,7 @@ TEST(SurfaceRemesh, AnImpossibleMapIsASolverErrorNamingTheFaces) {
   o.target_quads = 3000;
   o.grid.stiffening_rounds = 0;
   o.grid.singular_fan_weight = 1.0;
+  o.grid.untangle = false;
   try {
     remesh_surface(c.surface, o);
     ADD_FAILURE() << "no SolverError";

@@ -4,4 +4,5 @@ framefield_add_module(param
     seamless_system.cpp
     integer_rounding.cpp
     integer_grid_map.cpp
+    uv_untangle.cpp
   PUBLIC_DEPS framefield::core)

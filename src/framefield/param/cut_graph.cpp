@@ -58,7 +58,9 @@ struct VertexEdges {
 
 // Breadth-first spanning forest of the faces across edges for which `crossable` holds;
 // combs theta along it (so that the chart rotation is 0 on tree edges).
-void comb_forest(const TriMesh& mesh, const VecXd& theta, CombedCut& out,
+// `jump` (#E) shifts the matching of an edge by that many quarter turns (0 = the nearest
+// cross; see cancel_adjacent_pairs).
+void comb_forest(const TriMesh& mesh, const VecXd& theta, const VecXi& jump, CombedCut& out,
                  std::vector<char>& tree_edge) {
   const int nf = mesh.num_faces();
   out.theta = theta;
@@ -78,7 +80,8 @@ void comb_forest(const TriMesh& mesh, const VecXd& theta, CombedCut& out,
         if (g < 0 || out.component(g) >= 0) continue;
         const int e = mesh.FE(f, i);
         const double a = theta(g) + transport_into(mesh, e, f);  // g's cross seen in f
-        const double m = std::round((a - out.theta(f)) / (0.5 * kPi));
+        const double m = std::round((a - out.theta(f)) / (0.5 * kPi)) +
+                         (mesh.EF(e, 0) == f ? jump(e) : -jump(e));
         out.theta(g) = theta(g) - m * 0.5 * kPi;
         out.component(g) = c;
         tree_edge[e] = 1;
@@ -88,13 +91,13 @@ void comb_forest(const TriMesh& mesh, const VecXd& theta, CombedCut& out,
   }
 }
 
-void compute_rotations(const TriMesh& mesh, CombedCut& out) {
+void compute_rotations(const TriMesh& mesh, const VecXi& jump, CombedCut& out) {
   out.edge_rotation = VecXi::Zero(mesh.num_edges());
   for (int e = 0; e < mesh.num_edges(); ++e) {
     if (mesh.is_boundary_edge(e)) continue;
     const int f0 = mesh.EF(e, 0), f1 = mesh.EF(e, 1);
     const double q =
-        std::round((out.theta(f1) + mesh.transport(e) - out.theta(f0)) / (0.5 * kPi));
+        std::round((out.theta(f1) + mesh.transport(e) - out.theta(f0)) / (0.5 * kPi)) + jump(e);
     out.edge_rotation(e) = mod4(-static_cast<int>(q));
   }
 }
@@ -104,7 +107,8 @@ void compute_rotations(const TriMesh& mesh, CombedCut& out) {
 // Accumulated per edge rather than by walking rings: walking counter-clockwise around v, a
 // face f is left across its edge that ends at v, so an interior edge e is crossed from
 // EF(e, 0) to EF(e, 1) around EV(e, 1) and the other way around EV(e, 0).
-void compute_indices(const TriMesh& mesh, const VecXd& theta, CombedCut& out) {
+void compute_indices(const TriMesh& mesh, const VecXd& theta, const VecXi& jump,
+                     CombedCut& out) {
   const int nf = mesh.num_faces(), nv = mesh.num_vertices();
   // Corner angles from each face's edges in its own basis (counter-clockwise: det > 0).
   VecXd angle_sum = VecXd::Zero(nv);
@@ -124,7 +128,8 @@ void compute_indices(const TriMesh& mesh, const VecXd& theta, CombedCut& out) {
     if (mesh.is_boundary_edge(e)) continue;
     const int f0 = mesh.EF(e, 0), f1 = mesh.EF(e, 1);
     // Residual turning from f0 to f1: the angle in f1 is the angle in f0 - transport(e).
-    const double d = wrap_centered(theta(f1) - theta(f0) + mesh.transport(e), 0.5 * kPi);
+    const double d = wrap_centered(theta(f1) - theta(f0) + mesh.transport(e), 0.5 * kPi) -
+                     0.5 * kPi * jump(e);
     turning(mesh.EV(e, 1)) += d;
     turning(mesh.EV(e, 0)) -= d;
     rotation_sum[mesh.EV(e, 1)] += out.edge_rotation(e);
@@ -281,9 +286,35 @@ void cut_mesh(const TriMesh& mesh, const std::vector<char>& tree_edge, CombedCut
   }
 }
 
+// Adjacent singular vertices of index +1/4 and -1/4 cancel if the matching across their
+// shared edge takes the other quarter turn (docs/parametrization.md §2): index(EV(e, 1))
+// drops and index(EV(e, 0)) rises by 1/4 per unit of jump(e). Only edges whose residual
+// turning stays below 67.5 degrees with the other matching are used (the pair then comes
+// from an ambiguous matching, about 45 degrees either way). Each vertex in one pair at most.
+int cancel_adjacent_pairs(const TriMesh& mesh, const VecXd& theta, const CombedCut& c,
+                          VecXi& jump) {
+  std::vector<char> used(mesh.num_vertices(), 0);
+  int pairs = 0;
+  for (int e = 0; e < mesh.num_edges(); ++e) {
+    if (mesh.is_boundary_edge(e)) continue;
+    const int a = mesh.EV(e, 0), b = mesh.EV(e, 1);
+    if (!c.singular(a) || !c.singular(b) || used[a] || used[b]) continue;
+    const double ia = c.index(a), ib = c.index(b);
+    if (std::abs(std::abs(ib) - 0.25) > 1e-9 || std::abs(ia + ib) > 1e-9) continue;
+    const int o = ib > 0.0 ? 1 : -1;
+    const int f0 = mesh.EF(e, 0), f1 = mesh.EF(e, 1);
+    const double d = wrap_centered(theta(f1) - theta(f0) + mesh.transport(e), 0.5 * kPi);
+    if (std::abs(d - 0.5 * kPi * o) > 0.375 * kPi) continue;
+    jump(e) = o;
+    used[a] = used[b] = 1;
+    ++pairs;
+  }
+  return pairs;
+}
+
 }  // namespace
 
-CombedCut comb_and_cut(const TriMesh& mesh, const VecXd& theta) {
+CombedCut comb_and_cut(const TriMesh& mesh, const VecXd& theta, bool cancel_pairs) {
   const int nf = mesh.num_faces();
   if (theta.size() != nf)
     throw InvalidInput("comb_and_cut: theta must have #F = " + std::to_string(nf) +
@@ -291,14 +322,22 @@ CombedCut comb_and_cut(const TriMesh& mesh, const VecXd& theta) {
   for (int f = 0; f < nf; ++f)
     if (!std::isfinite(theta(f)))
       throw InvalidInput("comb_and_cut: theta(" + std::to_string(f) + ") is not finite");
-  CombedCut out;
-  std::vector<char> tree_edge;
-  comb_forest(mesh, theta, out, tree_edge);
-  compute_rotations(mesh, out);
-  compute_indices(mesh, theta, out);
-  check_euler(mesh, out);
-  cut_mesh(mesh, tree_edge, out);
-  return out;
+  VecXi jump = VecXi::Zero(mesh.num_edges());
+  for (int pass = 0;; ++pass) {
+    CombedCut out;
+    std::vector<char> tree_edge;
+    comb_forest(mesh, theta, jump, out, tree_edge);
+    compute_rotations(mesh, jump, out);
+    compute_indices(mesh, theta, jump, out);
+    if (pass == 0 && cancel_pairs) {
+      out.cancelled_pairs = cancel_adjacent_pairs(mesh, theta, out, jump);
+      if (out.cancelled_pairs > 0) continue;
+    }
+    check_euler(mesh, out);
+    cut_mesh(mesh, tree_edge, out);
+    out.cancelled_pairs = static_cast<int>(jump.cwiseAbs().sum());
+    return out;
+  }
 }
 
 }  // namespace framefield

@@ -40,13 +40,21 @@ struct CombedCut {
   VecXi edge_branch;
   VecXi edge_branch_reversed;
   int num_branches = 0;
+
+  /// Pairs of adjacent singular vertices of index +1/4 and -1/4 removed by taking the other
+  /// matching across their shared edge (comb_and_cut's cancel_pairs).
+  int cancelled_pairs = 0;
 };
 
 /// Combs the cross field `theta` (#F angles in face bases, any representative modulo
-/// pi/2), finds the singularities and cuts the mesh.
+/// pi/2), finds the singularities and cuts the mesh. With `cancel_pairs`, adjacent
+/// singular vertices of index +1/4 and -1/4 whose shared edge has an ambiguous matching
+/// (the residual turning across it within 67.5 degrees either way) are made regular by
+/// taking the other matching there: rounded to integer points, such a pair would land on one
+/// point and collapse the triangles between them.
 /// \throw InvalidInput if theta has the wrong size or a non-finite entry.
 /// \throw SolverError if the indices of a closed component do not sum to its Euler
 ///   characteristic, or the combing is inconsistent with the cut (an internal check).
-CombedCut comb_and_cut(const TriMesh& mesh, const VecXd& theta);
+CombedCut comb_and_cut(const TriMesh& mesh, const VecXd& theta, bool cancel_pairs = false);
 
 }  // namespace framefield

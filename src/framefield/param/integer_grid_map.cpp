@@ -10,6 +10,7 @@
 #include "framefield/param/cut_graph.h"
 #include "framefield/param/integer_rounding.h"
 #include "framefield/param/seamless_system.h"
+#include "framefield/param/uv_untangle.h"
 
 namespace framefield {
 namespace {
@@ -90,30 +91,177 @@ void factor_continuous(const SeamlessLayout& layout, const SeamlessSystem& sys, 
     c.solver.refactor(Kcc);
 }
 
-// Greedy rounding on the reduced system: the constraints are eliminated (x_i = P w), the
-// response of the continuous unknowns to each free integer unknown is one back-substitution
-// (a Schur complement on the factor of the continuous part), and w is rounded on that small
-// dense system.
-VecXd round_integers(const SeamlessLayout& layout, const SeamlessSystem& sys, const MatXd& P,
-                     ContinuousPart& c) {
-  if (layout.num_integer == 0) return VecXd();
+// The corners of the fixed vertices (singular or pinned), each UV an integer combination of
+// the integer unknowns.
+struct FixedCorner {
+  int face, corner;
+  std::vector<std::pair<int, Eigen::Vector2i>> terms;  ///< (integer column, coefficients)
+};
+
+std::vector<FixedCorner> fixed_corners(const TriMesh& mesh, const CombedCut& cut,
+                                       const SeamlessLayout& layout) {
+  std::vector<FixedCorner> out;
+  for (int r = 0; r < 3 * mesh.num_faces(); ++r) {
+    const int v = mesh.F(r / 3, r % 3);
+    if (layout.continuous_index(2 * v) >= 0) continue;
+    FixedCorner c{r / 3, r % 3, {}};
+    for (const CopyTerm& t : layout.copy_expr[cut.corner_copy(r)])
+      for (int comp = 0; comp < 2; ++comp) {
+        const int col = layout.integer_index(2 * t.block + comp);
+        if (col >= 0) c.terms.push_back({col, t.M.col(comp)});
+      }
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+// A fixed corner's UV seen in the chart of another face: R^K (its terms) + the translations
+// of the cut edges crossed on the way, all integer combinations of the integer unknowns.
+using IntTerms = std::vector<std::pair<int, Eigen::Vector2i>>;
+
+Eigen::Matrix2i quarter_matrix(int k) {
+  Eigen::Matrix2i R;
+  switch (((k % 4) + 4) % 4) {
+    case 1: R << 0, -1, 1, 0; break;
+    case 2: R << -1, 0, 0, -1; break;
+    case 3: R << 0, 1, -1, 0; break;
+    default: R << 1, 0, 0, 1;
+  }
+  return R;
+}
+
+struct NearPair {
+  int i, j;           ///< fixed corners
+  IntTerms expr_diff;  ///< uv_j - (uv_i carried into the chart of j), in integer unknowns
+};
+
+// Pairs of fixed corners of different vertices in faces at most `depth` steps apart, with
+// the difference of their UVs in one chart (across cut edges through their transitions).
+std::vector<NearPair> near_fixed_pairs(const TriMesh& mesh, const CombedCut& cut,
+                                       const SeamlessLayout& layout,
+                                       const std::vector<FixedCorner>& fixed, int depth) {
+  const int nv = mesh.num_vertices();
+  std::vector<std::vector<int>> in_face(mesh.num_faces());
+  for (size_t i = 0; i < fixed.size(); ++i) in_face[fixed[i].face].push_back(static_cast<int>(i));
+  struct Front {
+    int face, K;
+    IntTerms T;  ///< uv in this chart = R^K uv_i + T
+  };
+  std::vector<NearPair> pairs;
+  std::vector<int> seen(mesh.num_faces(), -1), done_vertex(nv, -1);
+  for (size_t i = 0; i < fixed.size(); ++i) {
+    const int a = mesh.F(fixed[i].face, fixed[i].corner);
+    std::vector<Front> frontier{{fixed[i].face, 0, {}}}, next;
+    seen[fixed[i].face] = static_cast<int>(i);
+    for (int step = 0; step <= depth && !frontier.empty(); ++step) {
+      next.clear();
+      for (const Front& fr : frontier) {
+        for (int j : in_face[fr.face]) {
+          const int b = mesh.F(fixed[j].face, fixed[j].corner);
+          if (b <= a || done_vertex[b] == static_cast<int>(i)) continue;
+          done_vertex[b] = static_cast<int>(i);
+          NearPair p{static_cast<int>(i), j, fixed[j].terms};
+          const Eigen::Matrix2i R = quarter_matrix(fr.K);
+          for (const auto& [col, m] : fixed[i].terms) p.expr_diff.push_back({col, -(R * m)});
+          for (const auto& [col, m] : fr.T) p.expr_diff.push_back({col, -m});
+          pairs.push_back(std::move(p));
+        }
+        if (step == depth) continue;
+        for (int k = 0; k < 3; ++k) {
+          const int g = mesh.TT(fr.face, k);
+          if (g < 0 || seen[g] == static_cast<int>(i)) continue;
+          seen[g] = static_cast<int>(i);
+          const int e = mesh.FE(fr.face, k);
+          Front nx{g, fr.K, fr.T};
+          if (cut.cut_edge(e)) {
+            // EF(e, 0) -> EF(e, 1): uv_1 = R^r uv_0 + t, t = L tau_b.
+            const int r = cut.edge_rotation(e), b = cut.edge_branch(e);
+            const Eigen::Matrix2i Rr = quarter_matrix(r);
+            const Eigen::Matrix2i L = cut.edge_branch_reversed(e) ? Eigen::Matrix2i(-Rr)
+                                                                  : Eigen::Matrix2i::Identity();
+            const bool forward = mesh.EF(e, 0) == fr.face;
+            const Eigen::Matrix2i A = forward ? Rr : quarter_matrix(-r);  // uv_g = A uv_f + ..
+            IntTerms T;
+            for (const auto& [col, m] : fr.T) T.push_back({col, A * m});
+            for (int comp = 0; comp < 2; ++comp) {
+              const int col = layout.integer_index(2 * (nv + b) + comp);
+              if (col < 0) continue;
+              const Eigen::Vector2i lc = L.col(comp);
+              T.push_back({col, forward ? lc : Eigen::Vector2i(-(A * lc))});
+            }
+            nx.K = fr.K + (forward ? r : -r);
+            nx.T = std::move(T);
+          }
+          next.push_back(std::move(nx));
+        }
+      }
+      frontier.swap(next);
+    }
+  }
+  return pairs;
+}
+
+// The reduced dense system of the integer unknowns: the constraints are eliminated
+// (x_i = P w) and the response of the continuous unknowns to each free integer unknown is
+// one back-substitution (a Schur complement on the factor of the continuous part).
+struct ReducedSystem {
+  MatXd S;
+  VecXd g;
+};
+
+ReducedSystem reduced_system(const SeamlessLayout& layout, const SeamlessSystem& sys,
+                             const MatXd& P, ContinuousPart& c) {
   const SpMat Ps = P.sparseView();
   const SpMat Aw = sys.Ai * Ps;
-  MatXd S = MatXd(SpMat(Aw.transpose() * Aw));
-  VecXd g = Aw.transpose() * sys.b;
+  ReducedSystem r;
+  r.S = MatXd(SpMat(Aw.transpose() * Aw));
+  r.g = Aw.transpose() * sys.b;
   if (layout.num_continuous > 0) {
     const SpMat Kcw = c.AcT * Aw;
-    g -= Kcw.transpose() * c.solver.solve(c.AcT * sys.b).col(0);
+    r.g -= Kcw.transpose() * c.solver.solve(c.AcT * sys.b).col(0);
     constexpr int kBlock = 64;  // columns per back-substitution batch (bounds the memory)
     for (int j0 = 0; j0 < Kcw.cols(); j0 += kBlock) {
       const int nb = std::min<int>(kBlock, static_cast<int>(Kcw.cols()) - j0);
       const MatXd X = c.solver.solve(MatXd(Kcw.middleCols(j0, nb)));
-      S.middleCols(j0, nb) -= Kcw.transpose() * X;
+      r.S.middleCols(j0, nb) -= Kcw.transpose() * X;
     }
-    S = 0.5 * (S + S.transpose()).eval();
+    r.S = 0.5 * (r.S + r.S.transpose()).eval();
   }
-  const VecXd w = round_integers_greedily(S, g, "integer_grid_map");
-  return integer_values(P, w, "integer_grid_map");
+  return r;
+}
+
+// Greedy rounding on the reduced system, keeping nearby fixed vertices off one integer
+// point: two singular vertices a few faces apart rounded to the same point collapse the
+// triangles between them, which no relaxation of the continuous unknowns can undo. Each
+// such pair gets a condition (their UVs, in one chart, one cell apart along the axis where
+// the relaxed map separates them most) and the rounding is redone, up to 4 times.
+VecXd round_integers(const SeamlessLayout& layout, const ReducedSystem& red, const MatXd& P,
+                     const std::vector<NearPair>& near, int* conditions_used) {
+  if (layout.num_integer == 0) return VecXd();
+  std::vector<RoundingCondition> conditions;
+  VecXd relaxed, xi;
+  for (int attempt = 0;; ++attempt) {
+    const VecXd w = round_integers_greedily(red.S, red.g, conditions, "integer_grid_map", &relaxed);
+    xi = integer_values(P, w, "integer_grid_map");
+    if (attempt == 4) break;
+    bool added = false;
+    for (const NearPair& p : near) {
+      Vec2 diff_now = Vec2::Zero();
+      for (const auto& [col, m] : p.expr_diff) diff_now += m.cast<double>() * xi(col);
+      if (diff_now != Vec2::Zero()) continue;
+      // The difference of the two corners as a function of w: (D P) w.
+      MatXd DP = MatXd::Zero(2, P.cols());
+      for (const auto& [col, m] : p.expr_diff) DP += m.cast<double>() * P.row(col);
+      if (DP.isZero()) continue;  // the same point whatever the integers
+      const Vec2 diff = DP * relaxed;
+      const int axis = std::abs(diff.x()) >= std::abs(diff.y()) ? 0 : 1;
+      conditions.push_back({DP.row(axis).transpose(), diff(axis) >= 0.0 ? 1.0 : -1.0});
+      added = true;
+    }
+    if (!added) break;
+    if (conditions_used) *conditions_used = static_cast<int>(conditions.size());
+  }
+  return xi;
 }
 
 // The continuous unknowns for fixed integers, snapped to the quantum.
@@ -239,10 +387,11 @@ IntegerGridMap integer_grid_map(const TriMesh& mesh, const MatXd& cross_dir, dou
     theta(f) = std::atan2(d.dot(mesh.B2.row(f).transpose()), d.dot(mesh.B1.row(f).transpose()));
   }
   IntegerGridMap out;
-  const CombedCut cut = comb_and_cut(mesh, theta);
+  const CombedCut cut = comb_and_cut(mesh, theta, options.cancel_adjacent_singularities);
   const SeamlessLayout layout = build_seamless_layout(mesh, cut);
   out.timings.cut = since(t_start);
   out.num_integer_variables = layout.num_integer;
+  out.cancelled_singularity_pairs = cut.cancelled_pairs;
   out.num_continuous_variables = layout.num_continuous;
   progress(0.1);
 
@@ -266,6 +415,8 @@ IntegerGridMap integer_grid_map(const TriMesh& mesh, const MatXd& cross_dir, dou
         weights(vf[j]) = options.singular_fan_weight;
   ContinuousPart cont;
   const MatXd P = integer_constraint_basis(layout.constraints, layout.num_integer);
+  const std::vector<FixedCorner> fixed = fixed_corners(mesh, cut, layout);
+  const std::vector<NearPair> near = near_fixed_pairs(mesh, cut, layout, fixed, 12);
   Solution sol;
   VecXd dist;
   std::vector<int> flipped;
@@ -276,20 +427,37 @@ IntegerGridMap integer_grid_map(const TriMesh& mesh, const MatXd& cross_dir, dou
     out.timings.factor += since(t0);
     const auto t1 = Clock::now();
     if (round == 0 || (!flipped.empty() && round % 2 == 0))
-      sol.xi = round_integers(layout, sys, P, cont);
+      sol.xi = round_integers(layout, reduced_system(layout, sys, P, cont), P, near,
+                              &out.separated_pairs);
     sol.xc = solve_continuous(layout, sys, cont, sol.xi);
     out.timings.rounding += since(t1);
     out.corner_uv = corner_uvs(mesh, cut, layout, sol);
     if (out.corner_uv.cwiseAbs().maxCoeff() >= kMaxCells)
       throw InvalidInput("integer_grid_map: the map spans more than 2^30 cells; h = " +
                          std::to_string(h) + " is too small");
-    dist = distortion(mesh, cut, out.corner_uv, h);
     flipped.clear();
     for (int f = 0; f < nf; ++f)
       if (!(signed_uv_area(out.corner_uv, f) > 0.0)) flipped.push_back(f);
+    // A local repair: a map folded on more than 2% of its faces is left to stiffening.
+    if (!flipped.empty() && options.untangle &&
+        flipped.size() <= std::max<size_t>(64, static_cast<size_t>(nf) / 50)) {
+      // The repair path: a fold-free relaxation of the continuous unknowns around the
+      // flips with the integers fixed (uv_untangle.h).
+      const auto t2 = Clock::now();
+      const UntangleResult u =
+          untangle_uv_map(mesh, cut, layout, h, weights, sol.xi, sol.xc, flipped);
+      for (int i = 0; i < sol.xc.size(); ++i)
+        sol.xc(i) = std::round(sol.xc(i) / kQuantum) * kQuantum;
+      out.corner_uv = corner_uvs(mesh, cut, layout, sol);
+      flipped.clear();
+      for (int f = 0; f < nf; ++f)
+        if (!(signed_uv_area(out.corner_uv, f) > 0.0)) flipped.push_back(f);
+      out.untangled_vertices += u.region_vertices;
+      out.timings.untangle += since(t2);
+    }
+    dist = distortion(mesh, cut, out.corner_uv, h);
     out.stiffening_rounds = round;
-    const bool distorted = dist.maxCoeff() > options.stiffening_threshold;
-    if ((flipped.empty() && !distorted) || round >= options.stiffening_rounds) break;
+    if (flipped.empty() || round >= options.stiffening_rounds) break;
     for (int f = 0; f < nf; ++f)
       if (dist(f) > options.stiffening_threshold) weights(f) += std::min(dist(f), 10.0);
     // Flipped faces and every face sharing a vertex with one: a flip is usually the face of a

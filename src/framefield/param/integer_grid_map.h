@@ -46,6 +46,14 @@ struct IntegerGridMap {
   int num_integer_variables = 0;     ///< integer unknowns (translations, singular points)
   int num_continuous_variables = 0;  ///< free real unknowns of the factored system
   int stiffening_rounds = 0;         ///< reweighted re-solves done after the first solve
+  /// Pairs of adjacent singular vertices (+1/4, -1/4) made regular before the solve
+  /// (IntegerGridOptions::cancel_adjacent_singularities).
+  int cancelled_singularity_pairs = 0;
+  /// Conditions of the last rounding that keep two fixed (singular) vertices of one face off
+  /// one integer point.
+  int separated_pairs = 0;
+  /// Movable vertices of the regions the repair of flipped triangles relaxed (all rounds).
+  int untangled_vertices = 0;
   double energy = 0.0;   ///< area-weighted mean of |h J_f - target cross|_F^2 (0 = isometric)
   double max_distortion = 0.0;  ///< largest per-face |h J_f - target cross|_F
   /// "ok", or "flipped" (flipped_faces not empty; only with allow_flips).
@@ -55,6 +63,7 @@ struct IntegerGridMap {
     double cut = 0.0;       ///< combing, period jumps, singularities, cut graph
     double factor = 0.0;    ///< assembly and sparse factorisations (all rounds)
     double rounding = 0.0;  ///< reduced system and greedy rounding (all rounds)
+    double untangle = 0.0;  ///< the repair of flipped triangles (all rounds)
     double total = 0.0;
   } timings;
 };
@@ -62,9 +71,10 @@ struct IntegerGridMap {
 /// Options of integer_grid_map().
 struct IntegerGridOptions {
   /// Maximum number of stiffening rounds (a numeric refactorisation and re-solve each) after
-  /// the first solve; a round is done only while some face is flipped or its distortion
-  /// exceeds stiffening_threshold. While faces stay flipped, every second round also rounds
-  /// the integers again on the stiffened system. 0 disables stiffening. Range [0, 100].
+  /// the first solve; a round is done only while some face is flipped after the repair
+  /// (untangle). Each raises the weight of the faces whose distortion exceeds
+  /// stiffening_threshold and of the fans of the flipped faces; every second round also
+  /// rounds the integers again on the stiffened system. 0 disables stiffening. Range [0, 100].
   int stiffening_rounds = 6;
   /// Distortion |h J_f - target|_F above which a face is stiffened. Range (0, 1e6].
   double stiffening_threshold = 1.5;
@@ -72,6 +82,15 @@ struct IntegerGridOptions {
   /// disagree, and without it the least-squares map tends to fold one of them (measured on
   /// bumpy_cube: 15 flipped faces before stiffening with 1, 4 with 4). Range [1, 1e6].
   double singular_fan_weight = 4.0;
+  /// Make adjacent singular vertices of index +1/4 and -1/4 regular when the matching across
+  /// their shared edge is ambiguous (cut_graph.h): both would be rounded to integer points,
+  /// most often the same one, collapsing the triangles between them.
+  bool cancel_adjacent_singularities = true;
+  /// The repair path: after each solve that leaves flipped UV triangles, relax the
+  /// continuous unknowns around them with the integers fixed, by a fold-free untangling
+  /// (uv_untangle.h), before stiffening further. Only for local folds: a map with more than
+  /// max(64, #F / 50) flipped triangles is left to stiffening.
+  bool untangle = true;
   /// Return a map with flipped triangles (status "flipped") instead of throwing.
   bool allow_flips = false;
   /// Optional progress report (stage "parametrize").

@@ -49,37 +49,55 @@ MatXd integer_constraint_basis(const MatXd& D, int n) {
 }
 
 VecXd round_integers_greedily(const MatXd& S, const VecXd& g, const std::string& what) {
+  return round_integers_greedily(S, g, {}, what);
+}
+
+VecXd round_integers_greedily(const MatXd& S, const VecXd& g,
+                              const std::vector<RoundingCondition>& conditions,
+                              const std::string& what, VecXd* relaxed) {
   const int m = static_cast<int>(S.rows());
   VecXd w = VecXd::Zero(m);
-  if (m > 0) {
-    MatXd Sw = S;
-    const VecXd& gw = g;
-    // A tiny shift keeps unknowns the energy does not see (none in a well-posed map) at 0.
-    const double shift = 1e-12 * std::max(1.0, Sw.diagonal().cwiseAbs().maxCoeff());
-    Sw.diagonal().array() += shift;
-    Eigen::LLT<MatXd> llt(Sw);
-    if (llt.info() != Eigen::Success)
-      throw SolverError(what + ": the reduced integer system is not positive definite");
-    MatXd cov = llt.solve(MatXd::Identity(m, m));
-    w = cov * gw;
-    std::vector<char> fixed(m, 0);
-    for (int step = 0; step < m; ++step) {
-      int j = -1;
-      double best = 2.0;
-      for (int i = 0; i < m; ++i) {
-        if (fixed[i]) continue;
-        const double d = std::abs(w(i) - std::round(w(i)));
-        if (d < best) best = d, j = i;
-      }
-      const double z = std::round(w(j));
-      const double cjj = cov(j, j);
-      if (!(cjj > 0.0)) throw SolverError(what + ": greedy rounding lost positive definiteness");
-      const VecXd cj = cov.col(j);
-      w += cj * ((z - w(j)) / cjj);
-      cov.noalias() -= cj * (cj.transpose() / cjj);
-      w(j) = z;
-      fixed[j] = 1;
+  if (relaxed) *relaxed = w;
+  if (m == 0) return w;
+  MatXd Sw = S;
+  // A tiny shift keeps unknowns the energy does not see (none in a well-posed map) at 0.
+  const double shift = 1e-12 * std::max(1.0, Sw.diagonal().cwiseAbs().maxCoeff());
+  Sw.diagonal().array() += shift;
+  Eigen::LLT<MatXd> llt(Sw);
+  if (llt.info() != Eigen::Success)
+    throw SolverError(what + ": the reduced integer system is not positive definite");
+  MatXd cov = llt.solve(MatXd::Identity(m, m));
+  w = cov * g;
+  if (relaxed) *relaxed = w;
+  const double scale = cov.diagonal().cwiseAbs().maxCoeff();
+  for (const RoundingCondition& c : conditions) {
+    const VecXd sc = cov * c.r;
+    const double var = c.r.dot(sc);
+    if (!(var > 1e-12 * scale * std::max(1.0, c.r.squaredNorm()))) continue;  // dependent
+    w += sc * ((c.value - c.r.dot(w)) / var);
+    cov.noalias() -= sc * (sc.transpose() / var);
+  }
+  std::vector<char> fixed(m, 0);
+  for (int step = 0; step < m; ++step) {
+    int j = -1;
+    double best = 2.0;
+    for (int i = 0; i < m; ++i) {
+      if (fixed[i]) continue;
+      const double d = std::abs(w(i) - std::round(w(i)));
+      if (d < best) best = d, j = i;
     }
+    const double z = std::round(w(j));
+    const double cjj = cov(j, j);
+    fixed[j] = 1;
+    if (!conditions.empty() && !(cjj > 1e-12 * scale)) {  // determined by the conditions
+      w(j) = z;
+      continue;
+    }
+    if (!(cjj > 0.0)) throw SolverError(what + ": greedy rounding lost positive definiteness");
+    const VecXd cj = cov.col(j);
+    w += cj * ((z - w(j)) / cjj);
+    cov.noalias() -= cj * (cj.transpose() / cjj);
+    w(j) = z;
   }
   return w;
 }

@@ -4,6 +4,7 @@
 /// once the continuous unknowns are eliminated (docs/parametrization.md §6).
 
 #include <string>
+#include <vector>
 
 #include "framefield/core/types.h"
 
@@ -23,6 +24,22 @@ MatXd integer_constraint_basis(const MatXd& D, int n);
 /// \return n integers (as doubles, exact).
 /// \throw SolverError if S is not positive definite.
 VecXd round_integers_greedily(const MatXd& S, const VecXd& g, const std::string& what);
+
+/// A linear condition r . w = value on the integer unknowns (r integer, value integer).
+struct RoundingCondition {
+  VecXd r;
+  double value = 0.0;
+};
+
+/// The same with conditions imposed before the greedy rounding (the relaxed minimiser is
+/// conditioned on each, a rank-one update, then the unknowns are rounded one at a time as
+/// above; an unknown the conditions determine takes its rounded conditional value).
+/// Conditions that are dependent on earlier ones are skipped. Used to keep two singular
+/// vertices off one integer point (integer_grid_map).
+/// \param relaxed if not null, receives the unconditioned relaxed minimiser S^-1 g.
+VecXd round_integers_greedily(const MatXd& S, const VecXd& g,
+                              const std::vector<RoundingCondition>& conditions,
+                              const std::string& what, VecXd* relaxed = nullptr);
 
 /// x = P w rounded to the exact integers it must be.
 /// \throw SolverError if an entry is more than 1e-6 away from an integer.

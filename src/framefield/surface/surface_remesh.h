@@ -90,8 +90,9 @@ struct RemeshStatsExtra {
 /// `quad_vertices`, `irregular_vertices`, `flipped_uv_triangles`, `hausdorff_percent`
 /// {`max`, `mean`}, `min_angle_deg`, `frame_fit_error`, `frame_fit_scale`,
 /// `edge_alignment_deg` (QuadMetrics), `param` {`singular_vertices`,
-/// `integer_variables`, `stiffening_rounds`, `max_distortion`, `deformed_singularities`
-/// {`positive`, `negative`}}, and in `timings` also `cross`, `parametrize`, `extract`,
+/// `integer_variables`, `stiffening_rounds`, `max_distortion`,
+/// `cancelled_singularity_pairs`, `separated_singularity_pairs`, `untangled_vertices`
+/// (IntegerGridMap), `deformed_singularities` {`positive`, `negative`}}, and in `timings` also `cross`, `parametrize`, `extract`,
 /// `metrics`, `render`, `total`, `cpu`. \throw IoError
 void write_remesh_stats(const std::string& path, const SurfaceSolution& surface,
                         const MeshReport& report, const RemeshSolution& remesh,
