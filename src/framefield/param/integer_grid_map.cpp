@@ -420,6 +420,12 @@ IntegerGridMap integer_grid_map(const TriMesh& mesh, const MatXd& cross_dir, dou
   Solution sol;
   VecXd dist;
   std::vector<int> flipped;
+  struct {
+    Solution sol;
+    std::vector<int> flipped;
+    VecXd dist;
+    MatXd uv;
+  } best;
   for (int round = 0;; ++round) {
     const auto t0 = Clock::now();
     const SeamlessSystem sys = assemble_seamless_system(mesh, cut, layout, h, weights);
@@ -457,6 +463,14 @@ IntegerGridMap integer_grid_map(const TriMesh& mesh, const MatXd& cross_dir, dou
     }
     dist = distortion(mesh, cut, out.corner_uv, h);
     out.stiffening_rounds = round;
+    // Stiffening and re-rounding can also make things worse (measured on the Armadillo):
+    // the map with the fewest flips is the one kept.
+    if (round == 0 || flipped.size() < best.flipped.size()) {
+      best.sol = sol;
+      best.flipped = flipped;
+      best.dist = dist;
+      best.uv = out.corner_uv;
+    }
     if (flipped.empty() || round >= options.stiffening_rounds) break;
     for (int f = 0; f < nf; ++f)
       if (dist(f) > options.stiffening_threshold) weights(f) += std::min(dist(f), 10.0);
@@ -472,6 +486,10 @@ IntegerGridMap integer_grid_map(const TriMesh& mesh, const MatXd& cross_dir, dou
       if (mark[f]) weights(f) *= 4.0;
   }
 
+  sol = std::move(best.sol);
+  flipped = std::move(best.flipped);
+  dist = std::move(best.dist);
+  out.corner_uv = std::move(best.uv);
   out.cut_edge = cut.cut_edge;
   out.vertex_index = cut.index;
   for (int v = 0; v < mesh.num_vertices(); ++v)
