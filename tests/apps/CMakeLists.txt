@@ -48,6 +48,12 @@ if(TARGET framequad)
     LIBS framefield::core nlohmann_json::nlohmann_json
     TIMEOUT 900)
   add_dependencies(framequad_remesh_test framequad)
+  # An open surface and a scale ratio of 10 (a camelhead and a bumpy_cube run).
+  framefield_add_test(framequad_open_scale_test
+    SOURCES framequad_open_scale_test.cpp
+    LIBS framefield::core nlohmann_json::nlohmann_json
+    TIMEOUT 900)
+  add_dependencies(framequad_open_scale_test framequad)
 endif()
 
 # The live-editing object behind frameview (warp2d/live_warp.h); no window needed.

@@ -1,8 +1,10 @@
 #include "framefield/surface/surface_remesh.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "framefield/core/error.h"
 #include "framefield/deform/frame_deformer.h"
@@ -18,6 +20,18 @@ double seconds_since(Clock::time_point t0) {
 
 void report(const RemeshOptions& o, const char* stage, double fraction) {
   if (o.progress) o.progress(stage, fraction, o.progress_user);
+}
+
+// Largest over smallest frame size (sqrt det W) among the constrained faces.
+double size_ratio(const FrameField& field, const std::vector<int>& faces) {
+  double lo = 1e300, hi = 0.0;
+  for (int f : faces) {
+    if (f < 0 || f >= field.size()) continue;
+    const double size = std::sqrt(std::max(field.tensor(f).determinant(), 0.0));
+    lo = std::min(lo, size);
+    hi = std::max(hi, size);
+  }
+  return hi > 0.0 && lo > 0.0 ? hi / lo : 1.0;
 }
 
 }  // namespace
@@ -73,7 +87,18 @@ RemeshSolution remesh_surface(const SurfaceSolution& s, const RemeshOptions& opt
     grid.progress_user = options.progress_user;
   }
   t0 = Clock::now();
-  r.map = integer_grid_map(r.param_mesh, r.cross.direction, r.edge_length, grid);
+  try {
+    r.map = integer_grid_map(r.param_mesh, r.cross.direction, r.edge_length, grid);
+  } catch (const SolverError& e) {
+    // Say when the field's sizes are the likely cause: the deformation cannot turn frames
+    // whose sizes differ by much more than 10x into one cross field (paper Fig. 14).
+    const double ratio = size_ratio(s.field, s.constraints.faces);
+    if (ratio > 20.0)
+      throw SolverError(std::string(e.what()) + "; the constrained frames differ in size by " +
+                        std::to_string(static_cast<int>(std::lround(ratio))) +
+                        "x (ratios up to about 10 are supported)");
+    throw;
+  }
   r.timings.parametrize = seconds_since(t0);
   report(options, "parametrize", 1.0);
 
