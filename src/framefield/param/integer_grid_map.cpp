@@ -446,7 +446,7 @@ IntegerGridMap integer_grid_map(const TriMesh& mesh, const MatXd& cross_dir, dou
       if (!(signed_uv_area(out.corner_uv, f) > 0.0)) flipped.push_back(f);
     // A local repair: a map folded on more than 2% of its faces is left to stiffening.
     if (!flipped.empty() && options.untangle &&
-        flipped.size() <= std::max<size_t>(64, static_cast<size_t>(nf) / 50)) {
+        flipped.size() <= std::max<size_t>(256, static_cast<size_t>(nf) / 50)) {
       // The repair path: a fold-free relaxation of the continuous unknowns around the
       // flips with the integers fixed (uv_untangle.h).
       const auto t2 = Clock::now();
