@@ -119,17 +119,6 @@ std::vector<FixedCorner> fixed_corners(const TriMesh& mesh, const CombedCut& cut
 // of the cut edges crossed on the way, all integer combinations of the integer unknowns.
 using IntTerms = std::vector<std::pair<int, Eigen::Vector2i>>;
 
-Eigen::Matrix2i quarter_matrix(int k) {
-  Eigen::Matrix2i R;
-  switch (((k % 4) + 4) % 4) {
-    case 1: R << 0, -1, 1, 0; break;
-    case 2: R << -1, 0, 0, -1; break;
-    case 3: R << 0, 1, -1, 0; break;
-    default: R << 1, 0, 0, 1;
-  }
-  return R;
-}
-
 struct NearPair {
   int i, j;           ///< fixed corners
   IntTerms expr_diff;  ///< uv_j - (uv_i carried into the chart of j), in integer unknowns
@@ -161,7 +150,7 @@ std::vector<NearPair> near_fixed_pairs(const TriMesh& mesh, const CombedCut& cut
           if (b <= a || done_vertex[b] == static_cast<int>(i)) continue;
           done_vertex[b] = static_cast<int>(i);
           NearPair p{static_cast<int>(i), j, fixed[j].terms};
-          const Eigen::Matrix2i R = quarter_matrix(fr.K);
+          const Eigen::Matrix2i R = quarter_turn(fr.K);
           for (const auto& [col, m] : fixed[i].terms) p.expr_diff.push_back({col, -(R * m)});
           for (const auto& [col, m] : fr.T) p.expr_diff.push_back({col, -m});
           pairs.push_back(std::move(p));
@@ -176,11 +165,11 @@ std::vector<NearPair> near_fixed_pairs(const TriMesh& mesh, const CombedCut& cut
           if (cut.cut_edge(e)) {
             // EF(e, 0) -> EF(e, 1): uv_1 = R^r uv_0 + t, t = L tau_b.
             const int r = cut.edge_rotation(e), b = cut.edge_branch(e);
-            const Eigen::Matrix2i Rr = quarter_matrix(r);
+            const Eigen::Matrix2i Rr = quarter_turn(r);
             const Eigen::Matrix2i L = cut.edge_branch_reversed(e) ? Eigen::Matrix2i(-Rr)
                                                                   : Eigen::Matrix2i::Identity();
             const bool forward = mesh.EF(e, 0) == fr.face;
-            const Eigen::Matrix2i A = forward ? Rr : quarter_matrix(-r);  // uv_g = A uv_f + ..
+            const Eigen::Matrix2i A = forward ? Rr : quarter_turn(-r);  // uv_g = A uv_f + ..
             IntTerms T;
             for (const auto& [col, m] : fr.T) T.push_back({col, A * m});
             for (int comp = 0; comp < 2; ++comp) {

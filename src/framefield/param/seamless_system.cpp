@@ -10,16 +10,7 @@ namespace {
 
 using Mat2i = Eigen::Matrix2i;
 
-Mat2i quarter(int k) {
-  Mat2i R;
-  switch (((k % 4) + 4) % 4) {
-    case 1: R << 0, -1, 1, 0; break;
-    case 2: R << -1, 0, 0, -1; break;
-    case 3: R << 0, 1, -1, 0; break;
-    default: R << 1, 0, 0, 1;
-  }
-  return R;
-}
+Mat2i quarter(int k) { return quarter_turn(k); }
 
 using Expr = std::vector<CopyTerm>;
 
@@ -55,6 +46,17 @@ struct Pairing {
 };
 
 }  // namespace
+
+Eigen::Matrix2i quarter_turn(int k) {
+  Eigen::Matrix2i R;
+  switch (((k % 4) + 4) % 4) {
+    case 1: R << 0, -1, 1, 0; break;
+    case 2: R << -1, 0, 0, -1; break;
+    case 3: R << 0, 1, -1, 0; break;
+    default: R << 1, 0, 0, 1;
+  }
+  return R;
+}
 
 SeamlessLayout build_seamless_layout(const TriMesh& mesh, const CombedCut& cut) {
   const int nv = mesh.num_vertices(), nf = mesh.num_faces(), ne = mesh.num_edges();

@@ -39,6 +39,9 @@ struct SeamlessLayout {
   MatXd constraints;
 };
 
+/// R^k as an integer matrix, R the rotation by +90 degrees ([[0, -1], [1, 0]]).
+Eigen::Matrix2i quarter_turn(int k);
+
 /// Builds the unknowns of the seamless map of `cut`.
 /// \throw SolverError if the seam pairings around a regular vertex do not close (an
 ///   internal check).
