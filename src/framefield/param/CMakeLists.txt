@@ -5,4 +5,5 @@ framefield_add_module(param
     integer_rounding.cpp
     integer_grid_map.cpp
     integer_grid_options.cpp
+    uv_untangle.cpp
   PUBLIC_DEPS framefield::core)
