@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <ctime>
 #include <string>
+#include <tuple>
 
 #include "app_main.h"
 #include "output_files.h"
@@ -63,9 +64,6 @@ void add_flags(CLI::App& app, Args& a) {
                             "Quad edge length in frames (deformed-mesh units; with --uniform, "
                             "input-mesh units)");
   nq->excludes(el);
-  // 0 means "not given" in RemeshOptions; a size the user typed must be a real one.
-  nq->check(CLI::PositiveNumber);
-  el->check(CLI::PositiveNumber);
   app.add_flag("--uniform", a.remesh.uniform,
                "No deformation: quads of one global size along the nearest cross field "
                "(the MIQ comparison)");
@@ -303,6 +301,13 @@ int main(int argc, char** argv) {
         if (args.constraints.empty() && !args.curvature && !args.uv_jacobian)
           throw CLI::ValidationError(
               "constraints", "one of -c/--constraints, --curvature or --uv-jacobian is required");
+        // 0 means "not given" in RemeshOptions; a size the user typed must be a real one.
+        for (const auto& [flag, value, range] :
+             {std::tuple<const char*, double, const char*>{"--quads", args.remesh.target_quads,
+                                                           "must be in [1, 1e8]"},
+              {"--edge-length", args.remesh.edge_length, "must be > 0"}})
+          if (app.count(flag) > 0 && value == 0.0)
+            throw CLI::ValidationError(flag, std::string(flag) + ": " + range + ", got 0");
         if (args.field_only) {
           for (const auto& [flag, given] :
                {std::pair<const char*, bool>{"-o", !args.output.empty()},

@@ -500,7 +500,7 @@ int main(int argc, char** argv) {
           throw CLI::ValidationError("images", "a mesh (.obj, .off, .ply) is warped on its own; "
                                                "batch mode takes images only");
         if (mesh)
-          for (const char* flag : {"--map-in", "--map-out", "--mesh-out"})
+          for (const char* flag : {"--map-in", "--map-out", "--mesh-out", "--canvas"})
             if (app.count(flag) > 0)
               throw CLI::ValidationError(flag, "is for images; a mesh input takes -c, -o "
                                                "(.obj/.off/.ply), --stats, --edges, --hatch, "

@@ -81,6 +81,11 @@ TEST(FramewarpMesh, CleanRefusals) {
                                " --map-out " + unique_name("m.exr"));
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("is for images"), std::string::npos) << r.err;
+  // A mesh's output is its own vertices: no canvas to choose.
+  r = run_app("framewarp",
+              kImages + "/plate.obj -c " + c + " -o " + unique_name("o.obj") + " --canvas source");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("--canvas"), std::string::npos) << r.err;
 }
 
 TEST(FramewarpMesh, TextureRenderDrawsTheWarpedMesh) {

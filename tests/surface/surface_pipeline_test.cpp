@@ -208,7 +208,8 @@ TEST(SolveSurface, StatsHoldTheSolutionsFigures) {
   EXPECT_EQ(j["timings"]["interpolate"].get<double>(), s.timings.interpolate);
   EXPECT_EQ(j["timings"]["deform"].get<double>(), s.timings.deform);
   EXPECT_EQ(j["timings"]["hatch"].get<double>(), 0.25);
-  EXPECT_EQ(j.size(), 15u) << j.dump();  // nothing else
+  EXPECT_TRUE(j["fold_repair"].is_null());  // the paper's iteration folded nothing here
+  EXPECT_EQ(j.size(), 16u) << j.dump();  // nothing else
   EXPECT_EQ(j["timings"].size(), 3u);
 }
 
