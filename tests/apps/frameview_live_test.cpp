@@ -189,6 +189,14 @@ TEST(LiveWarp, RefusesABadSizeOrOptions) {
   o.preview_iterations = 1;
   o.drag_iterations = -1;
   EXPECT_THROW(ff::LiveWarp(10.0, 10.0, o), ff::InvalidInput);
+  o.drag_iterations = 0;
+  o.warp.deform.lambda = -1.0;  // the warp's own options are checked too, by name
+  try {
+    ff::LiveWarp live(10.0, 10.0, o);
+    ADD_FAILURE() << "a negative lambda was accepted";
+  } catch (const ff::InvalidOption& e) {
+    EXPECT_EQ(e.field(), "warp.deform.lambda");
+  }
 }
 
 TEST(LiveWarp, RenderConstraintsWarpIsSolveAndRenderWarp) {

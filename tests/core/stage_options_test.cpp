@@ -13,12 +13,15 @@
 #include "framefield/core/primitives.h"
 #include "framefield/field/constraint_sources.h"
 #include "framefield/field/curvature_field.h"
+#include "framefield/field/deformed_cross_field.h"
 #include "framefield/imageio/image_io.h"
 #include "framefield/param/integer_grid_map.h"
+#include "framefield/param/uv_untangle.h"
 #include "framefield/quad/extract_quads.h"
 #include "framefield/render/hatch.h"
 #include "framefield/render/hatch_render.h"
 #include "framefield/render/stroke_texture.h"
+#include "framefield/surface/quad_metrics.h"
 #include "framefield/surface/surface_pipeline.h"
 #include "framefield/surface/surface_remesh.h"
 #include "option_test_util.h"
@@ -235,4 +238,27 @@ TEST(StageOptions, TheLibraryValidatesAtEntry) {
   rm.extraction.boundary_corner_degrees = 200.0;
   EXPECT_EQ(refused_field([&] { remesh_surface(SurfaceSolution{}, rm); }),
             "extraction.boundary_corner_degrees");
+}
+
+TEST(StageOptions, DeformedCrossUntangleAndQuadMetricOptionsRanges) {
+  EXPECT_NO_THROW(DeformedCrossOptions{}.validate());
+  EXPECT_EQ(refused(DeformedCrossOptions{},
+                    [](DeformedCrossOptions& o) { o.weights = static_cast<FaceWeights>(7); }),
+            "weights");
+  const UntangleOptions u;
+  EXPECT_NO_THROW(u.validate());
+  using U = UntangleOptions;
+  EXPECT_EQ(refused(u, [](U& o) { o.rings = 0; }), "rings");
+  EXPECT_EQ(refused(u, [](U& o) { o.rings = 8; }), "(none)");  // = max_rings
+  EXPECT_EQ(refused(u, [](U& o) { o.max_rings = 1; }), "max_rings");  // below rings
+  EXPECT_EQ(refused(u, [](U& o) { o.max_eps_steps = 0; }), "max_eps_steps");
+  EXPECT_EQ(refused(u, [](U& o) { o.sweeps = 0; }), "sweeps");
+  EXPECT_EQ(refused(u, [](U& o) { o.fit = 0.0; }), "fit");
+  EXPECT_EQ(refused(u, [](U& o) { o.fit = kNan; }), "fit");
+  EXPECT_EQ(refused(u, [](U& o) { o.min_det = 1.0; }), "(none)");
+  EXPECT_EQ(refused(u, [](U& o) { o.min_det = 0.0; }), "min_det");
+  EXPECT_EQ(refused(u, [](U& o) { o.min_det = kInf; }), "min_det");
+  using Q = QuadMetricOptions;
+  EXPECT_EQ(refused(Q{}, [](Q& o) { o.hausdorff_samples = 1; }), "(none)");
+  EXPECT_EQ(refused(Q{}, [](Q& o) { o.hausdorff_samples = 0; }), "hausdorff_samples");
 }

@@ -11,6 +11,7 @@ namespace framefield {
 DeformedCrossField deformed_cross_field(const TriMesh& deformed, const FrameField& deformed_field,
                                         const std::vector<int>& constrained_faces,
                                         const DeformedCrossOptions& options) {
+  options.validate();
   const std::string fn = "deformed_cross_field";
   const int nf = deformed.num_faces();
   if (deformed_field.theta.size() != nf || deformed_field.W.rows() != nf ||

@@ -19,6 +19,9 @@ namespace framefield {
 
 struct DeformedCrossOptions {
   FaceWeights weights = FaceWeights::geometric;  ///< edge weights of the smoothness energy
+  /// Checks `weights` is a FaceWeights value (deformed_cross_field calls it first).
+  /// \throw InvalidOption naming the field.
+  void validate() const;
 };
 
 struct DeformedCrossField {

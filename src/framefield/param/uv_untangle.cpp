@@ -283,6 +283,7 @@ UntangleResult untangle_uv_map(const TriMesh& mesh, const CombedCut& cut,
                                const SeamlessLayout& layout, double h, const VecXd& weights,
                                const VecXd& xi, VecXd& xc, const std::vector<int>& flipped,
                                const UntangleOptions& options) {
+  options.validate();
   if (flipped.empty()) return {};
   Untangler u(mesh, cut, layout, h, weights, xi, xc, options);
   return u.run(flipped);

@@ -39,6 +39,10 @@ struct UntangleOptions {
   /// A triangle counts as repaired when det M_f >= min_det (a margin above 0, so that the
   /// snapping of the unknowns to 2^-20 of a cell cannot flip it again).
   double min_det = 1e-3;
+  /// Checks rings in [1, 1024], max_rings in [rings, 1024], max_eps_steps and sweeps in
+  /// [1, 10000], fit in (0, 1e6], min_det in (0, 1]; untangle_uv_map calls it first.
+  /// \throw InvalidOption naming the first field out of range.
+  void validate() const;
 };
 
 struct UntangleResult {

@@ -44,6 +44,7 @@ MatXi triangulate_quads(const QuadMesh& q) {
 
 QuadMetrics measure_quad_mesh(const QuadMesh& q, const TriMesh& surface, const FrameField& field,
                               const QuadMetricOptions& options) {
+  options.validate();
   if (field.size() != surface.num_faces() || field.W.rows() != surface.num_faces())
     throw InvalidInput("measure_quad_mesh: the field has " + std::to_string(field.size()) +
                        " frames for " + std::to_string(surface.num_faces()) + " faces");

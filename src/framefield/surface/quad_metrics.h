@@ -37,7 +37,10 @@ struct QuadMetrics {
 };
 
 struct QuadMetricOptions {
-  int hausdorff_samples = 50000;   ///< points per surface (surface_distance), >= 1
+  int hausdorff_samples = 50000;   ///< points per surface (surface_distance), in [1, 1e8]
+  /// Checks the range above; measure_quad_mesh calls it first.
+  /// \throw InvalidOption naming the field.
+  void validate() const;
 };
 
 /// The metrics of `quads` (positions on `surface`) against `field` (#F frames of `surface`).

@@ -1,7 +1,9 @@
-// RemeshOptions::validate(): the quad stages' options, checked in one place.
+// RemeshOptions::validate() and QuadMetricOptions::validate(): the quad stages' options,
+// checked in one place.
 #include <cmath>
 
 #include "framefield/core/detail/option_checks.h"
+#include "framefield/surface/quad_metrics.h"
 #include "framefield/surface/surface_remesh.h"
 
 namespace framefield {
@@ -20,6 +22,11 @@ void RemeshOptions::validate() const {
   require_enum(kOwner, "cross.weights", cross.weights, 2);
   validate_member(kOwner, "grid", [&] { grid.validate(); });
   validate_member(kOwner, "extraction", [&] { extraction.validate(); });
+}
+
+void QuadMetricOptions::validate() const {
+  detail::require_int_in("QuadMetricOptions", "hausdorff_samples", hausdorff_samples, 1,
+                         100000000);
 }
 
 }  // namespace framefield

@@ -321,12 +321,7 @@ LiveWarp::LiveWarp(double width, double height, const LiveWarpOptions& options)
     : impl_(std::make_unique<Impl>()) {
   if (!(width >= 1.0) || !(height >= 1.0) || !std::isfinite(width) || !std::isfinite(height))
     throw InvalidInput("LiveWarp: image size must be at least 1 x 1 pixels");
-  if (options.preview_iterations < 1)
-    throw InvalidInput("LiveWarp: preview_iterations must be >= 1 (got " +
-                       std::to_string(options.preview_iterations) + ")");
-  if (options.drag_iterations < 0)
-    throw InvalidInput("LiveWarp: drag_iterations must be >= 0 (got " +
-                       std::to_string(options.drag_iterations) + ")");
+  options.validate();
   impl_->width = width;
   impl_->height = height;
   impl_->options = options;

@@ -68,6 +68,10 @@ struct LiveWarpOptions {
   /// Iterations after which a drag's solve (LiveEdit::drag) is published as a preview
   /// and then refined (see the header), >= 0; 0: a drag's solve is not capped.
   int drag_iterations = 2;
+  /// Checks `warp` (WarpOptions::validate, fields named "warp.<field>"),
+  /// preview_iterations in [1, 1e6] and drag_iterations in [0, 1e6]; the LiveWarp
+  /// constructor calls it. \throw InvalidOption naming the first field out of range.
+  void validate() const;
 };
 
 /// One finished solve. Every array is on `mesh` (the rest mesh, image pixels, z = 0).

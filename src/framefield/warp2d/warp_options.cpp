@@ -1,7 +1,9 @@
-// validate() of the 2D pipeline's options (triangulation, resampling, the whole warp):
+// validate() of the 2D pipeline's options (triangulation, resampling, the whole warp, the
+// live warp):
 // their ranges, checked in one place.
 #include "framefield/core/detail/option_checks.h"
 #include "framefield/warp2d/frame_warp.h"
+#include "framefield/warp2d/live_warp.h"
 #include "framefield/warp2d/resample.h"
 #include "framefield/warp2d/triangulate.h"
 
@@ -27,6 +29,13 @@ void WarpOptions::validate() const {
   detail::validate_member(kOwner, "deform", [&] { deform.validate(); });
   detail::validate_member(kOwner, "resample", [&] { resample.validate(); });
   detail::require_enum(kOwner, "canvas", canvas, 2);
+}
+
+void LiveWarpOptions::validate() const {
+  constexpr const char* kOwner = "LiveWarpOptions";
+  detail::validate_member(kOwner, "warp", [&] { warp.validate(); });
+  detail::require_int_in(kOwner, "preview_iterations", preview_iterations, 1, 1000000);
+  detail::require_int_in(kOwner, "drag_iterations", drag_iterations, 0, 1000000);
 }
 
 }  // namespace framefield
