@@ -27,7 +27,7 @@
 namespace framefield {
 
 /// Options of every stage; the defaults are those of framequad (the paper's energy:
-/// fidelity 1, flips not prevented).
+/// fidelity 1, the local/global iteration, solved again fold-free where it folds).
 struct SurfaceOptions {
   InterpolationOptions interpolation;
   DeformOptions deform;
