@@ -14,27 +14,7 @@
 namespace framefield {
 namespace detail {
 
-std::vector<double> item_direction_errors(const TriMesh& mesh, const FaceStretch& stretch,
-                                          const MatXd& V, size_t items) {
-  std::vector<double> err(items, 0.0), area(items, 0.0);
-  for (size_t i = 0; i < stretch.faces.size(); ++i) {
-    const int item = stretch.item[i];
-    if (item < 0) continue;
-    const int f = stretch.faces[i];
-    const Vec2 sigma =
-        signed_singular_values(image_jacobian(mesh, V, f) * stretch.stretch[i].inverse());
-    err[item] += mesh.area(f) * std::max(std::abs(sigma(0) - 1.0), std::abs(sigma(1) - 1.0));
-    area[item] += mesh.area(f);
-  }
-  for (size_t k = 0; k < items; ++k) err[k] = area[k] > 0.0 ? err[k] / area[k] : 0.0;
-  return err;
-}
-
 namespace {
-
-double worst_of(const std::vector<double>& e) {
-  return e.empty() ? 0.0 : *std::max_element(e.begin(), e.end());
-}
 
 /// Per face of `stretch` (in its order), the per-direction error at V.
 std::vector<double> face_errors(const TriMesh& mesh, const FaceStretch& stretch, const MatXd& V) {
@@ -45,6 +25,29 @@ std::vector<double> face_errors(const TriMesh& mesh, const FaceStretch& stretch,
     e[i] = std::max(std::abs(sigma(0) - 1.0), std::abs(sigma(1) - 1.0));
   }
   return e;
+}
+
+}  // namespace
+
+std::vector<double> item_direction_errors(const TriMesh& mesh, const FaceStretch& stretch,
+                                          const MatXd& V, size_t items) {
+  const std::vector<double> e = face_errors(mesh, stretch, V);
+  std::vector<double> err(items, 0.0), area(items, 0.0);
+  for (size_t i = 0; i < e.size(); ++i) {
+    const int item = stretch.item[i];
+    if (item < 0) continue;
+    const double a = mesh.area(stretch.faces[i]);
+    err[item] += a * e[i];
+    area[item] += a;
+  }
+  for (size_t k = 0; k < items; ++k) err[k] = area[k] > 0.0 ? err[k] / area[k] : 0.0;
+  return err;
+}
+
+namespace {
+
+double worst_of(const std::vector<double>& e) {
+  return e.empty() ? 0.0 : *std::max_element(e.begin(), e.end());
 }
 
 /// Smallest det J / det S over the faces (S = I where nothing is requested).
