@@ -44,7 +44,9 @@ TEST(IntegerGridMap, PlaneWithConstantCrossIsAffineWithoutSeams) {
   const double a = 0.3, h = 0.1;
   const Vec3 d(std::cos(a), std::sin(a), 0.0), dp(-std::sin(a), std::cos(a), 0.0);
   const MatXd dir = d.transpose().replicate(m.num_faces(), 1);
-  const IntegerGridMap map = integer_grid_map(m, dir, h);
+  IntegerGridOptions o;
+  o.align_boundary = false;  // the cross is 0.3 rad off the boundary: left free there
+  const IntegerGridMap map = integer_grid_map(m, dir, h, o);
   EXPECT_EQ(check_integer_grid_map(m, map, "plane"), 0);
   EXPECT_EQ(map.status, "ok");
   EXPECT_EQ(map.cut_edge.sum(), 0);

@@ -93,7 +93,8 @@ std::vector<FixedCorner> fixed_corners(const TriMesh& mesh, const CombedCut& cut
   std::vector<FixedCorner> out;
   for (int r = 0; r < 3 * mesh.num_faces(); ++r) {
     const int v = mesh.F(r / 3, r % 3);
-    if (layout.continuous_index(2 * v) >= 0) continue;
+    // Both coordinates fixed (a boundary vertex may have one integer, one continuous).
+    if (layout.continuous_index(2 * v) >= 0 || layout.continuous_index(2 * v + 1) >= 0) continue;
     FixedCorner c{r / 3, r % 3, {}};
     for (const CopyTerm& t : layout.copy_expr[cut.corner_copy(r)])
       for (int comp = 0; comp < 2; ++comp) {
@@ -367,9 +368,10 @@ IntegerGridMap integer_grid_map(const TriMesh& mesh, const MatXd& cross_dir, dou
   }
   IntegerGridMap out;
   const CombedCut cut = comb_and_cut(mesh, theta, options.cancel_adjacent_singularities);
-  const SeamlessLayout layout = build_seamless_layout(mesh, cut);
+  const SeamlessLayout layout = build_seamless_layout(mesh, cut, options.align_boundary);
   out.timings.cut = since(t_start);
   out.num_integer_variables = layout.num_integer;
+  out.aligned_boundary_edges = layout.boundary_edges;
   out.cancelled_singularity_pairs = cut.cancelled_pairs;
   out.num_continuous_variables = layout.num_continuous;
   progress(0.1);

@@ -54,6 +54,8 @@ struct IntegerGridMap {
   int separated_pairs = 0;
   /// Movable vertices of the regions the repair of flipped triangles relaxed (all rounds).
   int untangled_vertices = 0;
+  /// Boundary edges held on an integer iso-line (IntegerGridOptions::align_boundary).
+  int aligned_boundary_edges = 0;
   double energy = 0.0;   ///< area-weighted mean of |h J_f - target cross|_F^2 (0 = isometric)
   double max_distortion = 0.0;  ///< largest per-face |h J_f - target cross|_F
   /// "ok", or "flipped" (flipped_faces not empty; only with allow_flips).
@@ -93,6 +95,10 @@ struct IntegerGridOptions {
   bool untangle = true;
   /// Return a map with flipped triangles (status "flipped") instead of throwing.
   bool allow_flips = false;
+  /// Open meshes: every boundary edge on an integer iso-line (the coordinate across it chosen
+  /// by the field's direction there), corners of the boundary on integer points, so the
+  /// quads close on the boundary (seamless_system.h). No effect on closed meshes.
+  bool align_boundary = true;
   /// Optional progress report (stage "parametrize").
   ProgressCallback progress = nullptr;
   void* progress_user = nullptr;

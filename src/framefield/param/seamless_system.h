@@ -10,6 +10,14 @@
 /// that close a loop give linear constraints on the integer unknowns only.
 /// Continuous unknowns: y of regular vertices. Integer unknowns: y of singular vertices and
 /// every tau. One block per component is pinned to 0 where the energy does not fix it.
+///
+/// Boundary alignment (docs/parametrization.md §5a): on an open mesh every boundary edge
+/// lies on an integer iso-line. The coordinate across the edge (v where the edge runs
+/// nearer the combed u axis of its face, else u) is equal at its two endpoints, a linear
+/// constraint; the vertex unknowns it involves become integer. Consecutive boundary edges
+/// with the same coordinate thus form one chain on one integer line, and a boundary vertex
+/// where the coordinate changes (a corner of the boundary in the field's sense) has both
+/// coordinates integer: it lands on an integer point.
 
 #include <vector>
 
@@ -37,15 +45,19 @@ struct SeamlessLayout {
   /// Linear constraints D xi = 0 on the integer unknowns (integer coefficients),
   /// num_constraints x num_integer.
   MatXd constraints;
+  /// Boundary edges held on an integer iso-line (0 without boundary alignment).
+  int boundary_edges = 0;
 };
 
 /// R^k as an integer matrix, R the rotation by +90 degrees ([[0, -1], [1, 0]]).
 Eigen::Matrix2i quarter_turn(int k);
 
-/// Builds the unknowns of the seamless map of `cut`.
+/// Builds the unknowns of the seamless map of `cut`; with `align_boundary`, every boundary
+/// edge on an integer iso-line (see above; no effect on a closed mesh).
 /// \throw SolverError if the seam pairings around a regular vertex do not close (an
 ///   internal check).
-SeamlessLayout build_seamless_layout(const TriMesh& mesh, const CombedCut& cut);
+SeamlessLayout build_seamless_layout(const TriMesh& mesh, const CombedCut& cut,
+                                     bool align_boundary = false);
 
 /// The weighted least-squares system sum_f A_f w_f |h J_f - [d_f, N_f x d_f]^T|_F^2 in the
 /// unknowns of `layout` (pinned unknowns are 0): residual = Ac * xc + Ai * xi - b, four rows

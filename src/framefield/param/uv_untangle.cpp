@@ -35,7 +35,10 @@ class Untangler {
     for (int r = 0; r < 3 * nf; ++r) {
       const int v = mesh.F(r / 3, r % 3);
       CornerMap& c = corner_[r];
-      const bool movable = layout.continuous_index(2 * v) >= 0;
+      // Movable: both coordinates continuous (a boundary vertex held on an integer line
+      // has one integer coordinate and stays where it is, its UV in c.t).
+      const bool movable =
+          layout.continuous_index(2 * v) >= 0 && layout.continuous_index(2 * v + 1) >= 0;
       for (const CopyTerm& term : layout.copy_expr[cut.corner_copy(r)]) {
         const Mat2 M = term.M.cast<double>();
         if (term.block == v && movable) {
@@ -45,7 +48,9 @@ class Untangler {
         }
         for (int comp = 0; comp < 2; ++comp) {
           const int col = layout.integer_index(2 * term.block + comp);
+          const int ccol = layout.continuous_index(2 * term.block + comp);
           if (col >= 0) c.t += M.col(comp) * xi(col);
+          if (ccol >= 0) c.t += M.col(comp) * xc(ccol);
         }
       }
     }
@@ -254,7 +259,8 @@ class Untangler {
     }
     std::vector<int> movable;
     for (int v : all)
-      if (layout_.continuous_index(2 * v) >= 0) movable.push_back(v);
+      if (layout_.continuous_index(2 * v) >= 0 && layout_.continuous_index(2 * v + 1) >= 0)
+        movable.push_back(v);
     std::sort(movable.begin(), movable.end());
     return movable;
   }
