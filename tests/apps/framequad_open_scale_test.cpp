@@ -1,4 +1,4 @@
-// framequad's quad remeshing on an open surface (the boundary kept) and with a scale ratio
+// framequad's quad remeshing on an open surface (pure quads, the boundary kept) and with a scale ratio
 // of 10 between constrained regions (issue 8: the reference fails above that).
 
 #include <gtest/gtest.h>
@@ -78,46 +78,80 @@ std::string scaled_cube_constraints(double ratio) {
 
 }  // namespace
 
-TEST(FramequadRemeshOpen, TheCamelheadGivesAValidMapAndKeepsItsBoundary) {
+TEST(FramequadRemeshOpen, TheCamelheadGivesPureQuadsWhoseBoundaryFollowsTheInput) {
   const std::string mesh = kMeshes + "/camelhead.off";
   const std::string obj = unique_name("camel.obj"), stats = unique_name("camel.json");
   const Outcome r = framequad(mesh + " --curvature -o " + obj + " --stats " + stats);
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = read_json(stats);
   EXPECT_EQ(j["flipped_uv_triangles"].get<int>(), 0);
-  const int quads = j["quads"].get<int>(), others = j["non_quads"].get<int>();
+  const int quads = j["quads"].get<int>();
   EXPECT_GT(quads, 2000);
-  // The faces along the boundary that no iso-line follows are polygons: at most 2%.
-  EXPECT_LE(others, quads / 50);
-  // Every edge used by one face lies on the input boundary, and there is such a loop.
+  // The boundary lies on integer iso-lines of the map: every face is a quad.
+  EXPECT_EQ(j["non_quads"].get<int>(), 0);
   const ff::TriMesh in = ff::read_mesh(mesh);
   std::vector<std::pair<ff::Vec3, ff::Vec3>> boundary;
   for (int e = 0; e < in.num_edges(); ++e)
     if (in.is_boundary_edge(e))
       boundary.push_back({in.V.row(in.EV(e, 0)).transpose(), in.V.row(in.EV(e, 1)).transpose()});
   const Obj q = read_obj(obj);
-  // (Boundary segments walked there and back come out as 2-gons, counted in non_quads;
-  // they are left out here.)
   std::map<std::pair<int, int>, int> uses;
-  for (const auto& f : q.F)
-    for (size_t k = 0; k < f.size() && f.size() > 2; ++k) {
+  double edge_sum = 0.0;
+  int edge_count = 0;
+  for (const auto& f : q.F) {
+    EXPECT_EQ(f.size(), 4u);
+    for (size_t k = 0; k < f.size(); ++k) {
       const int a = f[k], b = f[(k + 1) % f.size()];
       ++uses[{std::min(a, b), std::max(a, b)}];
+      edge_sum += (q.V[a] - q.V[b]).norm();
+      ++edge_count;
     }
-  int open_edges = 0;
-  double worst = 0.0;
+  }
+  const double h = edge_sum / edge_count;
+  // The output boundary: its edges, its vertices on the input boundary, its loops.
+  std::vector<std::pair<int, int>> open;
+  std::map<int, std::vector<int>> ring;
+  double out_to_in = 0.0;
   for (const auto& [edge, n] : uses) {
     EXPECT_LE(n, 2);
     if (n != 1) continue;
-    ++open_edges;
+    open.push_back(edge);
+    ring[edge.first].push_back(edge.second);
+    ring[edge.second].push_back(edge.first);
     for (int v : {edge.first, edge.second}) {
       double d = 1e300;
       for (const auto& [a, b] : boundary) d = std::min(d, segment_distance(q.V[v], a, b));
-      worst = std::max(worst, d);
+      out_to_in = std::max(out_to_in, d);
     }
   }
-  EXPECT_GT(open_edges, 50);
-  EXPECT_LT(worst, 1e-9 * in.bbox_diagonal());
+  EXPECT_GT(open.size(), 30u);
+  EXPECT_LT(out_to_in, 1e-9 * in.bbox_diagonal());
+  int loops = 0;
+  std::map<int, char> seen;
+  for (const auto& [v, next] : ring) {
+    EXPECT_EQ(next.size(), 2u) << "output boundary vertex " << v;
+    if (seen[v]) continue;
+    ++loops;
+    std::vector<int> stack{v};
+    while (!stack.empty()) {
+      const int w = stack.back();
+      stack.pop_back();
+      if (seen[w]) continue;
+      seen[w] = 1;
+      for (int x : ring[w]) stack.push_back(x);
+    }
+  }
+  EXPECT_EQ(loops, ff::count_boundary_loops(in));
+  // Every input boundary vertex is near the output boundary (measured 0.28 h on the jagged
+  // neck: the output cuts across its notches).
+  double in_to_out = 0.0;
+  for (const auto& [a, b] : boundary) {
+    double d = 1e300;
+    for (const auto& [u, w] : open) d = std::min(d, segment_distance(a, q.V[u], q.V[w]));
+    in_to_out = std::max(in_to_out, d);
+  }
+  RecordProperty("boundary_distance_over_edge", std::to_string(in_to_out / h));
+  EXPECT_LT(in_to_out, 0.5 * h);
 }
 
 TEST(FramequadRemeshScale, ARatioOfTenBetweenConstrainedRegionsGivesAValidMap) {

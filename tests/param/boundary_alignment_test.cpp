@@ -1,0 +1,154 @@
+// Boundary alignment of the integer-grid map (seamless_system.h, docs/parametrization.md
+// §5a): on an open mesh every boundary edge lies on an integer iso-line of its face's chart,
+// the corners of the boundary on integer points; closed meshes are unchanged.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "framefield/core/primitives.h"
+#include "framefield/param/integer_grid_map.h"
+#include "param_test_util.h"
+
+using namespace framefield;
+using namespace framefield::test;
+
+namespace {
+
+bool is_integer(double x) { return x == std::round(x); }
+
+// The grid of make_grid(nx, ny) without the faces whose centroid lies in the open box
+// (x0, x1) x (y0, y1): a plate with a rectangular hole (two boundary loops).
+TriMesh plate_with_hole(int nx, int ny, double x0, double x1, double y0, double y1) {
+  const TriMesh g = make_grid(nx, ny, 1.0, 1.0);
+  std::vector<int> keep;
+  for (int f = 0; f < g.num_faces(); ++f) {
+    Vec3 c = Vec3::Zero();
+    for (int k = 0; k < 3; ++k) c += g.V.row(g.F(f, k)).transpose() / 3.0;
+    if (!(c.x() > x0 && c.x() < x1 && c.y() > y0 && c.y() < y1)) keep.push_back(f);
+  }
+  std::vector<int> index(g.num_vertices(), -1);
+  int nv = 0;
+  MatXi F(static_cast<int>(keep.size()), 3);
+  for (size_t i = 0; i < keep.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      int& id = index[g.F(keep[i], k)];
+      if (id < 0) id = nv++;
+      F(static_cast<int>(i), k) = id;
+    }
+  MatXd V(nv, 3);
+  for (int v = 0; v < g.num_vertices(); ++v)
+    if (index[v] >= 0) V.row(index[v]) = g.V.row(v);
+  return make_tri_mesh(V, F, "plate with a hole");
+}
+
+MatXd constant_directions(const TriMesh& m, double angle) {
+  const Vec3 d(std::cos(angle), std::sin(angle), 0.0);
+  return d.transpose().replicate(m.num_faces(), 1);
+}
+
+struct BoundaryReport {
+  int edges = 0;          ///< boundary edges
+  int off_line = 0;       ///< boundary edges not on an integer iso-line of their face
+  int corners = 0;        ///< boundary vertices where the two edges hold different coordinates
+  int corners_off = 0;    ///< such corners not on an integer point
+};
+
+// For every boundary edge: the coordinate that is the same at both endpoints (in the
+// chart of its face) must be an integer there.
+BoundaryReport boundary_report(const TriMesh& m, const IntegerGridMap& map) {
+  BoundaryReport r;
+  std::vector<int> axis_mask(m.num_vertices(), 0);
+  for (int e = 0; e < m.num_edges(); ++e) {
+    if (!m.is_boundary_edge(e)) continue;
+    ++r.edges;
+    const int f = m.EF(e, 0), i = m.edge_index_in_face(f, e);
+    const Vec2 a = map.corner_uv.row(3 * f + i).transpose();
+    const Vec2 b = map.corner_uv.row(3 * f + (i + 1) % 3).transpose();
+    int axis = -1;
+    for (int c = 0; c < 2; ++c)
+      if (a(c) == b(c) && is_integer(a(c))) axis = c;
+    if (axis < 0) {
+      ++r.off_line;
+      continue;
+    }
+    // The grid direction of the line, seen from the surface: along u (axis 1 constant) or v.
+    for (int s = 0; s < 2; ++s) axis_mask[m.EV(e, s)] |= 1 << axis;
+  }
+  for (int f = 0; f < m.num_faces(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int v = m.F(f, k);
+      if (axis_mask[v] != 3) continue;
+      axis_mask[v] = 4;  // counted once
+      ++r.corners;
+      const Vec2 p = map.corner_uv.row(3 * f + k).transpose();
+      if (!is_integer(p.x()) || !is_integer(p.y())) ++r.corners_off;
+    }
+  return r;
+}
+
+}  // namespace
+
+TEST(BoundaryAlignment, ARectangleLiesOnFourIsoLinesWithItsCornersOnIntegerPoints) {
+  // The cross 0.1 rad off the sides: each side is held on the iso-line nearest its direction.
+  const TriMesh m = make_grid(10, 8, 1.0, 0.75);
+  const IntegerGridMap map = integer_grid_map(m, constant_directions(m, 0.1), 0.1);
+  EXPECT_EQ(check_integer_grid_map(m, map, "rectangle"), 0);
+  const BoundaryReport r = boundary_report(m, map);
+  EXPECT_EQ(r.edges, 36);
+  EXPECT_EQ(map.aligned_boundary_edges, 36);
+  EXPECT_EQ(r.off_line, 0);
+  EXPECT_EQ(r.corners, 4);
+  EXPECT_EQ(r.corners_off, 0);
+  // The sides are about 10 and 7.5 cells long: the integer lines are 10 and 7 or 8 apart,
+  // so the map stays close to the field (no collapse, no fold).
+  EXPECT_LT(map.max_distortion, 0.5);
+}
+
+TEST(BoundaryAlignment, AHoleGetsItsOwnIsoLinesAndCorners) {
+  const TriMesh m = plate_with_hole(12, 12, 0.34, 0.66, 0.34, 0.66);
+  for (double angle : {0.0, 0.5 * kPi + 0.05, -0.08}) {
+    const IntegerGridMap map = integer_grid_map(m, constant_directions(m, angle), 1.0 / 12.0);
+    EXPECT_EQ(check_integer_grid_map(m, map, "plate"), 0) << angle;
+    const BoundaryReport r = boundary_report(m, map);
+    EXPECT_EQ(r.off_line, 0) << angle;
+    EXPECT_EQ(r.corners, 8) << angle;  // four outside, four around the hole
+    EXPECT_EQ(r.corners_off, 0) << angle;
+    EXPECT_LT(map.max_distortion, 0.3) << angle;
+  }
+}
+
+TEST(BoundaryAlignment, WithoutItTheBoundaryIsFree) {
+  const TriMesh m = make_grid(10, 8, 1.0, 0.75);
+  IntegerGridOptions o;
+  o.align_boundary = false;
+  const IntegerGridMap map = integer_grid_map(m, constant_directions(m, 0.1), 0.1, o);
+  EXPECT_EQ(map.aligned_boundary_edges, 0);
+  EXPECT_EQ(map.num_integer_variables, 0);
+  EXPECT_GT(boundary_report(m, map).off_line, 0);
+  EXPECT_LT(map.max_distortion, 1e-4);  // the affine map of the field
+}
+
+TEST(BoundaryAlignment, ClosedMeshesGetTheSameMapWithOrWithoutIt) {
+  // A torus with the field along its major circles (no singularity, two handle cuts).
+  const TriMesh m = make_torus(48, 16);
+  MatXd dir(m.num_faces(), 3);
+  for (int f = 0; f < m.num_faces(); ++f) {
+    const Vec3 c = (m.V.row(m.F(f, 0)) + m.V.row(m.F(f, 1)) + m.V.row(m.F(f, 2))) / 3.0;
+    const double phi = std::atan2(c.y(), c.x());
+    const Vec3 n = m.N.row(f).transpose();
+    Vec3 t(-std::sin(phi), std::cos(phi), 0.0);
+    t -= t.dot(n) * n;
+    dir.row(f) = t.normalized().transpose();
+  }
+  IntegerGridOptions off;
+  off.align_boundary = false;
+  const double h = 2.0 * kPi / 24.0;
+  const IntegerGridMap a = integer_grid_map(m, dir, h);
+  const IntegerGridMap b = integer_grid_map(m, dir, h, off);
+  EXPECT_EQ(check_integer_grid_map(m, a, "torus"), 0);
+  EXPECT_EQ(a.aligned_boundary_edges, 0);
+  EXPECT_EQ(a.num_integer_variables, b.num_integer_variables);
+  EXPECT_TRUE(a.corner_uv == b.corner_uv);
+}
