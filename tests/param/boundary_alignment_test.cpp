@@ -98,6 +98,8 @@ TEST(BoundaryAlignment, ARectangleLiesOnFourIsoLinesWithItsCornersOnIntegerPoint
   const BoundaryReport r = boundary_report(m, map);
   EXPECT_EQ(r.edges, 36);
   EXPECT_EQ(map.aligned_boundary_edges, 36);
+  EXPECT_NEAR(map.boundary_misalignment_max_deg, 0.1 * 180.0 / kPi, 1e-9);
+  EXPECT_NEAR(map.boundary_misalignment_mean_deg, 0.1 * 180.0 / kPi, 1e-9);
   EXPECT_EQ(r.off_line, 0);
   EXPECT_EQ(r.corners, 4);
   EXPECT_EQ(r.corners_off, 0);

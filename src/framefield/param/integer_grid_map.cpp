@@ -6,6 +6,7 @@
 #include <string>
 
 #include "framefield/core/error.h"
+#include "framefield/core/frame.h"
 #include "framefield/core/sparse_solver.h"
 #include "framefield/param/cut_graph.h"
 #include "framefield/param/integer_rounding.h"
@@ -372,6 +373,8 @@ IntegerGridMap integer_grid_map(const TriMesh& mesh, const MatXd& cross_dir, dou
   out.timings.cut = since(t_start);
   out.num_integer_variables = layout.num_integer;
   out.aligned_boundary_edges = layout.boundary_edges;
+  out.boundary_misalignment_max_deg = layout.boundary_misalignment_max * 180.0 / kPi;
+  out.boundary_misalignment_mean_deg = layout.boundary_misalignment_mean * 180.0 / kPi;
   out.cancelled_singularity_pairs = cut.cancelled_pairs;
   out.num_continuous_variables = layout.num_continuous;
   progress(0.1);

@@ -56,6 +56,8 @@ struct IntegerGridMap {
   int untangled_vertices = 0;
   /// Boundary edges held on an integer iso-line (IntegerGridOptions::align_boundary).
   int aligned_boundary_edges = 0;
+  /// Largest and mean angle (degrees) between those edges and the cross axis they follow.
+  double boundary_misalignment_max_deg = 0.0, boundary_misalignment_mean_deg = 0.0;
   double energy = 0.0;   ///< area-weighted mean of |h J_f - target cross|_F^2 (0 = isometric)
   double max_distortion = 0.0;  ///< largest per-face |h J_f - target cross|_F
   /// "ok", or "flipped" (flipped_faces not empty; only with allow_flips).

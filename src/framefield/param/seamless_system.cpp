@@ -1,9 +1,11 @@
 #include "framefield/param/seamless_system.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
 #include "framefield/core/error.h"
+#include "framefield/core/frame.h"
 
 namespace framefield {
 namespace {
@@ -55,6 +57,7 @@ int copy_at(const TriMesh& mesh, const CombedCut& cut, int f, int v) {
 // its face, as integer coefficients per block (row `axis` of each term's matrix).
 struct BoundaryCondition {
   std::vector<std::pair<int, Eigen::Vector2i>> terms;
+  double misalignment = 0.0;  ///< angle between the edge and its axis, radians
 };
 
 // The coordinate across each boundary edge: the one whose iso-line runs along the edge in
@@ -72,11 +75,13 @@ std::vector<BoundaryCondition> boundary_conditions(const TriMesh& mesh, const Co
     const double phi = std::atan2(d.y(), d.x()) - cut.theta(f);
     // |cos| >= |sin|: the edge runs along u, so v is constant on it.
     const int axis = std::abs(std::cos(phi)) >= std::abs(std::sin(phi)) ? 1 : 0;
+    const double off = std::abs(std::remainder(phi, 0.5 * kPi));
     Expr diff;
     for (const auto& t : copy_expr[cut.corner_copy(3 * f + i)]) add_term(diff, t.block, t.M);
     for (const auto& t : copy_expr[cut.corner_copy(3 * f + (i + 1) % 3)])
       add_term(diff, t.block, -t.M);
     BoundaryCondition c;
+    c.misalignment = off;
     for (const auto& t : diff) {
       const Eigen::Vector2i row = t.M.row(axis).transpose();
       if (!row.isZero()) c.terms.push_back({t.block, row});
@@ -256,6 +261,10 @@ SeamlessLayout build_seamless_layout(const TriMesh& mesh, const CombedCut& cut,
     push_row(std::move(row));
   }
   L.boundary_edges = static_cast<int>(boundary.size());
+  for (const BoundaryCondition& b : boundary) {
+    L.boundary_misalignment_max = std::max(L.boundary_misalignment_max, b.misalignment);
+    L.boundary_misalignment_mean += b.misalignment / static_cast<double>(boundary.size());
+  }
   L.constraints = MatXd::Zero(static_cast<int>(rows.size()), L.num_integer);
   for (size_t i = 0; i < rows.size(); ++i)
     for (int j = 0; j < L.num_integer; ++j) L.constraints(static_cast<int>(i), j) = rows[i][j];

@@ -47,6 +47,9 @@ struct SeamlessLayout {
   MatXd constraints;
   /// Boundary edges held on an integer iso-line (0 without boundary alignment).
   int boundary_edges = 0;
+  /// Angle between those edges and the cross axis they follow (radians, max and mean): how
+  /// well the field is aligned to the boundary.
+  double boundary_misalignment_max = 0.0, boundary_misalignment_mean = 0.0;
 };
 
 /// R^k as an integer matrix, R the rotation by +90 degrees ([[0, -1], [1, 0]]).
