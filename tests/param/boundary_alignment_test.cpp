@@ -9,6 +9,8 @@
 
 #include "framefield/core/primitives.h"
 #include "framefield/param/integer_grid_map.h"
+#include "framefield/param/seamless_system.h"
+#include "framefield/param/uv_untangle.h"
 #include "param_test_util.h"
 
 using namespace framefield;
@@ -153,4 +155,57 @@ TEST(BoundaryAlignment, ClosedMeshesGetTheSameMapWithOrWithoutIt) {
   EXPECT_EQ(a.aligned_boundary_edges, 0);
   EXPECT_EQ(a.num_integer_variables, b.num_integer_variables);
   EXPECT_TRUE(a.corner_uv == b.corner_uv);
+}
+
+TEST(BoundaryAlignment, TheRepairSlidesABoundaryVertexAlongItsLine) {
+  // A 10 x 10 grid with the cross along x: every boundary vertex has one integer coordinate
+  // (two at the corners). Push a vertex of the bottom side 2.5 cells along it: its fan
+  // folds; the repair moves it back along the line v = 0, which it never leaves.
+  const TriMesh m = make_grid(10, 10);
+  VecXd theta(m.num_faces());
+  for (int f = 0; f < m.num_faces(); ++f) theta(f) = -std::atan2(m.B1(f, 1), m.B1(f, 0));
+  const CombedCut cut = comb_and_cut(m, theta);
+  const SeamlessLayout L = build_seamless_layout(m, cut, true);
+  EXPECT_EQ(L.boundary_edges, 40);
+  const double h = 0.1;
+  VecXd xc(L.num_continuous), xi(L.num_integer);
+  for (int v = 0; v < m.num_vertices(); ++v)
+    for (int a = 0; a < 2; ++a) {
+      const double x = m.V(v, a) / h;  // the pinned corner is at the origin
+      if (L.continuous_index(2 * v + a) >= 0) xc(L.continuous_index(2 * v + a)) = x;
+      if (L.integer_index(2 * v + a) >= 0) xi(L.integer_index(2 * v + a)) = std::round(x);
+    }
+  auto uv = [&](int v) {
+    Vec2 p = Vec2::Zero();
+    for (int a = 0; a < 2; ++a) {
+      const int c = L.continuous_index(2 * v + a), i = L.integer_index(2 * v + a);
+      p(a) = c >= 0 ? xc(c) : i >= 0 ? xi(i) : 0.0;
+    }
+    return p;
+  };
+  auto flipped = [&]() {
+    std::vector<int> out;
+    for (int f = 0; f < m.num_faces(); ++f) {
+      Mat2 D;
+      D << uv(m.F(f, 1)) - uv(m.F(f, 0)), uv(m.F(f, 2)) - uv(m.F(f, 0));
+      if (!(D.determinant() > 0.0)) out.push_back(f);
+    }
+    return out;
+  };
+  ASSERT_TRUE(flipped().empty());
+  int v0 = -1;
+  for (int v = 0; v < m.num_vertices(); ++v)
+    if (std::abs(m.V(v, 0) - 0.5) < 1e-9 && m.V(v, 1) == 0.0) v0 = v;
+  ASSERT_GE(v0, 0);
+  ASSERT_GE(L.continuous_index(2 * v0), 0);  // u slides
+  ASSERT_GE(L.integer_index(2 * v0 + 1), 0);  // v on the line
+  xc(L.continuous_index(2 * v0)) += 2.5;
+  const std::vector<int> bad = flipped();
+  ASSERT_FALSE(bad.empty());
+  const UntangleResult r = untangle_uv_map(m, cut, L, h, VecXd::Ones(m.num_faces()), xi, xc, bad);
+  EXPECT_TRUE(r.remaining.empty());
+  EXPECT_TRUE(flipped().empty());
+  EXPECT_EQ(uv(v0).y(), 0.0);
+  EXPECT_GT(uv(v0).x(), 4.0);
+  EXPECT_LT(uv(v0).x(), 6.0);
 }

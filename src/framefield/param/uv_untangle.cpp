@@ -29,16 +29,13 @@ class Untangler {
  public:
   Untangler(const TriMesh& mesh, const CombedCut& cut, const SeamlessLayout& layout, double h,
             const VecXd& weights, const VecXd& xi, VecXd& xc, const UntangleOptions& o)
-      : mesh_(mesh), layout_(layout), xc_(xc), o_(o) {
+      : mesh_(mesh), layout_(layout), xc_(xc), xi_(xi), o_(o) {
     const int nf = mesh.num_faces(), nv = mesh.num_vertices();
     corner_.resize(3 * nf);
     for (int r = 0; r < 3 * nf; ++r) {
       const int v = mesh.F(r / 3, r % 3);
       CornerMap& c = corner_[r];
-      // Movable: both coordinates continuous (a boundary vertex held on an integer line
-      // has one integer coordinate and stays where it is, its UV in c.t).
-      const bool movable =
-          layout.continuous_index(2 * v) >= 0 && layout.continuous_index(2 * v + 1) >= 0;
+      const bool movable = free_components(v) > 0;
       for (const CopyTerm& term : layout.copy_expr[cut.corner_copy(r)]) {
         const Mat2 M = term.M.cast<double>();
         if (term.block == v && movable) {
@@ -48,9 +45,7 @@ class Untangler {
         }
         for (int comp = 0; comp < 2; ++comp) {
           const int col = layout.integer_index(2 * term.block + comp);
-          const int ccol = layout.continuous_index(2 * term.block + comp);
           if (col >= 0) c.t += M.col(comp) * xi(col);
-          if (ccol >= 0) c.t += M.col(comp) * xc(ccol);
         }
       }
     }
@@ -72,12 +67,24 @@ class Untangler {
     for (int r = 0; r < 3 * nf; ++r) fan_[fill[mesh.F(r / 3, r % 3)]++] = r;
   }
 
+  // A vertex moves in its continuous components; a boundary vertex held on an integer line
+  // (seamless_system.h) has one of each and slides along the line.
+  int free_components(int v) const {
+    return (layout_.continuous_index(2 * v) >= 0) + (layout_.continuous_index(2 * v + 1) >= 0);
+  }
   Vec2 root(int v) const {
-    return Vec2(xc_(layout_.continuous_index(2 * v)), xc_(layout_.continuous_index(2 * v + 1)));
+    Vec2 y;
+    for (int a = 0; a < 2; ++a) {
+      const int c = layout_.continuous_index(2 * v + a), i = layout_.integer_index(2 * v + a);
+      y(a) = c >= 0 ? xc_(c) : i >= 0 ? xi_(i) : 0.0;
+    }
+    return y;
   }
   void set_root(int v, const Vec2& y) {
-    xc_(layout_.continuous_index(2 * v)) = y.x();
-    xc_(layout_.continuous_index(2 * v + 1)) = y.y();
+    for (int a = 0; a < 2; ++a) {
+      const int c = layout_.continuous_index(2 * v + a);
+      if (c >= 0) xc_(c) = y(a);
+    }
   }
   Vec2 uv(int r) const {
     const CornerMap& c = corner_[r];
@@ -171,7 +178,12 @@ class Untangler {
     Mat2 H;
     const double e0 = fan_energy(v, y, eps, &g, &H);
     if (!std::isfinite(e0) || g.norm() < 1e-300) return;
-    const Vec2 p = -(H + 1e-12 * H.trace() * Mat2::Identity()).ldlt().solve(g);
+    Vec2 p = -(H + 1e-12 * H.trace() * Mat2::Identity()).ldlt().solve(g);
+    for (int a = 0; a < 2 && free_components(v) == 1; ++a)
+      if (layout_.continuous_index(2 * v + a) >= 0) {  // along the line only
+        p.setZero();
+        if (H(a, a) > 0.0) p(a) = -g(a) / H(a, a);
+      }
     if (!p.allFinite()) return;
     for (double t = 1.0; t > 1e-10; t *= 0.5) {
       const Vec2 y1 = y + t * p;
@@ -259,8 +271,7 @@ class Untangler {
     }
     std::vector<int> movable;
     for (int v : all)
-      if (layout_.continuous_index(2 * v) >= 0 && layout_.continuous_index(2 * v + 1) >= 0)
-        movable.push_back(v);
+      if (free_components(v) > 0) movable.push_back(v);
     std::sort(movable.begin(), movable.end());
     return movable;
   }
@@ -277,6 +288,7 @@ class Untangler {
   const TriMesh& mesh_;
   const SeamlessLayout& layout_;
   VecXd& xc_;
+  const VecXd& xi_;
   UntangleOptions o_;
   std::vector<CornerMap> corner_;
   std::vector<Face> face_;
