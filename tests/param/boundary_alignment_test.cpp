@@ -135,16 +135,14 @@ TEST(BoundaryAlignment, WithoutItTheBoundaryIsFree) {
 }
 
 TEST(BoundaryAlignment, ClosedMeshesGetTheSameMapWithOrWithoutIt) {
-  // A torus with the field along its major circles (no singularity, two handle cuts).
+  // A torus with the field around its tube (along the minor circles, the major ones at 90
+  // degrees): no singularity, two handle cuts.
   const TriMesh m = make_torus(48, 16);
   MatXd dir(m.num_faces(), 3);
   for (int f = 0; f < m.num_faces(); ++f) {
-    const Vec3 c = (m.V.row(m.F(f, 0)) + m.V.row(m.F(f, 1)) + m.V.row(m.F(f, 2))) / 3.0;
-    const double phi = std::atan2(c.y(), c.x());
     const Vec3 n = m.N.row(f).transpose();
-    Vec3 t(-std::sin(phi), std::cos(phi), 0.0);
-    t -= t.dot(n) * n;
-    dir.row(f) = t.normalized().transpose();
+    const Vec3 around = Vec3::UnitZ().cross(Vec3(m.V.row(m.F(f, 0)).transpose()));
+    dir.row(f) = n.cross(around).normalized().transpose();
   }
   IntegerGridOptions off;
   off.align_boundary = false;
