@@ -62,7 +62,7 @@ TEST(SurfaceFolds, CurvatureFieldsDeformWithoutFlipsOrFolds) {
 }
 
 TEST(SurfaceFolds, TheDefaultRepairsWhatThePapersIterationFoldsAndNothingElse) {
-  int tested = 0;
+  int tested = 0, repaired_locally = 0;
   for (const char* name : {"decimated_knight.off", "hand.off", "bunny_npm.off"}) {
     const std::string path = shared_mesh(name);
     if (path.empty()) continue;
@@ -81,7 +81,21 @@ TEST(SurfaceFolds, TheDefaultRepairsWhatThePapersIterationFoldsAndNothingElse) {
       EXPECT_EQ(s.fold_repair.flipped_triangles, paper.deformation.flipped_triangles);
       EXPECT_EQ(s.fold_repair.folded_edges, paper.deformation.folded_edges);
       EXPECT_EQ(s.fold_repair.iterations, paper.deformation.iterations);
-      EXPECT_EQ(s.deformation.V, solve(mesh, c, true).deformation.V);  // the fold-free result
+      if (s.fold_repair.local) {
+        // The paper's result outside a small region about the folds, and its E_d.
+        ++repaired_locally;
+        int moved = 0;
+        for (int v = 0; v < mesh.num_vertices(); ++v)
+          moved += s.deformation.V.row(v) != paper.deformation.V.row(v);
+        EXPECT_GT(moved, 0);
+        EXPECT_LT(10 * moved, mesh.num_vertices());
+        EXPECT_GT(s.fold_repair.region_faces, 0);
+        EXPECT_LT(10 * s.fold_repair.region_faces, mesh.num_faces());
+        EXPECT_LE(s.deformation.E_d, 1.001 * paper.deformation.E_d);
+        EXPECT_EQ(s.deformation.status, paper.deformation.status);
+      } else {
+        EXPECT_EQ(s.deformation.V, solve(mesh, c, true).deformation.V);  // fold-free throughout
+      }
     } else {
       EXPECT_EQ(s.deformation.V, paper.deformation.V);  // nothing to repair: the paper's result
     }
@@ -89,4 +103,5 @@ TEST(SurfaceFolds, TheDefaultRepairsWhatThePapersIterationFoldsAndNothingElse) {
   }
   if (tested == 0)
     GTEST_SKIP() << "no mesh of the shared data set (" FRAMEFIELD_SHARED_DATA_DIR ")";
+  EXPECT_GT(repaired_locally, 0);  // the hand's three flips are repaired in place
 }

@@ -5,6 +5,7 @@ framefield_add_module(deform
     local_global.cpp
     fold_free_energy.cpp
     fold_free_solve.cpp
+    fold_repair.cpp
     line_search.cpp
     rotation_fit.cpp
     deform_checks.cpp

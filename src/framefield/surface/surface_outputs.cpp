@@ -53,10 +53,12 @@ nlohmann::json surface_stats(const SurfaceSolution& s, const MeshReport& report)
   j["folded_edges"] = d.folded_edges;
   j["refactorisations"] = d.refactorisations;
   if (s.fold_repair.ran) {
-    // The paper's iteration folded, so the deformation above is the fold-free one.
+    // The paper's iteration folded, so the deformation above is the repaired one.
     j["fold_repair"] = {{"flipped_triangles", s.fold_repair.flipped_triangles},
                         {"folded_edges", s.fold_repair.folded_edges},
-                        {"iterations", s.fold_repair.iterations}};
+                        {"iterations", s.fold_repair.iterations},
+                        {"local", s.fold_repair.local},
+                        {"region_faces", s.fold_repair.region_faces}};
     if (!s.fold_repair.error.empty()) j["fold_repair"]["error"] = s.fold_repair.error;
   } else {
     j["fold_repair"] = nullptr;

@@ -2,10 +2,12 @@
 
 #include <chrono>
 #include <string>
+#include <utility>
 
 #include "framefield/core/detail/option_checks.h"
 #include "framefield/core/error.h"
 #include "framefield/core/laplacian.h"
+#include "framefield/deform/fold_repair.h"
 #include "framefield/render/deformed_hatch.h"
 
 namespace framefield {
@@ -67,11 +69,22 @@ SurfaceSolution solve_surface(const TriMesh& mesh, const FrameConstraints& const
     r.flipped_triangles = s.deformation.flipped_triangles;
     r.folded_edges = s.deformation.folded_edges;
     r.iterations = s.deformation.iterations;
-    deform.prevent_flips = true;
-    try {
-      s.deformation = deform_to_frame_field(mesh, s.field, constraints.faces, {}, deform);
-    } catch (const SolverError& e) {
-      r.error = e.what();  // the first result stays, with its folds counted
+    // First the region about the folds, the rest of the paper's result kept; the whole
+    // mesh fold-free only where that fails.
+    LocalRepairReport local;
+    DeformResult repaired =
+        repair_folds_locally(mesh, s.field, constraints.faces, deform, s.deformation, &local);
+    r.local = local.repaired;
+    r.region_faces = local.region_faces;
+    if (local.repaired) {
+      s.deformation = std::move(repaired);
+    } else {
+      deform.prevent_flips = true;
+      try {
+        s.deformation = deform_to_frame_field(mesh, s.field, constraints.faces, {}, deform);
+      } catch (const SolverError& e) {
+        r.error = e.what();  // the first result stays, with its folds counted
+      }
     }
   }
   s.timings.deform = seconds_since(t0);

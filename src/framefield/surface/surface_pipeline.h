@@ -43,9 +43,11 @@ struct SurfaceOptions {
   void* progress_user = nullptr;  ///< passed to `progress`
   /// With deform.prevent_flips false: when the paper's local/global iteration leaves a
   /// flipped triangle or a newly folded edge (DeformResult::flipped_triangles,
-  /// folded_edges), the deformation is solved again fold-free (prevent_flips, from the
-  /// rest shape) and that result is kept (SurfaceSolution::fold_repair says what it
-  /// repaired). A mesh the paper's iteration does not fold costs nothing more. false:
+  /// folded_edges), the vertices near the folds are solved again fold-free with the
+  /// rest of that result held (repair_folds_locally, deform/fold_repair.h), or, where
+  /// that fails, the whole mesh (prevent_flips, from the rest shape); the repaired
+  /// result is kept (SurfaceSolution::fold_repair says what it repaired). A mesh the
+  /// paper's iteration does not fold costs nothing more. false:
   /// the paper's result as it is (framequad --allow-flips).
   bool repair_folds = true;
   /// Skip the deformation (uniform remeshing, surface_remesh.h): deformation.V is the
@@ -88,6 +90,11 @@ struct SurfaceSolution {
     int flipped_triangles = 0;  ///< of the first deformation
     int folded_edges = 0;       ///< of the first deformation
     int iterations = 0;         ///< of the first deformation
+    /// The local repair (deform/fold_repair.h) succeeded: `deformation` is the first
+    /// result outside a region of `region_faces` faces. false: the whole mesh was
+    /// solved fold-free.
+    bool local = false;
+    int region_faces = 0;  ///< faces whose vertices the local repair moved (last attempt)
     std::string error;
   } fold_repair;
   SurfaceTimings timings;
@@ -131,7 +138,7 @@ void write_surface_field(const std::string& path, const SurfaceSolution& solutio
 /// Writes the --stats JSON: `faces`, `vertices`, `constrained_faces`, `E_d`,
 /// `flipped_triangles`, `iterations`, `converged`, `status` (to_string(DeformStatus)),
 /// `folded_edges`, `refactorisations`, `fold_repair` (null, or the first deformation's
-/// `flipped_triangles`, `folded_edges`, `iterations` [and `error`] when
+/// `flipped_triangles`, `folded_edges`, `iterations`, `local`, `region_faces` [and `error`] when
 /// SurfaceOptions::repair_folds solved again), `singularities` {`positive`, `negative`,
 /// `index_sum`}, `euler_characteristic`, `boundary_loops`, `repairs` (from the reader's
 /// `report`: `unused_vertices_removed`, `polygons_split`, `components_dropped`) and
