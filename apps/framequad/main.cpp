@@ -200,6 +200,11 @@ int run(const Args& a) {
                    "framequad: warning: the deformation flips %d triangles and folds %d edges; "
                    "its fold-free repair failed: %s\n",
                    fr.flipped_triangles, fr.folded_edges, fr.error.c_str());
+    else if (a.verbose && fr.local)
+      std::fprintf(stderr,
+                   "  the paper's iteration flipped %d triangles and folded %d edges (%d "
+                   "iterations): solved again fold-free in a region of %d faces\n",
+                   fr.flipped_triangles, fr.folded_edges, fr.iterations, fr.region_faces);
     else if (a.verbose)
       std::fprintf(stderr,
                    "  the paper's iteration flipped %d triangles and folded %d edges (%d "

@@ -12,9 +12,12 @@
 #     --iterations N --tolerance 0 until E_d <= 0.040; that N, its figures and the ratio of
 #     its deformation time to the baseline's.
 #
+# RUNS=N (environment): every setting N times over, in turn, each with its shortest
+# deformation time (the figures of a setting are the same every run).
 # Defaults: build/bin/framequad, ../shared/data/meshes (--target: ../shared/data), 600 s
-# per run, settings "" (framequad's default, the paper's local/global iteration) and
-# "--prevent-flips". Needs jq.
+# per run, settings "" (framequad's default: the paper's local/global iteration, repaired
+# fold-free where it folds) and "--prevent-flips"; "--allow-flips" is the paper's
+# iteration alone. Needs jq.
 set -u
 here=$(cd "$(dirname "$0")/../.." && pwd)
 target=0
@@ -53,30 +56,49 @@ if [ $target -eq 1 ]; then
 fi
 
 dir=${args[1]:-$here/../shared/data/meshes}
+runs=${RUNS:-1}
 printf '%-20s %-16s %7s %6s %7s %8s %-14s %6s %8s %6s %6s\n' mesh setting faces flips folded E_d status iters deform_s E_d/b t/b
 for mesh in "$dir"/*.off "$dir"/*.obj "$dir"/*.ply; do
   [ -f "$mesh" ] || continue
   name=$(basename "$mesh")
+  declare -A best=() row=() fail=()
+  # The settings in turn, RUNS times over (so that a change of load hits them alike);
+  # each keeps its shortest deformation time.
+  for ((run = 1; run <= runs; run++)); do
+    for i in "${!settings[@]}"; do
+      s=${settings[$i]}
+      out=$tmp/s$i.json
+      rm -f "$out"
+      # shellcheck disable=SC2086
+      timeout "$limit" "$bin" "$mesh" --curvature --field-only -q --stats "$out" $s \
+        >"$tmp/log" 2>&1
+      rc=$?
+      if [ $rc -ne 0 ] || [ ! -f "$out" ]; then
+        why="exit $rc"; [ $rc -eq 124 ] && why="timeout ${limit}s"
+        fail[$i]="$why: $(head -c 80 "$tmp/log" | tr '\n' ' ')"
+        continue
+      fi
+      read -r faces flips folded ed status iters t < <(jq -r \
+        '[.faces, .flipped_triangles, (.folded_edges // "-"), .E_d, (.status // "-"), .iterations, .timings.deform] | @tsv' "$out")
+      row[$i]="$faces $flips $folded $ed $status $iters"
+      if [ -z "${best[$i]:-}" ] || awk -v a="$t" -v b="${best[$i]}" 'BEGIN { exit !(a < b) }'; then
+        best[$i]=$t
+      fi
+    done
+  done
   base_e=""; base_t=""
   for i in "${!settings[@]}"; do
-    s=${settings[$i]}
-    label=${s:-default}
-    out=$tmp/s$i.json
-    rm -f "$out"
-    # shellcheck disable=SC2086
-    timeout "$limit" "$bin" "$mesh" --curvature --field-only -q --stats "$out" $s \
-      >"$tmp/log" 2>&1
-    rc=$?
-    if [ $rc -ne 0 ] || [ ! -f "$out" ]; then
-      why="exit $rc"; [ $rc -eq 124 ] && why="timeout ${limit}s"
-      printf '%-20s %-16s %s: %s\n' "$name" "$label" "$why" "$(head -c 80 "$tmp/log" | tr '\n' ' ')"
+    label=${settings[$i]:-default}
+    if [ -z "${row[$i]:-}" ]; then
+      printf '%-20s %-16s %s\n' "$name" "$label" "${fail[$i]}"
       continue
     fi
-    read -r faces flips folded ed status iters t < <(jq -r \
-      '[.faces, .flipped_triangles, (.folded_edges // "-"), .E_d, (.status // "-"), .iterations, .timings.deform] | @tsv' "$out")
+    read -r faces flips folded ed status iters <<<"${row[$i]}"
+    t=${best[$i]}
     if [ -z "$base_e" ]; then base_e=$ed; base_t=$t; fi
-    printf '%-20s %-16s %7d %6d %7s %8.4f %-14s %6d %8.2f %6s %6s\n' "$name" "$label" "$faces" \
+    printf '%-20s %-16s %7d %6d %7s %8.5f %-14s %6d %8.2f %6s %6s\n' "$name" "$label" "$faces" \
       "$flips" "$folded" "$ed" "$status" "$iters" "$t" "$(ratio "$ed" "$base_e" "%.3f")" \
       "$(ratio "$t" "$base_t" "%.2f")"
   done
+  unset best row fail
 done

@@ -97,6 +97,8 @@ TEST(FoldRepair, RejectsBadInput) {
   EXPECT_THROW(repair_folds_locally(s, field, {-1}, DeformOptions{}, d), InvalidInput);
   EXPECT_THROW(repair_folds_locally(s, field, {s.num_faces()}, DeformOptions{}, d),
                InvalidInput);
+  EXPECT_THROW(repair_folds_locally(s, identity_frame_field(3), {}, DeformOptions{}, d),
+               InvalidInput);
   DeformOptions bad;
   bad.lambda = -1.0;
   EXPECT_THROW(repair_folds_locally(s, field, {}, bad, d), InvalidInput);

@@ -64,13 +64,37 @@ std::vector<int> ring_distance(const std::vector<std::vector<int>>& adjacency,
 Region make_region(const TriMesh& mesh, const std::vector<std::vector<int>>& adjacency,
                    const std::vector<int>& seeds, int rings) {
   const std::vector<int> d = ring_distance(adjacency, seeds, rings + 2);
+  const int nf = mesh.num_faces();
+  std::vector<char> in(nf, 0);
+  for (int f = 0; f < nf; ++f)
+    for (int i = 0; i < 3; ++i) in[f] |= d[mesh.F(f, i)] <= rings + 2;
+  // Where the region's faces about a vertex form more than one fan (more than two of
+  // its edges on the region's border), it takes all of the vertex's faces, so that the
+  // sub-mesh is manifold; the added faces have no free vertex.
+  std::vector<std::vector<int>> faces_of(mesh.num_vertices());
+  for (int f = 0; f < nf; ++f)
+    for (int i = 0; i < 3; ++i) faces_of[mesh.F(f, i)].push_back(f);
+  for (bool changed = true; changed;) {
+    changed = false;
+    std::vector<int> border(mesh.num_vertices(), 0);
+    for (int e = 0; e < mesh.num_edges(); ++e) {
+      const int f0 = mesh.EF(e, 0), f1 = mesh.EF(e, 1);
+      if ((f0 >= 0 && in[f0]) + (f1 >= 0 && in[f1]) != 1) continue;
+      ++border[mesh.EV(e, 0)];
+      ++border[mesh.EV(e, 1)];
+    }
+    for (int v = 0; v < mesh.num_vertices(); ++v)
+      if (border[v] > 2)
+        for (int f : faces_of[v])
+          if (!in[f]) in[f] = changed = true;
+  }
   Region r;
   std::vector<int> local(mesh.num_vertices(), -1);
   std::vector<int> F;
-  for (int f = 0; f < mesh.num_faces(); ++f) {
+  for (int f = 0; f < nf; ++f) {
+    if (!in[f]) continue;
     int nearest = rings + 3;
     for (int i = 0; i < 3; ++i) nearest = std::min(nearest, d[mesh.F(f, i)]);
-    if (nearest > rings + 2) continue;
     if (nearest <= rings) ++r.region_faces;
     r.face.push_back(f);
     for (int i = 0; i < 3; ++i) {
@@ -88,7 +112,7 @@ Region make_region(const TriMesh& mesh, const std::vector<std::vector<int>>& adj
   for (size_t i = 0; i < r.vertex.size(); ++i) V.row(i) = mesh.V.row(r.vertex[i]);
   const MatXi Fm = Eigen::Map<const Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>>(
       F.data(), static_cast<Eigen::Index>(r.face.size()), 3);
-  r.mesh = make_tri_mesh(V, Fm, "fold repair region");  // may throw (a non-manifold vertex)
+  r.mesh = make_tri_mesh(V, Fm, "fold repair region");
   return r;
 }
 
@@ -214,6 +238,7 @@ DeformResult repair_folds_locally(const TriMesh& mesh, const FrameField& field,
   rep = LocalRepairReport{};
   detail::check_mesh(mesh, "repair_folds_locally");
   detail::check_positions(mesh, folded.V, "repair_folds_locally", "folded.V");
+  detail::check_field(mesh, field, "repair_folds_locally");
   options.validate();
   for (size_t i = 0; i < weighted_faces.size(); ++i)
     if (weighted_faces[i] < 0 || weighted_faces[i] >= mesh.num_faces())
@@ -239,11 +264,13 @@ DeformResult repair_folds_locally(const TriMesh& mesh, const FrameField& field,
   MatXd P(mesh.num_vertices(), 3);
   for (int v = 0; v < mesh.num_vertices(); ++v) P.row(v) = vertex_of(folded.V, v).transpose();
   // Untangle: the smallest region (2, 4, 8, ... rings) whose fold-free solve from a
-  // similarity of its rest shape folds nothing. Polish: from that result (which is
-  // fold-free, so no untangling is needed), regions twice as wide held at it, until E_d
-  // is no worse than that of `folded` (a region just wide enough to untangle a fold
-  // leaves its faces strained) or the region reaches a quarter of the faces; the best
-  // result is kept.
+  // similarity of its rest shape folds nothing. Then, until E_d is no worse than that of
+  // `folded` (a region just wide enough to untangle a fold leaves its faces strained),
+  // regions twice as wide, each solved both from the best result so far (which is
+  // fold-free, so no untangling is needed) and untangled afresh (which may find a
+  // better arrangement about the fold than the one the barriers hold the first in);
+  // the best result is kept, and the growth stops when a wider region gains nothing or
+  // reaches a quarter of the faces.
   const double folded_error = deformation_error(mesh, P, field);
   double best_error = std::numeric_limits<double>::infinity();
   for (int rings = 2; rings <= 64 && best_error > folded_error; rings *= 2) {
@@ -251,22 +278,33 @@ DeformResult repair_folds_locally(const TriMesh& mesh, const FrameField& field,
     try {
       r = make_region(mesh, adjacency, seeds, rings);
     } catch (const InvalidInput&) {
-      continue;  // a non-manifold vertex where two parts of the region touch: grow
+      continue;  // a sub-mesh make_tri_mesh refuses: grow
     }
-    if (4 * r.region_faces > mesh.num_faces()) break;
+    if (4 * r.region_faces > mesh.num_faces()) break;  // the whole mesh is cheaper
     ++rep.attempts;
-    MatXd Q;
-    if (!repair_region(mesh, field, weighted_faces, options, r, !rep.repaired, P, Q,
-                       rep.iterations))
-      continue;
-    const double e = deformation_error(mesh, Q, field);
-    if (!(e < best_error)) break;  // a wider region gains nothing more
-    best_error = e;
-    P.swap(Q);
-    rep.repaired = true;
-    rep.rings = rings;
-    rep.region_faces = r.region_faces;
-    rep.free_vertices = r.free_count;
+    bool gained = false;
+    MatXd best;
+    for (const bool untangle : {false, true}) {
+      if (!untangle && !rep.repaired) continue;
+      MatXd Q;
+      if (!repair_region(mesh, field, weighted_faces, options, r, untangle, P, Q,
+                         rep.iterations))
+        continue;
+      const double e = deformation_error(mesh, Q, field);
+      if (!(e < best_error)) continue;
+      best_error = e;
+      best.swap(Q);
+      gained = true;
+      rep.rings = rings;
+      rep.region_faces = r.region_faces;
+      rep.free_vertices = r.free_count;
+    }
+    if (gained) {
+      P.swap(best);
+      rep.repaired = true;
+    } else if (rep.repaired) {
+      break;  // a wider region gains nothing more
+    }
   }
   if (!rep.repaired) return folded;
   DeformResult out;
