@@ -5,7 +5,8 @@
 #     framequad --curvature --field-only over every mesh of MESH_DIR, once per setting: a
 #     table of flipped triangles, folded edges, E_d, status, iterations and deformation
 #     wall time (--stats timings.deform), with the ratios of E_d and time to the first
-#     setting (the baseline). A run that fails (exit != 0, e.g. no curved face) or times
+#     setting (the baseline), and what the default's fold repair solved again (the faces
+#     of its region, "whole mesh", or - where nothing folded). A run that fails (exit != 0, e.g. no curved face) or times
 #     out is shown as such.
 #   bench/surface_folds/surface_folds.sh --target [FRAMEQUAD] [DATA_DIR] -- "FLAGS A" ...
 #     bumpy_cube with the reference constraints (DATA_DIR/fields, DATA.md): for growing N,
@@ -57,7 +58,7 @@ fi
 
 dir=${args[1]:-$here/../shared/data/meshes}
 runs=${RUNS:-1}
-printf '%-20s %-16s %7s %6s %7s %8s %-14s %6s %8s %6s %6s\n' mesh setting faces flips folded E_d status iters deform_s E_d/b t/b
+printf '%-20s %-16s %7s %6s %7s %8s %-14s %6s %8s %6s %6s %s\n' mesh setting faces flips folded E_d status iters deform_s E_d/b t/b repair
 for mesh in "$dir"/*.off "$dir"/*.obj "$dir"/*.ply; do
   [ -f "$mesh" ] || continue
   name=$(basename "$mesh")
@@ -78,9 +79,10 @@ for mesh in "$dir"/*.off "$dir"/*.obj "$dir"/*.ply; do
         fail[$i]="$why: $(head -c 80 "$tmp/log" | tr '\n' ' ')"
         continue
       fi
-      read -r faces flips folded ed status iters t < <(jq -r \
-        '[.faces, .flipped_triangles, (.folded_edges // "-"), .E_d, (.status // "-"), .iterations, .timings.deform] | @tsv' "$out")
-      row[$i]="$faces $flips $folded $ed $status $iters"
+      read -r faces flips folded ed status iters t repair < <(jq -r \
+        '[.faces, .flipped_triangles, (.folded_edges // "-"), .E_d, (.status // "-"), .iterations, .timings.deform,
+          (if .fold_repair == null then "-" elif .fold_repair.local then "\(.fold_repair.region_faces)_faces" else "whole_mesh" end)] | @tsv' "$out")
+      row[$i]="$faces $flips $folded $ed $status $iters $repair"
       if [ -z "${best[$i]:-}" ] || awk -v a="$t" -v b="${best[$i]}" 'BEGIN { exit !(a < b) }'; then
         best[$i]=$t
       fi
@@ -93,12 +95,12 @@ for mesh in "$dir"/*.off "$dir"/*.obj "$dir"/*.ply; do
       printf '%-20s %-16s %s\n' "$name" "$label" "${fail[$i]}"
       continue
     fi
-    read -r faces flips folded ed status iters <<<"${row[$i]}"
+    read -r faces flips folded ed status iters repair <<<"${row[$i]}"
     t=${best[$i]}
     if [ -z "$base_e" ]; then base_e=$ed; base_t=$t; fi
-    printf '%-20s %-16s %7d %6d %7s %8.5f %-14s %6d %8.2f %6s %6s\n' "$name" "$label" "$faces" \
+    printf '%-20s %-16s %7d %6d %7s %8.5f %-14s %6d %8.2f %6s %6s %s\n' "$name" "$label" "$faces" \
       "$flips" "$folded" "$ed" "$status" "$iters" "$t" "$(ratio "$ed" "$base_e" "%.3f")" \
-      "$(ratio "$t" "$base_t" "%.2f")"
+      "$(ratio "$t" "$base_t" "%.2f")" "${repair//_/ }"
   done
   unset best row fail
 done

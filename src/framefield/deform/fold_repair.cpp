@@ -307,15 +307,14 @@ DeformResult repair_folds_locally(const TriMesh& mesh, const FrameField& field,
     }
   }
   if (!rep.repaired) return folded;
-  DeformResult out;
-  out.V = P;
+  DeformResult out = folded;  // its status and initial energy
+  out.energy.clear();
+  out.accelerated_steps = out.refactorisations = 0;
   out.iterations = rep.iterations;
-  out.status = folded.status;
-  out.converged = folded.converged;
-  out.initial_energy = folded.initial_energy;
   out.E_d = deformation_error(mesh, P, field);
   out.flipped_triangles = count_flipped_triangles(mesh, P);
   out.folded_edges = count_folded_edges(mesh, P);
+  out.V.swap(P);
   return out;
 }
 

@@ -6,8 +6,9 @@
 /// of every flipped face and folded edge are solved again fold-free (DeformOptions::
 /// prevent_flips) with the surroundings held where they are, on a sub-mesh that carries
 /// exactly the terms of the full energy that move (docs/deformation.md, "Local fold
-/// repair"). The region grows while the repair fails; past a quarter of the faces it
-/// gives up, and the caller solves the whole mesh fold-free instead.
+/// repair"). The region grows while the repair fails or leaves E_d above the folded
+/// result's; past a quarter of the faces it stops, and where nothing was repaired by
+/// then the caller solves the whole mesh fold-free instead.
 
 #include <vector>
 
@@ -33,9 +34,10 @@ std::vector<int> folded_faces(const TriMesh& mesh, const MatXd& V);
 
 /// Repairs `folded` (a deformation of `mesh` towards `field` with the same
 /// `weighted_faces` and `options`, no pins, e.g. the local/global result) where it flips
-/// or folds: returns a result equal to folded.V outside the repaired region, with
-/// E_d, flipped_triangles and folded_edges counted afresh on the whole mesh, the status
-/// of `folded` and `iterations` those of the fold-free solves. If no region up to a
+/// or folds: returns a result equal to folded.V outside the repaired region (the best
+/// fold-free attempt by E_d), with E_d, flipped_triangles and folded_edges counted
+/// afresh on the whole mesh, the status of `folded` and `iterations` those of the
+/// fold-free solves. If no region up to a
 /// quarter of the mesh's faces can be repaired, returns `folded` unchanged with
 /// report->repaired false. A planar mesh, or one `folded` does not fold, is returned
 /// unchanged (repaired true when nothing folds).
