@@ -3,6 +3,7 @@ find_package(nlohmann_json 3 REQUIRED)
 framefield_add_module(field
   SOURCES
     frame_field_interpolation.cpp
+    frame_field_interpolation_moving.cpp
     detail/face_systems.cpp
     interpolation_options.cpp
     source_options.cpp

@@ -13,6 +13,7 @@
 #include "framefield/core/sparse_solver.h"
 #include "framefield/core/topology.h"
 #include "framefield/field/detail/face_systems.h"
+#include "framefield/field/detail/interpolation_values.h"
 
 namespace framefield {
 namespace {
@@ -369,12 +370,33 @@ FrameField FrameFieldInterpolator::interpolate(const std::vector<Mat2>& frames) 
     throw InvalidInput(std::string(fn) + ": " + std::to_string(frames.size()) +
                        " frames for " + std::to_string(nc) + " constrained faces");
   const int nf = m.num_faces;
-  const double r2 = std::sqrt(2.0);
-  VecXc u(nc), z(nc);
-  VecXd t(nc);
   FrameField field;
-  field.theta.resize(nf);
-  field.W.resize(nf, 3);
+  const detail::ConstraintValues v = detail::constraint_values(fn, m.faces, frames, nf, field);
+  for (int f = 0; f < nf; ++f)
+    if (m.ff.index[f] < 0 && !m.ff.constrained_comp[m.ff.comp[f]])
+      field.theta(f) = wrap_positive(0.25 * std::arg(m.smoothest(f)), 0.5 * kPi);
+  if (m.ff.count == 0) return field;
+  const VecXc x = m.cross.solve(m.rhs(v.u, [](double k) { return std::polar(1.0, 4.0 * k); }));
+  const VecXd tt = m.scalar.solve(m.rhs(v.t, [](double) { return 1.0; }));
+  const VecXc zz =
+      m.connection.solve(m.rhs(v.z, [](double k) { return std::polar(1.0, 2.0 * k); }));
+  detail::store_solution(m.ff.index, x, tt, zz, field);
+  return field;
+}
+
+namespace detail {
+
+ConstraintValues constraint_values(const char* fn, const std::vector<int>& faces,
+                                   const std::vector<Mat2>& frames, int num_faces,
+                                   FrameField& field) {
+  const size_t nc = faces.size();
+  const double r2 = std::sqrt(2.0);
+  ConstraintValues v;
+  v.u.resize(nc);
+  v.z.resize(nc);
+  v.t.resize(nc);
+  field.theta.resize(num_faces);
+  field.W.resize(num_faces, 3);
   field.W.col(0).setOnes();  // faces of unconstrained components: W = I
   field.W.col(1).setZero();
   field.W.col(2).setOnes();
@@ -384,30 +406,31 @@ FrameField FrameFieldInterpolator::interpolate(const std::vector<Mat2>& frames) 
       ct = decompose_frame(frames[i]);
     } catch (const InvalidInput& e) {
       throw InvalidInput(std::string(fn) + ": frame " + std::to_string(i) + " (face " +
-                         std::to_string(m.faces[i]) + "): " + e.what());
+                         std::to_string(faces[i]) + "): " + e.what());
     }
-    const int f = m.faces[i];
+    const int f = faces[i];
     const double a = ct.W(0, 0), b = ct.W(0, 1), c = ct.W(1, 1);
     field.theta(f) = wrap_positive(ct.theta, 0.5 * kPi);
     field.W.row(f) << a, b, c;
-    u(i) = std::polar(1.0, 4.0 * ct.theta);
-    t(i) = (a + c) / r2;
-    z(i) = Complex((a - c) / r2, r2 * b);
+    v.u(i) = std::polar(1.0, 4.0 * ct.theta);
+    v.t(i) = (a + c) / r2;
+    v.z(i) = Complex((a - c) / r2, r2 * b);
   }
-  for (int f = 0; f < nf; ++f)
-    if (m.ff.index[f] < 0 && !m.ff.constrained_comp[m.ff.comp[f]])
-      field.theta(f) = wrap_positive(0.25 * std::arg(m.smoothest(f)), 0.5 * kPi);
-  if (m.ff.count == 0) return field;
-  const VecXc x = m.cross.solve(m.rhs(u, [](double k) { return std::polar(1.0, 4.0 * k); }));
-  const VecXd tt = m.scalar.solve(m.rhs(t, [](double) { return 1.0; }));
-  const VecXc zz = m.connection.solve(m.rhs(z, [](double k) { return std::polar(1.0, 2.0 * k); }));
-  for (int f = 0; f < nf; ++f) {
-    const int i = m.ff.index[f];
-    if (i < 0) continue;
-    field.theta(f) = wrap_positive(0.25 * std::arg(x(i)), 0.5 * kPi);
-    field.W.row(f) << (tt(i) + zz(i).real()) / r2, zz(i).imag() / r2, (tt(i) - zz(i).real()) / r2;
-  }
-  return field;
+  return v;
 }
+
+void store_solution(const std::vector<int>& index, const Eigen::VectorXcd& x, const VecXd& t,
+                    const Eigen::VectorXcd& z, FrameField& field) {
+  const double r2 = std::sqrt(2.0);
+  for (size_t f = 0; f < index.size(); ++f) {
+    const int i = index[f];
+    if (i < 0) continue;
+    const Eigen::Index r = static_cast<Eigen::Index>(f);
+    field.theta(r) = wrap_positive(0.25 * std::arg(x(i)), 0.5 * kPi);
+    field.W.row(r) << (t(i) + z(i).real()) / r2, z(i).imag() / r2, (t(i) - z(i).real()) / r2;
+  }
+}
+
+}  // namespace detail
 
 }  // namespace framefield

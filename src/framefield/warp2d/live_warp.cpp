@@ -12,6 +12,7 @@
 
 #include "framefield/core/error.h"
 #include "framefield/field/frame_field_interpolation.h"
+#include "framefield/field/frame_field_interpolation_moving.h"
 #include "framefield/warp2d/detail/accuracy_rounds.h"
 
 namespace framefield {
@@ -83,6 +84,10 @@ struct LiveWarp::Impl {
   /// The interpolation factored for the constrained faces of the last solve on `mesh`:
   /// while a drag changes only values, the field costs one back-substitution.
   std::unique_ptr<FrameFieldInterpolator> interpolator;
+  /// A drag that moves the constrained faces: one pattern for every set of faces on
+  /// `mesh`, so the preview's field costs a numeric refactorisation (commits use
+  /// `interpolator`, the batch path).
+  std::unique_ptr<MovingFrameFieldInterpolator> moving;
   MatXd positions;  // the last deformed positions on `mesh`
   std::uint64_t solving = 0;
   int iterations = 0;
@@ -160,6 +165,7 @@ struct LiveWarp::Impl {
         deformer.reset();
         deformer_key.reset();
         interpolator.reset();
+        moving.reset();
         fresh = true;
       };
       if (!mesh || request.edit == LiveEdit::commit) {
@@ -182,10 +188,17 @@ struct LiveWarp::Impl {
         r->field = identity_frame_field(mesh->num_faces());
       } else {
         const FrameConstraints fc = frame_constraints_from_stretch(*mesh, stretch);
-        if (!interpolator || interpolator->faces() != fc.faces)
+        if (interpolator && interpolator->faces() == fc.faces) {
+          r->field = interpolator->interpolate(fc.frames);
+        } else if (request.edit == LiveEdit::drag) {
+          if (!moving)
+            moving = std::make_unique<MovingFrameFieldInterpolator>(mesh, options.warp.interpolation);
+          r->field = moving->interpolate(fc);
+        } else {
           interpolator =
               std::make_unique<FrameFieldInterpolator>(*mesh, fc.faces, options.warp.interpolation);
-        r->field = interpolator->interpolate(fc.frames);
+          r->field = interpolator->interpolate(fc.frames);
+        }
       }
 
       // Deformer (as solve_warp: user pins first, then the border's, each vertex once).

@@ -15,6 +15,11 @@
 ///   fidelity weights stay on the faces of the last commit, so the preview costs no
 ///   refactorisation); the commit then re-weights (a numeric refactorisation) or, on a
 ///   new mesh, builds it afresh;
+/// * the field's interpolation is kept while the constrained faces stay the same (new
+///   values cost one back-substitution); a drag that moves them (a region's centre) is
+///   interpolated by MovingFrameFieldInterpolator, whose one pattern serves every set of
+///   faces on the mesh (a numeric refactorisation per step, the same field to rounding);
+///   a commit interpolates for its faces as solve_warp does;
 /// * a drag's solve is published as a preview after LiveWarpOptions::drag_iterations
 ///   iterations; once no newer request waits, the worker goes on from that preview to
 ///   the deformation's stopping rule and publishes the result again under the same
