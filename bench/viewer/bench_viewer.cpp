@@ -8,6 +8,10 @@
 //    refinements of a capped preview are counted apart) and the latency from an
 //    event to the first result that includes it, against the baseline of a whole
 //    solve_warp per event measured in the same run.
+//    Then the field alone for the same centre drag on the same mesh: a FrameFieldInterpolator
+//    built for each event's faces (the batch path) against one MovingFrameFieldInterpolator
+//    (a numeric refactorisation per event), per-event median times and the largest
+//    difference of the two fields.
 // 2. The window (if xvfb-run is installed): frameview under Xvfb with Mesa's software
 //    OpenGL replays the same drag from a script, one event a frame; printed are the
 //    frames, the results shown per second and the latency from event to drawn frame.
@@ -29,6 +33,8 @@
 #include <thread>
 #include <vector>
 
+#include "framefield/core/frame.h"
+#include "framefield/field/frame_field_interpolation_moving.h"
 #include "framefield/imageio/image_io.h"
 #include "framefield/warp2d/live_warp.h"
 #include "frameview_scene.h"
@@ -142,6 +148,51 @@ double load_average() {
   return l;
 }
 
+/// Largest difference of two fields: cross angles modulo pi/2, tensor entries.
+double field_difference(const ff::FrameField& a, const ff::FrameField& b) {
+  double d = (a.W - b.W).cwiseAbs().maxCoeff();
+  for (int f = 0; f < a.size(); ++f)
+    d = std::max(d, std::abs(ff::wrap_centered(a.theta(f) - b.theta(f), 0.5 * ff::kPi)));
+  return d;
+}
+
+/// The field of each centre-drag event on one mesh: the batch interpolator built per event
+/// against the moving one.
+void field_per_event(const ff::TriMesh& mesh, const std::vector<ff::ConstraintSet>& events,
+                     double w, double h, const ff::InterpolationOptions& options) {
+  auto shared = std::make_shared<const ff::TriMesh>(mesh);
+  std::vector<ff::FrameConstraints> sets;
+  for (const ff::ConstraintSet& set : events)
+    sets.push_back(ff::frame_constraints_from_stretch(mesh, ff::assign_constraints(mesh, set, w, h)));
+  std::vector<double> batch, moving;  // wall seconds per event
+  double batch_cpu = 0.0, moving_cpu = 0.0, difference = 0.0;
+  auto t0 = Clock::now();
+  ff::MovingFrameFieldInterpolator interpolator(shared, options);
+  const double setup = since(t0);
+  for (const ff::FrameConstraints& c : sets) {
+    t0 = Clock::now();
+    double c0 = cpu_seconds();
+    const ff::FrameField a = ff::FrameFieldInterpolator(mesh, c.faces, options).interpolate(c.frames);
+    batch_cpu += cpu_seconds() - c0;
+    batch.push_back(since(t0));
+    t0 = Clock::now();
+    c0 = cpu_seconds();
+    const ff::FrameField b = interpolator.interpolate(c);
+    moving_cpu += cpu_seconds() - c0;
+    moving.push_back(since(t0));
+    difference = std::max(difference, field_difference(a, b));
+  }
+  const double n = double(sets.size());
+  std::printf("  field per centre-drag event (%zu events, %d refactorisations, %s): FrameFieldInterpolator "
+              "built per event %.1f ms wall (median), %.1f ms CPU (mean); MovingFrameFieldInterpolator "
+              "%.1f ms wall, %.1f ms CPU (%.1fx less CPU; set-up once %.1f ms wall); fields differ by at "
+              "most %.1e\n",
+              sets.size(), interpolator.refactorisations(),
+              interpolator.flat() ? "flat: one real system" : "three systems", 1000 * percentile(batch, 0.5),
+              1000 * batch_cpu / n, 1000 * percentile(moving, 0.5), 1000 * moving_cpu / n,
+              batch_cpu / std::max(1e-9, moving_cpu), 1000 * setup, difference);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -186,6 +237,8 @@ int main(int argc, char** argv) {
                   f.updates_per_second * baseline,
                   1000 * f.latency_median, 1000 * f.latency_p90, 1000 * f.cpu_per_update,
                   baseline_cpu / f.cpu_per_update, 1.0 / f.cpu_per_update);
+
+    field_per_event(fresh.mesh, centre, w, h, options.warp.interpolation);
 
     // The window, if a virtual display can be had.
     if (std::system("command -v xvfb-run > /dev/null 2>&1") != 0) {

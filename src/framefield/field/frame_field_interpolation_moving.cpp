@@ -14,6 +14,10 @@
 #include "framefield/field/detail/face_systems.h"
 #include "framefield/field/detail/interpolation_values.h"
 
+#ifdef FRAMEFIELD_HAVE_CHOLMOD
+#include <Eigen/CholmodSupport>
+#endif
+
 namespace framefield {
 namespace {
 
@@ -39,6 +43,80 @@ int entry_of(const SpMat& A, int row, int col) {
   return static_cast<int>(it - inner);
 }
 
+// One of the three systems: the pattern analysed once, refactored numerically per set.
+// CHOLMOD's simplicial LL^T where available: on this n x n complex system it factors in
+// about half the time of Eigen's simplicial one (measured on a 10k-face image mesh, see
+// docs/frame_field_interpolation.md).
+template <class Scalar>
+class Refactored {
+ public:
+  using Mat = Eigen::SparseMatrix<Scalar>;
+  using Vec = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+
+  Refactored() {
+#ifdef FRAMEFIELD_HAVE_CHOLMOD
+    llt_.cholmod().print = 0;  // the library never prints
+#endif
+  }
+
+  void factor(const Mat& A, const char* what) {
+    what_ = what;
+    if (!analysed_) {
+      llt_.analyzePattern(A);
+      analysed_ = true;
+    }
+    llt_.factorize(A);
+    if (llt_.info() != Eigen::Success)
+      throw SolverError(std::string(what) + ": Cholesky factorisation failed (matrix not positive definite)");
+  }
+
+  template <class B>
+  B solve(const B& b) const {
+    B x = llt_.solve(b);
+    if (llt_.info() != Eigen::Success || !x.allFinite())
+      throw SolverError(what_ + ": triangular solve failed");
+    return x;
+  }
+
+ private:
+#ifdef FRAMEFIELD_HAVE_CHOLMOD
+  Eigen::CholmodSimplicialLLT<Mat, Eigen::Lower> llt_;
+#else
+  Eigen::SimplicialLLT<Mat, Eigen::Lower, Eigen::NaturalOrdering<int>> llt_;
+#endif
+  bool analysed_ = false;
+  std::string what_;
+};
+
+// A gauge angle g per unknown with k_e = g_i0 - g_i1 (mod 2 pi) on every edge, by a
+// breadth-first walk of the face graph; false if an edge closes a loop with holonomy
+// (a curved surface).
+bool flat_gauge(int n, const std::vector<Edge>& edges, VecXd& g) {
+  std::vector<std::vector<std::pair<int, double>>> next(n);  // neighbour, g_nb - g_this
+  for (const Edge& e : edges) {
+    next[e.i0].push_back({e.i1, -e.angle});
+    next[e.i1].push_back({e.i0, e.angle});
+  }
+  g = VecXd::Zero(n);
+  std::vector<char> seen(n, 0);
+  std::vector<int> queue;
+  for (int root = 0; root < n; ++root) {
+    if (seen[root]) continue;
+    seen[root] = 1;
+    queue.assign(1, root);
+    for (size_t q = 0; q < queue.size(); ++q)
+      for (const auto& [j, step] : next[queue[q]])
+        if (!seen[j]) {
+          seen[j] = 1;
+          g(j) = g(queue[q]) + step;
+          queue.push_back(j);
+        }
+  }
+  for (const Edge& e : edges)
+    if (std::abs(wrap_centered(e.angle - (g(e.i0) - g(e.i1)), 2.0 * kPi)) > 1e-9) return false;
+  return true;
+}
+
 Complex cross_rotation(double k) { return std::polar(1.0, 4.0 * k); }
 Complex tensor_rotation(double k) { return std::polar(1.0, 2.0 * k); }
 
@@ -55,8 +133,14 @@ struct MovingFrameFieldInterpolator::Impl {
   VecXd degree;                 // per unknown: sum of the weights of its edges
   SpMat scalar_A;               // the fixed pattern (lower triangle), values per set
   SpMatC cross_A, connection_A;
-  detail::PreorderedCholesky<Complex> cross, connection;
-  detail::PreorderedCholesky<double> scalar;
+  Refactored<Complex> cross, connection;
+  Refactored<double> scalar;
+  // A flat connection (a planar mesh): transport k_e = g_f0 - g_f1 (mod 2 pi) for a gauge
+  // angle g per face, so the rotations exp(i n k_e) are d_f0 conj(d_f1) with
+  // d_f = exp(i n g_f): both complex systems are D L D^* with L the scalar one, and one
+  // real factorisation serves the three.
+  bool flat = false;
+  VecXd gauge;              // per unknown: g
   std::vector<char> fixed;  // per unknown, for the current factorisation
   bool factored = false;
   int refactorisations = 0;
@@ -89,6 +173,12 @@ struct MovingFrameFieldInterpolator::Impl {
       s[p] = -e.weight;
       c[p] = -e.weight * (lower ? rc : std::conj(rc));
       z[p] = -e.weight * (lower ? rz : std::conj(rz));
+    }
+    if (flat) {
+      scalar.factor(scalar_A, "smooth_cross_field system");
+      factored = true;
+      ++refactorisations;
+      return;
     }
     std::future<void> tensor = std::async(std::launch::async, [&] {
       connection.factor(connection_A, "harmonic_tensor_field system");
@@ -159,6 +249,7 @@ MovingFrameFieldInterpolator::MovingFrameFieldInterpolator(std::shared_ptr<const
     m.degree(i1) += m.all.w(e);
     t.emplace_back(std::max(i0, i1), std::min(i0, i1), 1.0);
   }
+  m.flat = flat_gauge(n, m.edges, m.gauge);
   m.scalar_A.resize(n, n);
   m.scalar_A.setFromTriplets(t.begin(), t.end());
   m.scalar_A.makeCompressed();
@@ -177,6 +268,7 @@ MovingFrameFieldInterpolator& MovingFrameFieldInterpolator::operator=(
     MovingFrameFieldInterpolator&&) noexcept = default;
 
 int MovingFrameFieldInterpolator::refactorisations() const { return impl_->refactorisations; }
+bool MovingFrameFieldInterpolator::flat() const { return impl_->flat; }
 
 FrameField MovingFrameFieldInterpolator::interpolate(const FrameConstraints& constraints) {
   const char* fn = "MovingFrameFieldInterpolator::interpolate";
@@ -222,9 +314,33 @@ FrameField MovingFrameFieldInterpolator::interpolate(const FrameConstraints& con
     was = now;
   }
   if (!same) m.refactor();
-  const VecXc x = m.cross.solve(m.rhs(v.u, slot, cross_rotation));
-  const VecXd t = m.scalar.solve(m.rhs(v.t, slot, [](double) { return 1.0; }));
-  const VecXc z = m.connection.solve(m.rhs(v.z, slot, tensor_rotation));
+  const auto one = [](double) { return 1.0; };
+  VecXc x, z;
+  VecXd t;
+  if (m.flat) {
+    // In the gauge y = conj(d) x the complex systems are the real one: five real solves.
+    VecXc yu(nc), yz(nc);
+    for (size_t i = 0; i < nc; ++i) {
+      const double g = m.gauge(m.all.index[constraints.faces[i]]);
+      yu(i) = std::polar(1.0, -4.0 * g) * v.u(i);
+      yz(i) = std::polar(1.0, -2.0 * g) * v.z(i);
+    }
+    const VecXc bu = m.rhs(yu, slot, one), bz = m.rhs(yz, slot, one);
+    Eigen::MatrixXd B(m.all.count, 5);
+    B << m.rhs(v.t, slot, one), bu.real(), bu.imag(), bz.real(), bz.imag();
+    const Eigen::MatrixXd Y = m.scalar.solve(B);
+    t = Y.col(0);
+    x.resize(m.all.count);
+    z.resize(m.all.count);
+    for (int i = 0; i < m.all.count; ++i) {
+      x(i) = std::polar(1.0, 4.0 * m.gauge(i)) * Complex(Y(i, 1), Y(i, 2));
+      z(i) = std::polar(1.0, 2.0 * m.gauge(i)) * Complex(Y(i, 3), Y(i, 4));
+    }
+  } else {
+    x = m.cross.solve(m.rhs(v.u, slot, cross_rotation));
+    t = m.scalar.solve(m.rhs(v.t, slot, one));
+    z = m.connection.solve(m.rhs(v.z, slot, tensor_rotation));
+  }
   std::vector<int> free_index(M.num_faces(), -1);
   for (int f = 0; f < M.num_faces(); ++f)
     if (slot[f] < 0) free_index[f] = m.all.index[f];

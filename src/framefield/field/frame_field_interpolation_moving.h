@@ -44,6 +44,11 @@ class MovingFrameFieldInterpolator {
   /// Numeric factorisations done so far (each counts the three systems once).
   int refactorisations() const;
 
+  /// True when the mesh's connection is flat (every planar mesh): the transport across
+  /// each edge is then a difference of per-face angles, the two complex systems are the
+  /// real scalar one in that gauge, and a moved set costs one real factorisation.
+  bool flat() const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
