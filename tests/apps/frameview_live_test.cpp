@@ -3,9 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 #include <utility>
 
+#include "framefield/core/frame.h"
+#include "framefield/field/frame_field_interpolation.h"
 #include "framefield/warp2d/live_warp.h"
 #include "frameview_scene.h"
 
@@ -102,6 +105,38 @@ TEST(LiveWarp, ValuesReuseTheMeshAndTheDeformerAndOutlinesRetriangulateOnCommit)
   const auto again = solve(live, disk(130, 90, 35, 1.7, 1.3), ff::LiveEdit::commit);
   EXPECT_FALSE(again->retriangulated);
   EXPECT_FALSE(again->refactored);
+}
+
+// Issue 9: a drag that moves the constrained faces is interpolated on one pattern for all
+// sets of faces (MovingFrameFieldInterpolator): each preview's field is the batch
+// interpolation of its faces on the kept mesh to rounding, and the release is exactly
+// framewarp's solution.
+TEST(LiveWarp, ADraggedCentreInterpolatesAsTheBatchPathAndTheReleaseIsFramewarps) {
+  const ff::LiveWarpOptions o = small_options();
+  ff::LiveWarp live(kW, kH, o);
+  const auto first = solve(live, disk(100, 80, 35, 1.5, 1.3), ff::LiveEdit::commit);
+  ff::ConstraintSet set;
+  for (int step = 1; step <= 3; ++step) {
+    set = disk(100 + 12 * step, 80 + 5 * step, 35, 1.5, 1.3);
+    const auto r = solve(live, set, ff::LiveEdit::drag);
+    ASSERT_TRUE(r->error.empty()) << r->error;
+    ASSERT_EQ(r->mesh, first->mesh);
+    const ff::FrameConstraints c = ff::frame_constraints_from_stretch(
+        *r->mesh, ff::assign_constraints(*r->mesh, set, kW, kH));
+    const ff::FrameField batch = ff::interpolate_frame_field(*r->mesh, c, o.warp.interpolation);
+    EXPECT_LT((r->field.W - batch.W).cwiseAbs().maxCoeff(), 1e-9) << "step " << step;
+    for (int f = 0; f < batch.size(); ++f)
+      ASSERT_LT(std::abs(ff::wrap_centered(r->field.theta(f) - batch.theta(f), 0.5 * ff::kPi)), 1e-9)
+          << "step " << step << ", face " << f;
+  }
+  const auto released = solve(live, set, ff::LiveEdit::commit);
+  ASSERT_TRUE(released->error.empty()) << released->error;
+  EXPECT_TRUE(released->retriangulated);
+  const ff::WarpSolution s = ff::solve_warp(kW, kH, set, o.warp);
+  ASSERT_EQ(released->mesh->F, s.mesh.F);
+  EXPECT_EQ(released->field.theta, s.field.theta);
+  EXPECT_EQ(released->field.W, s.field.W);
+  EXPECT_EQ(released->deformed, s.deformation.V);
 }
 
 TEST(LiveWarp, AMovedPolygonVertexKeepsTheMeshUntilTheRelease) {
