@@ -432,6 +432,14 @@ void App::print_listing() {
   std::fflush(stdout);
 }
 
+void App::print_rows() {
+  if (!dialog_.take_rows_changed() || !print_view_) return;
+  const auto& rows = dialog_.row_centres();
+  for (size_t i = 0; i < rows.size() && i < dialog_.entries().size(); ++i)
+    std::printf("dialog-row %s %.1f %.1f\n", dialog_.entries()[i].name.c_str(), rows[i].first, rows[i].second);
+  std::fflush(stdout);
+}
+
 bool App::frame_due(bool input) const {
   if (input || quiet_frames_ < kFramesAfterChange || !pending_screenshot_.empty()) return true;
   if (live_ && live_->latest() != shown_) return true;
@@ -467,6 +475,7 @@ bool App::frame(bool input) {
   draw_overlays();
   draw_panel();
   const std::string chosen = dialog_.draw(float(window_w_), float(window_h_));
+  print_rows();
   if (!chosen.empty() && open(chosen)) dialog_.hide();
   print_listing();
   ImGui::Render();

@@ -100,6 +100,9 @@ class App {
   void take_results();
   void upload_meshes();
   void print_listing();
+  /// With --print-view: "dialog-row NAME X Y" (window pixels) for every entry of the Open
+  /// dialog whenever its rows are drawn somewhere new (for tests that click them).
+  void print_rows();
   // panel.cpp: drawing
   void draw_scene();
   void draw_overlays();

@@ -100,6 +100,12 @@ std::string OpenDialog::pick(const std::string& name) {
   return {};
 }
 
+bool OpenDialog::take_rows_changed() {
+  const bool changed = rows_changed_;
+  rows_changed_ = false;
+  return changed;
+}
+
 bool OpenDialog::take_listing_changed() {
   const bool changed = listing_changed_;
   listing_changed_ = false;
@@ -130,10 +136,15 @@ std::string OpenDialog::draw(float width, float height) {
   }
   ImGui::BeginChild("entries", ImVec2(0.0f, -ImGui::GetFrameHeightWithSpacing()), true);
   std::string enter_dir;
+  std::vector<std::pair<float, float>> rows;
   for (int i = 0; i < static_cast<int>(entries_.size()); ++i) {
     const Entry& e = entries_[i];
     const std::string label = e.directory ? e.name + "/" : e.name;
-    if (ImGui::Selectable(label.c_str(), i == selected_, ImGuiSelectableFlags_AllowDoubleClick)) {
+    const bool clicked =
+        ImGui::Selectable(label.c_str(), i == selected_, ImGuiSelectableFlags_AllowDoubleClick);
+    const ImVec2 lo = ImGui::GetItemRectMin(), hi = ImGui::GetItemRectMax();
+    rows.emplace_back(0.5f * (lo.x + hi.x), 0.5f * (lo.y + hi.y));
+    if (clicked) {
       selected_ = i;
       if (e.directory)
         enter_dir = e.name;
@@ -142,6 +153,10 @@ std::string OpenDialog::draw(float width, float height) {
     }
   }
   ImGui::EndChild();
+  if (rows != rows_) {
+    rows_ = std::move(rows);
+    rows_changed_ = true;
+  }
   const bool can_open = selected_ >= 0 && selected_ < static_cast<int>(entries_.size()) &&
                         !entries_[selected_].directory;
   if (ImGui::Button("Open") && can_open) chosen = (fs::path(directory_) / entries_[selected_].name).string();

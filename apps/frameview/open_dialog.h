@@ -8,6 +8,7 @@
 /// not listed) is a message, never an exception out of draw().
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace framefield::view {
@@ -48,6 +49,12 @@ class OpenDialog {
   /// file the person chose this frame, or "".
   std::string draw(float width, float height);
 
+  /// Where the last draw() put each entry's row: its centre in window pixels, in the
+  /// order of entries() (empty before the first draw of a listing).
+  const std::vector<std::pair<float, float>>& row_centres() const { return rows_; }
+  /// True once per change of row_centres() (a new listing drawn, a scroll).
+  bool take_rows_changed();
+
   /// True for the names the filter `images` lets through (by extension, any case).
   static bool is_image_name(const std::string& name);
   static bool is_json_name(const std::string& name);
@@ -61,6 +68,8 @@ class OpenDialog {
   std::vector<Entry> entries_;
   int selected_ = -1;
   bool listing_changed_ = false;
+  std::vector<std::pair<float, float>> rows_;
+  bool rows_changed_ = false;
 };
 
 }  // namespace framefield::view

@@ -199,3 +199,50 @@ TEST(FrameviewOverlay, TheOpenDialogListsFiltersEntersAndOpens) {
   EXPECT_NE(b.err.find("pick: the Open dialog lists no 'notes.txt' in '" + pics + "'"), std::string::npos)
       << b.err;
 }
+
+// Issue 9: a real double click (xdotool, two clicks of the left button on the row) in the
+// Open dialog opens the file: the viewer starts without one, lists its directory, and
+// after the double click on the image's row shows the image.
+TEST(FrameviewOverlay, ARealDoubleClickInTheOpenDialogOpensTheImage) {
+  Xvfb x;
+  if (!x.ok()) GTEST_SKIP() << "no display server: " << x.why();
+  if (!on_path("xdotool")) GTEST_SKIP() << "xdotool is not installed (scripts/setup.sh installs it)";
+  const fs::path root = fs::absolute(unique_name("double_click"));
+  fs::remove_all(root);
+  fs::create_directories(root / "sub");
+  fs::copy_file(kFrameviewImage, root / "astronaut.png");
+  MouseSession m(x, "", root.string());
+  const std::string& out = m.out_file();
+  ASSERT_TRUE(m.wait_for(out, "dialog-row astronaut.png", 1)) << m.out() << m.err();
+  EXPECT_EQ(m.view().s, 0.0) << "an image was shown before the double click";
+  // The row's centre, as the dialog drew it (window pixels).
+  float rx = -1.0f, ry = -1.0f;
+  std::istringstream lines(m.out());
+  for (std::string line; std::getline(lines, line);) {
+    std::istringstream words(line);
+    std::string tag, name;
+    float px = 0.0f, py = 0.0f;
+    if (words >> tag >> name >> px >> py && tag == "dialog-row" && name == "astronaut.png")
+      rx = px, ry = py;
+  }
+  ASSERT_GT(rx, 0.0f) << m.out();
+  const std::string at = std::to_string(std::lround(rx)) + " " + std::to_string(std::lround(ry));
+  // One click only selects the row (ImGui needs the two clicks in separate frames within
+  // 0.3 s; a machine too loaded for that gets a few more tries, each a real double click).
+  const std::string opened = "astronaut.png': 512 x 512";
+  bool open = false;
+  for (int attempt = 0; attempt < 5 && !open; ++attempt) {
+    EXPECT_EQ(m.xdo("mousemove --window " + m.window() + " " + at +
+                    " sleep 0.5 click --repeat 2 --delay 120 1"),
+              0);
+    for (int i = 0; i < 40 && !open; ++i) {
+      open = m.err().find(opened) != std::string::npos;
+      if (!open) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+  }
+  ASSERT_TRUE(open) << m.err();
+  // Shown: the image is fitted to the window (a view line) and the dialog is gone.
+  ASSERT_TRUE(m.wait_for(out, "view ", 1)) << m.out();
+  EXPECT_EQ(m.quit(), 0) << m.err();
+  EXPECT_GT(last_view(m.out()).s, 0.0) << m.out();
+}

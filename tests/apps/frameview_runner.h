@@ -152,19 +152,25 @@ inline const std::array<int, 3> kYellow{255, 230, 0}, kRed{235, 50, 50}, kGreen{
 /// frameview running on its own (with --print-view), driven by real X events.
 class MouseSession {
  public:
-  /// Starts `frameview args --print-view` and waits for its first view line.
-  MouseSession(const Xvfb& x, const std::string& args)
-      : x_(x), out_(unique_name("mouse_stdout.txt")), err_(unique_name("mouse_stderr.txt")) {
+  /// Starts `frameview args --print-view` (in directory `cwd` if given) and waits for its
+  /// first view line, or without an image for its first Open dialog listing.
+  MouseSession(const Xvfb& x, const std::string& args, const std::string& cwd = "")
+      : x_(x),
+        out_(std::filesystem::absolute(unique_name("mouse_stdout.txt")).string()),
+        err_(std::filesystem::absolute(unique_name("mouse_stderr.txt")).string()) {
     pid_ = fork();
     if (pid_ == 0) {
-      const std::string cmd = x.env() + "exec timeout 300 " + FRAMEFIELD_BIN_DIR + "/frameview " +
-                              args + " --print-view > " + out_ + " 2> " + err_;
+      const std::string cmd = (cwd.empty() ? "" : "cd '" + cwd + "' && ") + x.env() +
+                              "exec timeout 300 " + FRAMEFIELD_BIN_DIR + "/frameview " + args +
+                              " --print-view > " + out_ + " 2> " + err_;
       execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
       _exit(127);
     }
     for (int i = 0; i < 600 && view_.s <= 0.0; ++i) {
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
-      view_ = last_view(read_text_file(out_));
+      const std::string out = read_text_file(out_);
+      view_ = last_view(out);
+      if (args.empty() && out.find("dialog-row") != std::string::npos) break;
     }
     window_ = "$(" + x.env() + "xdotool search --sync --name '^frameview$' | head -1)";
   }
@@ -182,6 +188,8 @@ class MouseSession {
   std::string err() const { return read_text_file(err_); }
   const std::string& out_file() const { return out_; }
   const std::string& err_file() const { return err_; }
+  /// The viewer's X window id (a shell expansion for xdotool's --window).
+  const std::string& window() const { return window_; }
 
   /// Runs `xdotool args`; returns its exit code.
   int xdo(const std::string& args) const {
