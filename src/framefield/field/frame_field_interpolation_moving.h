@@ -8,7 +8,9 @@
 /// identity row and column (its value moves to the right-hand side of its neighbours),
 /// a free face the row of the energy. Moving the constraints is then a numeric
 /// refactorisation on the pattern analysed once; new values on the same faces cost one
-/// back-substitution. The block of the free faces is exactly FrameFieldInterpolator's
+/// back-substitution. On a flat connection (any planar mesh) the two complex systems are the
+/// real scalar one in a per-face gauge, so a moved set costs one real factorisation for
+/// all three. The block of the free faces is exactly FrameFieldInterpolator's
 /// system, so the field is the same to rounding (~1e-12); it is not bit-identical
 /// (another elimination order), so batch paths use interpolate_frame_field.
 /// Derivation and measurements: docs/frame_field_interpolation.md.
