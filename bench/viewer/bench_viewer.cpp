@@ -3,7 +3,8 @@
 //
 // 1. The live object alone (LiveWarp): a point constraint is dragged by 150 px (a centre
 //    drag: the faces' owners change, the field's interpolation is refactored, the
-//    deformer kept) and its arrow is dragged (values only), one event every 1/60 s;
+//    deformer kept), its arrow is dragged (values only) and its radius ring (the disk grows
+//    from 140 to 200 px: faces are added), one event every 1/60 s;
 //    printed are the updates per second (results of a new revision during the drag; the
 //    refinements of a capped preview are counted apart) and the latency from an
 //    event to the first result that includes it, against the baseline of a whole
@@ -219,17 +220,22 @@ int main(int argc, char** argv) {
     ff::LiveWarp live(w, h, options);
     live.submit(point_set(450, 300, 140, 1.5, 1.5), ff::LiveEdit::commit);
     live.wait_idle(600);
-    std::vector<ff::ConstraintSet> centre, arrow;
+    std::vector<ff::ConstraintSet> centre, arrow, ring;
     for (int i = 1; i <= events; ++i) {
       const double t = double(i) / events;
       centre.push_back(point_set(450 + 150 * t, 300 + 90 * t, 140, 1.5, 1.5));
       arrow.push_back(point_set(600, 390, 140, 1.5 + 0.5 * t, 1.5 - 0.4 * t));
+      ring.push_back(point_set(600, 390, 140 + 60 * t, 2.0, 1.1));
     }
     const DragFigures a = replay(live, centre);
     live.submit(centre.back(), ff::LiveEdit::commit);
     live.wait_idle(600);
     const DragFigures b = replay(live, arrow);
-    for (const auto& [name, f] : {std::pair{"centre drag (faces move)", a}, std::pair{"arrow drag (values only)", b}})
+    live.submit(arrow.back(), ff::LiveEdit::commit);
+    live.wait_idle(600);
+    const DragFigures c = replay(live, ring);
+    for (const auto& [name, f] : {std::pair{"centre drag (faces move)", a}, std::pair{"arrow drag (values only)", b},
+                                  std::pair{"ring drag (faces grow)", c}})
       std::printf("  LiveWarp %-26s %3d updates (+%d refinements) in %.2f s: %.1f updates/s (%.1fx the "
                   "baseline), latency median %.0f ms, p90 %.0f ms; %.0f ms CPU per update (%.1fx less "
                   "than the baseline: %.1f updates per CPU second)\n",
