@@ -13,11 +13,3 @@ framefield_add_module(field
     deformed_cross_field.cpp
   PUBLIC_DEPS framefield::core
   PRIVATE_DEPS nlohmann_json::nlohmann_json Threads::Threads)
-
-# The moving interpolator refactors with CHOLMOD where it is installed (as core's SpdSolver).
-find_package(CHOLMOD)
-if(CHOLMOD_FOUND)
-  target_link_libraries(framefield_field PRIVATE SuiteSparse::CHOLMOD)
-  set_source_files_properties(frame_field_interpolation_moving.cpp PROPERTIES
-    COMPILE_DEFINITIONS FRAMEFIELD_HAVE_CHOLMOD)
-endif()

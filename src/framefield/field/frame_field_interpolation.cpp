@@ -260,12 +260,7 @@ FrameField interpolate_frame_field(const TriMesh& mesh, const FrameConstraints& 
                                    const InterpolationOptions& options) {
   const char* fn = "interpolate_frame_field";
   const size_t nc = constraints.faces.size();
-  if (constraints.frames.size() != nc)
-    throw InvalidInput(std::string(fn) + ": constraints.faces has " + std::to_string(nc) +
-                       " entries but constraints.frames has " +
-                       std::to_string(constraints.frames.size()));
-  if (nc == 0) throw InvalidInput(std::string(fn) + ": no constraint");
-  constraint_slots(fn, mesh, constraints.faces, "constraints.faces");
+  detail::check_constraint_faces(fn, mesh, constraints);
   for (size_t i = 0; i < nc; ++i) decompose_checked(fn, constraints, i);
   return FrameFieldInterpolator(mesh, constraints.faces, options).interpolate(constraints.frames);
 }
@@ -385,6 +380,17 @@ FrameField FrameFieldInterpolator::interpolate(const std::vector<Mat2>& frames) 
 }
 
 namespace detail {
+
+std::vector<int> check_constraint_faces(const char* fn, const TriMesh& mesh,
+                                        const FrameConstraints& constraints) {
+  const size_t nc = constraints.faces.size();
+  if (constraints.frames.size() != nc)
+    throw InvalidInput(std::string(fn) + ": constraints.faces has " + std::to_string(nc) +
+                       " entries but constraints.frames has " +
+                       std::to_string(constraints.frames.size()));
+  if (nc == 0) throw InvalidInput(std::string(fn) + ": no constraint");
+  return constraint_slots(fn, mesh, constraints.faces, "constraints.faces");
+}
 
 ConstraintValues constraint_values(const char* fn, const std::vector<int>& faces,
                                    const std::vector<Mat2>& frames, int num_faces,

@@ -14,10 +14,6 @@
 #include "framefield/field/detail/face_systems.h"
 #include "framefield/field/detail/interpolation_values.h"
 
-#ifdef FRAMEFIELD_HAVE_CHOLMOD
-#include <Eigen/CholmodSupport>
-#endif
-
 namespace framefield {
 namespace {
 
@@ -42,51 +38,6 @@ int entry_of(const SpMat& A, int row, int col) {
   const int* it = std::lower_bound(begin, end, row);
   return static_cast<int>(it - inner);
 }
-
-// One of the three systems: the pattern analysed once, refactored numerically per set.
-// CHOLMOD's simplicial LL^T where available: on this n x n complex system it factors in
-// about half the time of Eigen's simplicial one (measured on a 10k-face image mesh, see
-// docs/frame_field_interpolation.md).
-template <class Scalar>
-class Refactored {
- public:
-  using Mat = Eigen::SparseMatrix<Scalar>;
-  using Vec = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
-
-  Refactored() {
-#ifdef FRAMEFIELD_HAVE_CHOLMOD
-    llt_.cholmod().print = 0;  // the library never prints
-#endif
-  }
-
-  void factor(const Mat& A, const char* what) {
-    what_ = what;
-    if (!analysed_) {
-      llt_.analyzePattern(A);
-      analysed_ = true;
-    }
-    llt_.factorize(A);
-    if (llt_.info() != Eigen::Success)
-      throw SolverError(std::string(what) + ": Cholesky factorisation failed (matrix not positive definite)");
-  }
-
-  template <class B>
-  B solve(const B& b) const {
-    B x = llt_.solve(b);
-    if (llt_.info() != Eigen::Success || !x.allFinite())
-      throw SolverError(what_ + ": triangular solve failed");
-    return x;
-  }
-
- private:
-#ifdef FRAMEFIELD_HAVE_CHOLMOD
-  Eigen::CholmodSimplicialLLT<Mat, Eigen::Lower> llt_;
-#else
-  Eigen::SimplicialLLT<Mat, Eigen::Lower, Eigen::NaturalOrdering<int>> llt_;
-#endif
-  bool analysed_ = false;
-  std::string what_;
-};
 
 // A gauge angle g per unknown with k_e = g_i0 - g_i1 (mod 2 pi) on every edge, by a
 // breadth-first walk of the face graph; false if an edge closes a loop with holonomy
@@ -133,8 +84,10 @@ struct MovingFrameFieldInterpolator::Impl {
   VecXd degree;                 // per unknown: sum of the weights of its edges
   SpMat scalar_A;               // the fixed pattern (lower triangle), values per set
   SpMatC cross_A, connection_A;
-  Refactored<Complex> cross, connection;
-  Refactored<double> scalar;
+  // The pattern is in elimination order already (AMD of the whole face graph), so one
+  // symbolic analysis serves every set; each set is a numeric factorisation.
+  detail::PreorderedCholesky<Complex> cross, connection;
+  detail::PreorderedCholesky<double> scalar;
   // A flat connection (a planar mesh): transport k_e = g_f0 - g_f1 (mod 2 pi) for a gauge
   // angle g per face, so the rotations exp(i n k_e) are d_f0 conj(d_f1) with
   // d_f = exp(i n g_f): both complex systems are D L D^* with L the scalar one, and one
@@ -275,13 +228,7 @@ FrameField MovingFrameFieldInterpolator::interpolate(const FrameConstraints& con
   Impl& m = *impl_;
   const TriMesh& M = *m.mesh;
   const size_t nc = constraints.faces.size();
-  if (constraints.frames.size() != nc)
-    throw InvalidInput(std::string(fn) + ": constraints.faces has " + std::to_string(nc) +
-                       " entries but constraints.frames has " +
-                       std::to_string(constraints.frames.size()));
-  if (nc == 0) throw InvalidInput(std::string(fn) + ": no constraint");
-  const std::vector<int> slot =
-      detail::constraint_slots(fn, M, constraints.faces, "constraints.faces");
+  const std::vector<int> slot = detail::check_constraint_faces(fn, M, constraints);
 
   FrameField field;
   const detail::ConstraintValues v =
@@ -326,15 +273,14 @@ FrameField MovingFrameFieldInterpolator::interpolate(const FrameConstraints& con
       yz(i) = std::polar(1.0, -2.0 * g) * v.z(i);
     }
     const VecXc bu = m.rhs(yu, slot, one), bz = m.rhs(yz, slot, one);
-    Eigen::MatrixXd B(m.all.count, 5);
-    B << m.rhs(v.t, slot, one), bu.real(), bu.imag(), bz.real(), bz.imag();
-    const Eigen::MatrixXd Y = m.scalar.solve(B);
-    t = Y.col(0);
+    t = m.scalar.solve(m.rhs(v.t, slot, one));
+    const VecXd ur = m.scalar.solve(bu.real()), ui = m.scalar.solve(bu.imag());
+    const VecXd zr = m.scalar.solve(bz.real()), zi = m.scalar.solve(bz.imag());
     x.resize(m.all.count);
     z.resize(m.all.count);
     for (int i = 0; i < m.all.count; ++i) {
-      x(i) = std::polar(1.0, 4.0 * m.gauge(i)) * Complex(Y(i, 1), Y(i, 2));
-      z(i) = std::polar(1.0, 2.0 * m.gauge(i)) * Complex(Y(i, 3), Y(i, 4));
+      x(i) = std::polar(1.0, 4.0 * m.gauge(i)) * Complex(ur(i), ui(i));
+      z(i) = std::polar(1.0, 2.0 * m.gauge(i)) * Complex(zr(i), zi(i));
     }
   } else {
     x = m.cross.solve(m.rhs(v.u, slot, cross_rotation));

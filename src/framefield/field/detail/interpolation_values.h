@@ -8,9 +8,17 @@
 #include <vector>
 
 #include "framefield/core/frame_field.h"
+#include "framefield/core/tri_mesh.h"
+#include "framefield/field/frame_field_interpolation.h"
 #include "framefield/core/types.h"
 
 namespace framefield::detail {
+
+/// The checks of interpolate_frame_field's `constraints` before their frames: as many
+/// frames as faces, at least one, face ids in range and unique. Returns the per-face slot
+/// (detail::constraint_slots). \throw InvalidInput naming `fn` and the first bad entry.
+std::vector<int> check_constraint_faces(const char* fn, const TriMesh& mesh,
+                                        const FrameConstraints& constraints);
 
 /// The constraints in the unknowns of the three systems (paper §5, Lemma 3.1).
 struct ConstraintValues {
