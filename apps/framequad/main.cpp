@@ -29,6 +29,10 @@ namespace ff = framefield;
 
 namespace {
 
+// --cross-margin with a constraint file (RemeshOptions::cross_margin): measured on
+// bumpy_cube with its reference constraints (README, framequad).
+constexpr double kFileCrossMargin = 4.0;
+
 struct Args {
   std::string mesh, constraints, deformed_out, field_out, hatch, stats, output, render;
   bool curvature = false, uv_jacobian = false, field_only = false;
@@ -67,6 +71,11 @@ void add_flags(CLI::App& app, Args& a) {
   app.add_flag("--uniform", a.remesh.uniform,
                "No deformation: quads of one global size along the nearest cross field "
                "(the MIQ comparison)");
+  app.add_option("--cross-margin", a.remesh.cross_margin,
+                 "Constrained faces within this many quad edges of an unconstrained face get "
+                 "the smoothed cross (default 4 with -c, 0 otherwise; 0 keeps every "
+                 "constrained cross, as the paper does)")
+      ->default_str("4 with -c, else 0");
   app.add_option("--stiffening-rounds", a.remesh.grid.stiffening_rounds,
                  "Parametrisation: re-solves with stiffened faces while some flip");
   app.add_option("--singular-fan-weight", a.remesh.grid.singular_fan_weight,
@@ -321,6 +330,8 @@ int main(int argc, char** argv) {
         } else if (args.output.empty()) {
           throw CLI::ValidationError("-o", "-o quads.obj is required (or --field-only)");
         }
+        if (app.count("--cross-margin") == 0)
+          args.remesh.cross_margin = args.constraints.empty() ? 0.0 : kFileCrossMargin;
         if (args.remesh.uniform && !args.deformed_out.empty())
           throw CLI::ValidationError("--uniform",
                                      "--uniform does not deform; drop --deformed-out");
@@ -332,6 +343,7 @@ int main(int argc, char** argv) {
         ff::app::validate_options(flags, [&] { args.options.validate(); });
         ff::app::validate_options({{"target_quads", "--quads"},
                                    {"edge_length", "--edge-length"},
+                                   {"cross_margin", "--cross-margin"},
                                    {"grid.stiffening_rounds", "--stiffening-rounds"},
                                    {"grid.singular_fan_weight", "--singular-fan-weight"}},
                                   [&] { args.remesh.validate(); });

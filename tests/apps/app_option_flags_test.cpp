@@ -38,6 +38,8 @@ TEST(AppOptionFlags, FramequadNamesTheFlagOfEachStage) {
       {field + " --size 8", "--size"},                        //
       {quads + " --quads 0.5", "--quads"},                    // RemeshOptions
       {quads + " --edge-length -1", "--edge-length"},         //
+      {quads + " --cross-margin -1", "--cross-margin"},       //
+      {quads + " --cross-margin nan", "--cross-margin"},      //
       {quads + " --stiffening-rounds 101", "--stiffening-rounds"},  // IntegerGridOptions
       {quads + " --singular-fan-weight 0.5", "--singular-fan-weight"},
   };
@@ -50,6 +52,7 @@ TEST(AppOptionFlags, FramequadAcceptsTheLibraryRangesEnds) {
   const std::string none = kMeshes + "/no_such_mesh.off --curvature";
   EXPECT_EQ(run_app("framequad", none + " --field-only --anisotropy 1 --pitch 89.5").code, 2);
   EXPECT_EQ(run_app("framequad", none + " -o never_written.obj --quads 1e8").code, 2);
+  EXPECT_EQ(run_app("framequad", none + " -o never_written.obj --cross-margin 1000").code, 2);
   EXPECT_EQ(run_app("framequad", none + " -o never_written.obj --stiffening-rounds 100").code, 2);
 }
 

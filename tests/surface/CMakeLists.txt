@@ -8,6 +8,9 @@ framefield_add_test(surface_test
 framefield_add_test(quad_metrics_test
   SOURCES quad_metrics_test.cpp
   LIBS framefield::surface)
+framefield_add_test(constraint_margin_test
+  SOURCES constraint_margin_test.cpp
+  LIBS framefield::surface)
 framefield_add_test(surface_remesh_test
   SOURCES surface_remesh_test.cpp
   LIBS framefield::surface

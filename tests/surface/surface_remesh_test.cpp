@@ -41,6 +41,7 @@ const Cube& cube() {
     c->surface = solve_surface(mesh, constraints);
     RemeshOptions o;
     o.target_quads = 3000;
+    o.cross_margin = 4.0;  // as framequad -c
     o.progress = &test::StageRecorder::callback;
     o.progress_user = &c->stages;
     c->remesh = remesh_surface(c->surface, o);
@@ -112,7 +113,10 @@ TEST(SurfaceRemesh, IrregularVerticesLieOnlyOnSingularitiesOfTheField) {
 }
 
 TEST(SurfaceRemesh, QuadsFollowTheRequestedSizes) {
-  // The reference constraints ask for frames 3x larger on x > 1.3 than on x < -1.3.
+  // The reference constraints ask for frames 3x larger on x > 1.3 than on x < -1.3, and
+  // the deformation gives them (the mean sqrt area ratio of the faces there is 2.98); the
+  // seamless map spreads what the band between does not resolve over both sides (2.49x
+  // with cross_margin 0, 2.65x with 4; README, framequad).
   const QuadMesh& q = cube().remesh.quads;
   double big = 0.0, small = 0.0;
   int nb = 0, ns = 0;
@@ -126,8 +130,8 @@ TEST(SurfaceRemesh, QuadsFollowTheRequestedSizes) {
   ASSERT_GT(ns, 50);
   const double ratio = (big / nb) / (small / ns);
   RecordProperty("edge_length_ratio", std::to_string(ratio));
-  EXPECT_GT(ratio, 2.0);
-  EXPECT_LT(ratio, 4.0);
+  EXPECT_GT(ratio, 2.55);
+  EXPECT_LT(ratio, 3.5);
 }
 
 TEST(SurfaceRemesh, FitToTheFieldIsMeasured) {
@@ -136,9 +140,9 @@ TEST(SurfaceRemesh, FitToTheFieldIsMeasured) {
   RecordProperty("frame_fit_error", std::to_string(m.frame_fit_error));
   RecordProperty("edge_alignment_deg", std::to_string(m.edge_alignment_deg));
   RecordProperty("hausdorff_max_percent", std::to_string(m.hausdorff_max_percent));
-  // Issue 8 asks for <= 0.30 and <= 4 degrees; these bounds catch a broken pipeline.
-  EXPECT_LT(m.frame_fit_error, 0.35);
-  EXPECT_LT(m.edge_alignment_deg, 6.0);
+  // Issue 8: E_q <= 0.30 and edges within 4 degrees of the frame directions on average.
+  EXPECT_LE(m.frame_fit_error, 0.30);
+  EXPECT_LE(m.edge_alignment_deg, 4.0);
   EXPECT_LT(m.hausdorff_max_percent, 2.0);
   EXPECT_GT(m.min_angle_deg, 10.0);
 }
@@ -178,6 +182,12 @@ TEST(SurfaceRemesh, BadOptionsAreRefused) {
   o.target_quads = 0;
   o.edge_length = std::numeric_limits<double>::infinity();
   test::expect_invalid([&] { o.validate(); }, "edge_length");
+  o.edge_length = 0.0;
+  for (double margin : {-1.0, 1001.0, std::nan("")}) {
+    o.cross_margin = margin;
+    test::expect_invalid([&] { o.validate(); }, "cross_margin");
+  }
+  o.cross_margin = 0.0;
   SurfaceSolution none;  // no deformation
   none.mesh = make_grid(2, 2);
   none.field = identity_frame_field(none.mesh.num_faces());

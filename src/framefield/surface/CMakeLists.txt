@@ -7,6 +7,7 @@ framefield_add_module(surface
     surface_pipeline.cpp
     surface_outputs.cpp
     surface_remesh.cpp
+    constraint_margin.cpp
     remesh_options.cpp
     quad_metrics.cpp
     surface_distance.cpp

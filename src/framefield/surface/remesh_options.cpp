@@ -19,6 +19,7 @@ void RemeshOptions::validate() const {
     throw InvalidOption(kOwner, "edge_length",
                         "must be 0 when target_quads is given (give one size, not both)",
                         option_value(edge_length));
+  require_in(kOwner, "cross_margin", cross_margin, 0.0, 1000.0);
   require_enum(kOwner, "cross.weights", cross.weights, 2);
   validate_member(kOwner, "grid", [&] { grid.validate(); });
   validate_member(kOwner, "extraction", [&] { extraction.validate(); });

@@ -8,6 +8,7 @@
 
 #include "framefield/core/error.h"
 #include "framefield/deform/frame_deformer.h"
+#include "framefield/surface/constraint_margin.h"
 
 namespace framefield {
 namespace {
@@ -42,28 +43,29 @@ RemeshSolution remesh_surface(const SurfaceSolution& s, const RemeshOptions& opt
 
   report(options, "cross", 0.0);
   auto t0 = Clock::now();
-  if (options.uniform) {
-    r.param_mesh = s.mesh;
-    r.cross = deformed_cross_field(r.param_mesh, s.field, s.constraints.faces, options.cross);
-  } else {
+  r.param_mesh = s.mesh;
+  if (!options.uniform) {
     if (s.deformation.V.rows() != s.mesh.num_vertices())
       throw InvalidInput("remesh_surface: the solution has no deformation (deformation.V is " +
                          std::to_string(s.deformation.V.rows()) + " x 3 for " +
                          std::to_string(s.mesh.num_vertices()) + " vertices)");
-    r.param_mesh = s.mesh;
     r.param_mesh.V = s.deformation.V;
     update_geometry(r.param_mesh, "deformed mesh");
-    const DeformedField carried = deformed_frame_field(s.mesh, r.param_mesh, s.field);
-    r.cross =
-        deformed_cross_field(r.param_mesh, carried.frames, s.constraints.faces, options.cross);
   }
-  r.timings.cross = seconds_since(t0);
-  report(options, "cross", 1.0);
-
   r.edge_length = options.edge_length > 0.0
                       ? options.edge_length
                       : edge_length_for_quad_count(
                             r.param_mesh, options.target_quads > 0.0 ? options.target_quads : 3000.0);
+  const std::vector<int> kept =
+      faces_beyond_margin(r.param_mesh, s.constraints.faces, options.cross_margin * r.edge_length);
+  if (options.uniform) {
+    r.cross = deformed_cross_field(r.param_mesh, s.field, kept, options.cross);
+  } else {
+    const DeformedField carried = deformed_frame_field(s.mesh, r.param_mesh, s.field);
+    r.cross = deformed_cross_field(r.param_mesh, carried.frames, kept, options.cross);
+  }
+  r.timings.cross = seconds_since(t0);
+  report(options, "cross", 1.0);
 
   report(options, "parametrize", 0.0);
   IntegerGridOptions grid = options.grid;

@@ -2,7 +2,8 @@
 /// \file surface_remesh.h
 /// The quad stages of the surface pipeline (paper §7, issue 8 §2-§5), after solve_surface:
 /// the nearest cross of the deformed frame field, smoothed on the deformed mesh with the
-/// constrained faces kept (field/deformed_cross_field.h) -> an integer-grid map of the
+/// constrained faces kept but for a margin of a few cells along their border
+/// (field/deformed_cross_field.h, surface/constraint_margin.h) -> an integer-grid map of the
 /// deformed mesh (param/integer_grid_map.h) -> its quads (quad/extract_quads.h) -> every
 /// quad vertex carried to the ORIGINAL surface through the deformed triangle it lies in
 /// and its barycentric coordinates (map_to_mesh with the input V, F).
@@ -38,6 +39,13 @@ struct RemeshOptions {
   /// quad edge length on the input mesh, in its units.
   double edge_length = 0.0;
   bool uniform = false;  ///< see the file comment
+  /// Constrained faces closer than cross_margin * h (h the edge length above, distance on
+  /// the parametrised mesh) to an unconstrained face are smoothed with the others instead
+  /// of keeping their nearest cross (constraint_margin.h); 0 keeps every constrained face,
+  /// as the paper does. A few cells help where the constraints are large regions (a
+  /// constraint file: framequad -c uses 4); on constraints scattered over the surface
+  /// (curvature) they free most of them and the alignment suffers. In [0, 1000].
+  double cross_margin = 0.0;
   DeformedCrossOptions cross;
   IntegerGridOptions grid;  ///< its progress fields are overridden by `progress` if set
   QuadExtractionOptions extraction;
@@ -47,7 +55,7 @@ struct RemeshOptions {
   void* progress_user = nullptr;
 
   /// Checks the ranges: target_quads 0 or in [1, 1e8], edge_length finite and >= 0, not
-  /// both > 0, and the options of the stages (`cross.weights`, IntegerGridOptions::validate
+  /// both > 0, cross_margin in [0, 1000], and the options of the stages (`cross.weights`, IntegerGridOptions::validate
   /// of `grid` and QuadExtractionOptions::validate of `extraction`, named "grid.<field>"
   /// and "extraction.<field>"). remesh_surface calls it at entry, framequad after parsing.
   /// \throw InvalidOption naming the first field out of range.
