@@ -7,7 +7,7 @@
 /// kept crosses then meet the smoothed ones at the border of the constrained set, where
 /// the field must turn within the first free cell. Freeing a margin of a few grid cells
 /// along that border lets the smoothing spread the turn; measured on bumpy_cube with the
-/// reference constraints in docs/parametrization_field.md.
+/// reference constraints in the README (framequad).
 
 #include <vector>
 
