@@ -8,6 +8,7 @@
 
 #include <cmath>
 
+#include "framefield/core/error.h"
 #include "framefield/core/mesh_io.h"
 #include "framefield/core/primitives.h"
 #include "framefield/field/frame_field_interpolation.h"
@@ -130,6 +131,42 @@ TEST(UvUntangle, AnAdjacentPairOfOppositeSingularitiesCancels) {
   const IntegerGridMap pair = integer_grid_map(m, dir, 1.0 / 6, o);
   EXPECT_EQ(pair.singular_vertices.size(), 2u);
   EXPECT_EQ(pair.cancelled_singularity_pairs, 0);
+}
+
+TEST(UvUntangle, ANearPairOfOppositeSingularitiesCancelsAlongAPath) {
+  // +1/4 and -1/4 three grid edges apart (0.25): not adjacent, so only a path cancels them.
+  const TriMesh m = make_grid(12, 12);
+  const Vec3 a(4.0 / 12, 6.0 / 12, 0.0), b(7.0 / 12, 6.0 / 12, 0.0);
+  const VecXd theta = dipole_field(m, a, b);
+  const CombedCut adjacent_only = comb_and_cut(m, theta, true);
+  ASSERT_EQ(adjacent_only.singular.sum(), 2);
+  EXPECT_EQ(adjacent_only.cancelled_pairs, 0);
+  EXPECT_EQ(comb_and_cut(m, theta, true, 0.2).singular.sum(), 2);  // the path is longer
+  const CombedCut cancelled = comb_and_cut(m, theta, true, 0.3);
+  EXPECT_EQ(cancelled.singular.sum(), 0);
+  EXPECT_EQ(cancelled.cancelled_pairs, 1);
+  EXPECT_EQ(cancelled.index.cwiseAbs().sum(), 0.0);
+  EXPECT_EQ(cancelled.cut_edge.sum(), 0);  // a disk with no singularity needs no cut
+  EXPECT_EQ(comb_and_cut(m, theta, false, 0.3).singular.sum(), 2);  // only with cancel_pairs
+  EXPECT_THROW(comb_and_cut(m, theta, true, -1.0), InvalidInput);
+  EXPECT_THROW(comb_and_cut(m, theta, true, std::nan("")), InvalidInput);
+
+  // In the map: cancelled when the pair is closer than cancel_distance cells (h = 1/3:
+  // 0.75 cells), kept when it is farther (h = 1/6: 1.5 cells); both maps are valid.
+  MatXd dir(m.num_faces(), 3);
+  for (int f = 0; f < m.num_faces(); ++f)
+    dir.row(f) = face_direction(m, f, theta(f)).transpose();
+  const IntegerGridMap coarse = integer_grid_map(m, dir, 1.0 / 3);
+  EXPECT_EQ(coarse.cancelled_singularity_pairs, 1);
+  EXPECT_TRUE(coarse.singular_vertices.empty());
+  EXPECT_EQ(check_integer_grid_map(m, coarse, "near dipole, coarse"), 0);
+  const IntegerGridMap fine = integer_grid_map(m, dir, 1.0 / 6);
+  EXPECT_EQ(fine.cancelled_singularity_pairs, 0);
+  EXPECT_EQ(fine.singular_vertices.size(), 2u);
+  EXPECT_EQ(check_integer_grid_map(m, fine, "near dipole, fine"), 0);
+  IntegerGridOptions o;
+  o.cancel_distance = -0.5;
+  EXPECT_THROW(integer_grid_map(m, dir, 1.0 / 3, o), InvalidInput);
 }
 
 TEST(UvUntangle, RoundingConditionsHoldAndMoveTheOthers) {

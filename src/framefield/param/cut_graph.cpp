@@ -1,8 +1,10 @@
 #include "framefield/param/cut_graph.h"
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
 #include <numeric>
+#include <queue>
 #include <string>
 
 #include "framefield/core/error.h"
@@ -312,9 +314,96 @@ int cancel_adjacent_pairs(const TriMesh& mesh, const VecXd& theta, const CombedC
   return pairs;
 }
 
+// Singular vertices of opposite sign joined by a path of interior edges no longer than
+// `max_length` (docs/parametrization.md §2): the jump of every edge of the path shifts by
+// one quarter turn, which moves 1/4 of index from one end to the other and leaves the
+// vertices inside the path as they were. Nearest pairs first, each vertex in one pair per
+// pass, passes repeated while some pair is found (a vertex of index +-1/2 can take two).
+// Returns the number of pairs; `quarter` (#V, 4 index) is updated.
+int cancel_near_pairs(const TriMesh& mesh, double max_length, std::vector<int>& quarter,
+                      VecXi& jump) {
+  const int nv = mesh.num_vertices();
+  const VertexEdges ve(mesh);
+  struct Pair {
+    double length;
+    int a, b;
+    std::vector<int> path;  ///< edges from a (index > 0) to b (index < 0)
+  };
+  std::vector<double> dist(nv, -1.0);
+  std::vector<int> via(nv, -1), touched;
+  int pairs = 0;
+  for (int pass = 0; pass < 16; ++pass) {
+    std::vector<Pair> found;
+    for (int a = 0; a < nv; ++a) {
+      if (quarter[a] <= 0) continue;
+      // Dijkstra from a, bounded by max_length, to the nearest vertex of negative index.
+      using Item = std::pair<double, int>;
+      std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
+      dist[a] = 0.0;
+      touched.assign(1, a);
+      heap.push({0.0, a});
+      int b = -1;
+      while (!heap.empty()) {
+        const auto [d, v] = heap.top();
+        heap.pop();
+        if (d > dist[v]) continue;
+        if (quarter[v] < 0) {
+          b = v;
+          break;
+        }
+        for (int j = ve.start[v]; j < ve.start[v + 1]; ++j) {
+          const int e = ve.edges[j];
+          if (mesh.is_boundary_edge(e)) continue;
+          const int w = mesh.EV(e, 0) == v ? mesh.EV(e, 1) : mesh.EV(e, 0);
+          if (mesh.boundary_vertex(w)) continue;
+          const double dw = d + (mesh.V.row(w) - mesh.V.row(v)).norm();
+          if (dw > max_length || (dist[w] >= 0.0 && dw >= dist[w])) continue;
+          if (dist[w] < 0.0) touched.push_back(w);
+          dist[w] = dw;
+          via[w] = e;
+          heap.push({dw, w});
+        }
+      }
+      if (b >= 0) {
+        Pair p{dist[b], a, b, {}};
+        for (int v = b; v != a;) {
+          const int e = via[v];
+          p.path.push_back(e);
+          v = mesh.EV(e, 0) == v ? mesh.EV(e, 1) : mesh.EV(e, 0);
+        }
+        found.push_back(std::move(p));
+      }
+      for (int v : touched) dist[v] = -1.0, via[v] = -1;
+    }
+    std::sort(found.begin(), found.end(),
+              [](const Pair& x, const Pair& y) { return x.length < y.length; });
+    std::vector<char> used(nv, 0);
+    int applied = 0;
+    for (const Pair& p : found) {
+      if (used[p.a] || used[p.b] || quarter[p.a] <= 0 || quarter[p.b] >= 0) continue;
+      // Walking from b back to a: each edge moves 1/4 from its end nearer a to the other.
+      int v = p.b;
+      for (int e : p.path) {
+        const int w = mesh.EV(e, 0) == v ? mesh.EV(e, 1) : mesh.EV(e, 0);  // nearer a
+        // jump(e) += 1 lowers index(EV(e, 1)) and raises index(EV(e, 0)).
+        jump(e) += mesh.EV(e, 1) == w ? 1 : -1;
+        v = w;
+      }
+      --quarter[p.a];
+      ++quarter[p.b];
+      used[p.a] = used[p.b] = 1;
+      ++applied;
+    }
+    pairs += applied;
+    if (applied == 0) break;
+  }
+  return pairs;
+}
+
 }  // namespace
 
-CombedCut comb_and_cut(const TriMesh& mesh, const VecXd& theta, bool cancel_pairs) {
+CombedCut comb_and_cut(const TriMesh& mesh, const VecXd& theta, bool cancel_pairs,
+                       double cancel_length) {
   const int nf = mesh.num_faces();
   if (theta.size() != nf)
     throw InvalidInput("comb_and_cut: theta must have #F = " + std::to_string(nf) +
@@ -322,7 +411,11 @@ CombedCut comb_and_cut(const TriMesh& mesh, const VecXd& theta, bool cancel_pair
   for (int f = 0; f < nf; ++f)
     if (!std::isfinite(theta(f)))
       throw InvalidInput("comb_and_cut: theta(" + std::to_string(f) + ") is not finite");
+  if (!std::isfinite(cancel_length) || cancel_length < 0.0)
+    throw InvalidInput("comb_and_cut: cancel_length must be finite and >= 0, got " +
+                       std::to_string(cancel_length));
   VecXi jump = VecXi::Zero(mesh.num_edges());
+  int cancelled = 0;
   for (int pass = 0;; ++pass) {
     CombedCut out;
     std::vector<char> tree_edge;
@@ -330,12 +423,23 @@ CombedCut comb_and_cut(const TriMesh& mesh, const VecXd& theta, bool cancel_pair
     compute_rotations(mesh, jump, out);
     compute_indices(mesh, theta, jump, out);
     if (pass == 0 && cancel_pairs) {
-      out.cancelled_pairs = cancel_adjacent_pairs(mesh, theta, out, jump);
-      if (out.cancelled_pairs > 0) continue;
+      cancelled = cancel_adjacent_pairs(mesh, theta, out, jump);
+      if (cancel_length > 0.0) {
+        std::vector<int> quarter(mesh.num_vertices());
+        for (int v = 0; v < mesh.num_vertices(); ++v)
+          quarter[v] = static_cast<int>(std::lround(4.0 * out.index(v)));
+        // The adjacent pairs just cancelled are regular now.
+        for (int e = 0; e < mesh.num_edges(); ++e) {
+          quarter[mesh.EV(e, 1)] -= jump(e);
+          quarter[mesh.EV(e, 0)] += jump(e);
+        }
+        cancelled += cancel_near_pairs(mesh, cancel_length, quarter, jump);
+      }
+      if (cancelled > 0) continue;
     }
     check_euler(mesh, out);
     cut_mesh(mesh, tree_edge, out);
-    out.cancelled_pairs = static_cast<int>(jump.cwiseAbs().sum());
+    out.cancelled_pairs = cancelled;
     return out;
   }
 }

@@ -41,8 +41,9 @@ struct CombedCut {
   VecXi edge_branch_reversed;
   int num_branches = 0;
 
-  /// Pairs of adjacent singular vertices of index +1/4 and -1/4 removed by taking the other
-  /// matching across their shared edge (comb_and_cut's cancel_pairs).
+  /// Pairs of singular vertices of opposite sign cancelled: adjacent +1/4 and -1/4 by the
+  /// other matching across their shared edge, and near ones along a path (comb_and_cut's
+  /// cancel_pairs and cancel_length).
   int cancelled_pairs = 0;
 };
 
@@ -51,10 +52,16 @@ struct CombedCut {
 /// singular vertices of index +1/4 and -1/4 whose shared edge has an ambiguous matching
 /// (the residual turning across it within 67.5 degrees either way) are made regular by
 /// taking the other matching there: rounded to integer points, such a pair would land on one
-/// point and collapse the triangles between them.
-/// \throw InvalidInput if theta has the wrong size or a non-finite entry.
+/// point and collapse the triangles between them. With `cancel_pairs` and
+/// `cancel_length` > 0, then, singular vertices of opposite sign joined by a path of
+/// interior edges at most `cancel_length` long (mesh units) are cancelled too, nearest
+/// first: the matching of every edge of the path takes one more quarter turn, which moves
+/// 1/4 of index from one end to the other (docs/parametrization.md §2).
+/// \throw InvalidInput if theta has the wrong size or a non-finite entry, or cancel_length is
+///   negative or not finite.
 /// \throw SolverError if the indices of a closed component do not sum to its Euler
 ///   characteristic, or the combing is inconsistent with the cut (an internal check).
-CombedCut comb_and_cut(const TriMesh& mesh, const VecXd& theta, bool cancel_pairs = false);
+CombedCut comb_and_cut(const TriMesh& mesh, const VecXd& theta, bool cancel_pairs = false,
+                       double cancel_length = 0.0);
 
 }  // namespace framefield

@@ -366,7 +366,8 @@ IntegerGridMap integer_grid_map(const TriMesh& mesh, const MatXd& cross_dir, dou
     theta(f) = std::atan2(d.dot(mesh.B2.row(f).transpose()), d.dot(mesh.B1.row(f).transpose()));
   }
   IntegerGridMap out;
-  const CombedCut cut = comb_and_cut(mesh, theta, options.cancel_adjacent_singularities);
+  const CombedCut cut = comb_and_cut(mesh, theta, options.cancel_adjacent_singularities,
+                                      options.cancel_distance * h);
   const SeamlessLayout layout = build_seamless_layout(mesh, cut);
   out.timings.cut = since(t_start);
   out.num_integer_variables = layout.num_integer;

@@ -86,6 +86,12 @@ struct IntegerGridOptions {
   /// their shared edge is ambiguous (cut_graph.h): both would be rounded to integer points,
   /// most often the same one, collapsing the triangles between them.
   bool cancel_adjacent_singularities = true;
+  /// With cancel_adjacent_singularities: also cancel singular vertices of opposite sign
+  /// joined by a path of edges at most this many cells (h) long, by moving 1/4 of index
+  /// along it (cut_graph.h). Closer than about a cell, the two cannot sit on distinct
+  /// integer points without folding the triangles between them, and the greedy rounding
+  /// most often puts them on one. 0 disables it. Range [0, 100].
+  double cancel_distance = 1.0;
   /// The repair path: after each solve that leaves flipped UV triangles, relax the
   /// continuous unknowns around them with the integers fixed, by a fold-free untangling
   /// (uv_untangle.h), before stiffening further. Only for local folds: a map with more than

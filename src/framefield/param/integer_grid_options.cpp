@@ -12,6 +12,7 @@ void IntegerGridOptions::validate() const {
   require_int_in(kOwner, "stiffening_rounds", stiffening_rounds, 0, 100);
   require_above_at_most(kOwner, "stiffening_threshold", stiffening_threshold, 0.0, 1e6);
   require_in(kOwner, "singular_fan_weight", singular_fan_weight, 1.0, 1e6);
+  require_in(kOwner, "cancel_distance", cancel_distance, 0.0, 100.0);
 }
 
 void UntangleOptions::validate() const {

@@ -1,5 +1,6 @@
 #include "framefield/param/integer_rounding.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -48,13 +49,10 @@ MatXd integer_constraint_basis(const MatXd& D, int n) {
   return P;
 }
 
-VecXd round_integers_greedily(const MatXd& S, const VecXd& g, const std::string& what) {
-  return round_integers_greedily(S, g, {}, what);
-}
+namespace {
 
-VecXd round_integers_greedily(const MatXd& S, const VecXd& g,
-                              const std::vector<RoundingCondition>& conditions,
-                              const std::string& what, VecXd* relaxed) {
+// The greedy rounding of 1/2 w^T S w - g^T w without conditions (see the header).
+VecXd round_free(const MatXd& S, const VecXd& g, const std::string& what, VecXd* relaxed) {
   const int m = static_cast<int>(S.rows());
   VecXd w = VecXd::Zero(m);
   if (relaxed) *relaxed = w;
@@ -69,14 +67,6 @@ VecXd round_integers_greedily(const MatXd& S, const VecXd& g,
   MatXd cov = llt.solve(MatXd::Identity(m, m));
   w = cov * g;
   if (relaxed) *relaxed = w;
-  const double scale = cov.diagonal().cwiseAbs().maxCoeff();
-  for (const RoundingCondition& c : conditions) {
-    const VecXd sc = cov * c.r;
-    const double var = c.r.dot(sc);
-    if (!(var > 1e-12 * scale * std::max(1.0, c.r.squaredNorm()))) continue;  // dependent
-    w += sc * ((c.value - c.r.dot(w)) / var);
-    cov.noalias() -= sc * (sc.transpose() / var);
-  }
   std::vector<char> fixed(m, 0);
   for (int step = 0; step < m; ++step) {
     int j = -1;
@@ -89,10 +79,6 @@ VecXd round_integers_greedily(const MatXd& S, const VecXd& g,
     const double z = std::round(w(j));
     const double cjj = cov(j, j);
     fixed[j] = 1;
-    if (!conditions.empty() && !(cjj > 1e-12 * scale)) {  // determined by the conditions
-      w(j) = z;
-      continue;
-    }
     if (!(cjj > 0.0)) throw SolverError(what + ": greedy rounding lost positive definiteness");
     const VecXd cj = cov.col(j);
     w += cj * ((z - w(j)) / cjj);
@@ -100,6 +86,78 @@ VecXd round_integers_greedily(const MatXd& S, const VecXd& g,
     w(j) = z;
   }
   return w;
+}
+
+}  // namespace
+
+VecXd round_integers_greedily(const MatXd& S, const VecXd& g,
+                              const std::vector<RoundingCondition>& conditions,
+                              const std::string& what, VecXd* relaxed) {
+  const int m = static_cast<int>(S.rows());
+  if (conditions.empty() || m == 0) return round_free(S, g, what, relaxed);
+  if (relaxed) {
+    MatXd Sw = S;
+    Sw.diagonal().array() += 1e-12 * std::max(1.0, Sw.diagonal().cwiseAbs().maxCoeff());
+    Eigen::LLT<MatXd> llt(Sw);
+    if (llt.info() != Eigen::Success)
+      throw SolverError(what + ": the reduced integer system is not positive definite");
+    *relaxed = llt.solve(g);
+  }
+  // The conditions as exact integer substitutions: Gauss-Jordan with unit pivots only, so
+  // that w = P z + w0 with P and w0 integer; a condition left with no unit coefficient by
+  // the earlier ones (dependent, contradictory or not unimodular) is skipped.
+  const int k = static_cast<int>(conditions.size());
+  MatXd A(k, m);
+  VecXd c(k);
+  for (int i = 0; i < k; ++i) {
+    if (conditions[i].r.size() != m)
+      throw InvalidInput(what + ": rounding condition " + std::to_string(i) + " has " +
+                         std::to_string(conditions[i].r.size()) + " coefficients, not " +
+                         std::to_string(m));
+    A.row(i) = conditions[i].r.transpose();
+    c(i) = conditions[i].value;
+  }
+  std::vector<int> pivot_of_row(k, -1);
+  std::vector<char> is_pivot(m, 0);
+  for (int i = 0; i < k; ++i) {
+    int col = -1;
+    for (int j = 0; j < m && col < 0; ++j)
+      if (!is_pivot[j] && std::abs(std::abs(A(i, j)) - 1.0) < 1e-9) col = j;
+    if (col < 0) continue;
+    const double p = A(i, col);
+    A.row(i) /= p;
+    c(i) /= p;
+    for (int r = 0; r < k; ++r)
+      if (r != i && A(r, col) != 0.0) {
+        const double f = A(r, col);
+        A.row(r) -= f * A.row(i);
+        c(r) -= f * c(i);
+      }
+    pivot_of_row[i] = col;
+    is_pivot[col] = 1;
+  }
+  std::vector<int> free_cols;
+  for (int j = 0; j < m; ++j)
+    if (!is_pivot[j]) free_cols.push_back(j);
+  const int n = static_cast<int>(free_cols.size());
+  MatXd P = MatXd::Zero(m, n);
+  VecXd w0 = VecXd::Zero(m);
+  for (int j = 0; j < n; ++j) P(free_cols[j], j) = 1.0;
+  for (int i = 0; i < k; ++i) {
+    const int col = pivot_of_row[i];
+    if (col < 0) continue;
+    w0(col) = c(i);
+    for (int j = 0; j < n; ++j) P(col, j) = -A(i, free_cols[j]);
+  }
+  const MatXd SP = S * P;
+  const VecXd z = round_free(P.transpose() * SP, P.transpose() * (g - S * w0), what, nullptr);
+  VecXd w = P * z + w0;
+  for (int i = 0; i < m; ++i) w(i) = std::round(w(i));
+  return w;
+}
+
+VecXd round_integers_greedily(const MatXd& S, const VecXd& g, const std::string& what) {
+  return round_free(S, g, what, nullptr);
 }
 
 VecXd integer_values(const MatXd& P, const VecXd& w, const std::string& what) {

@@ -31,11 +31,13 @@ struct RoundingCondition {
   double value = 0.0;
 };
 
-/// The same with conditions imposed before the greedy rounding (the relaxed minimiser is
-/// conditioned on each, a rank-one update, then the unknowns are rounded one at a time as
-/// above; an unknown the conditions determine takes its rounded conditional value).
-/// Conditions that are dependent on earlier ones are skipped. Used to keep two singular
-/// vertices off one integer point (integer_grid_map).
+/// The same with conditions that hold exactly in the result: they are eliminated first as
+/// integer substitutions w = P z + w0 (Gauss-Jordan taking only pivots of magnitude 1, so P
+/// and w0 are integer and every integer z gives an integer w), then z is rounded greedily
+/// on the system P^T S P. A condition that has no coefficient of magnitude 1 left after the
+/// earlier ones (dependent, contradictory or not unimodular) is skipped. Used to keep two
+/// singular vertices off one integer point (integer_grid_map).
+/// \throw InvalidInput if a condition's r does not have n entries.
 /// \param relaxed if not null, receives the unconditioned relaxed minimiser S^-1 g.
 VecXd round_integers_greedily(const MatXd& S, const VecXd& g,
                               const std::vector<RoundingCondition>& conditions,
