@@ -320,8 +320,14 @@ int cancel_adjacent_pairs(const TriMesh& mesh, const VecXd& theta, const CombedC
 // vertices inside the path as they were. Nearest pairs first, each vertex in one pair per
 // pass, passes repeated while some pair is found (a vertex of index +-1/2 can take two).
 // Returns the number of pairs; `quarter` (#V, 4 index) is updated.
-int cancel_near_pairs(const TriMesh& mesh, double max_length, std::vector<int>& quarter,
-                      VecXi& jump) {
+//
+// With `merge`, the same move joins two negative singular vertices instead: the index of the
+// nearer one... (see below) goes to the other, up to -1/2 (6 edges at the merged vertex).
+int cancel_near_pairs(const TriMesh& mesh, double max_length, bool merge,
+                      std::vector<int>& quarter, VecXi& jump) {
+  // a gives 1/4 of index away (its index drops), b takes it (its index rises).
+  auto source = [&](int v) { return merge ? quarter[v] < 0 && quarter[v] > -2 : quarter[v] > 0; };
+  auto target = [&](int v, int a) { return v != a && quarter[v] < 0 && (!merge || quarter[v] == -1); };
   const int nv = mesh.num_vertices();
   const VertexEdges ve(mesh);
   struct Pair {
@@ -335,8 +341,8 @@ int cancel_near_pairs(const TriMesh& mesh, double max_length, std::vector<int>& 
   for (int pass = 0; pass < 16; ++pass) {
     std::vector<Pair> found;
     for (int a = 0; a < nv; ++a) {
-      if (quarter[a] <= 0) continue;
-      // Dijkstra from a, bounded by max_length, to the nearest vertex of negative index.
+      if (!source(a)) continue;
+      // Dijkstra from a, bounded by max_length, to the nearest target.
       using Item = std::pair<double, int>;
       std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
       dist[a] = 0.0;
@@ -347,7 +353,7 @@ int cancel_near_pairs(const TriMesh& mesh, double max_length, std::vector<int>& 
         const auto [d, v] = heap.top();
         heap.pop();
         if (d > dist[v]) continue;
-        if (quarter[v] < 0) {
+        if (target(v, a)) {
           b = v;
           break;
         }
@@ -380,7 +386,7 @@ int cancel_near_pairs(const TriMesh& mesh, double max_length, std::vector<int>& 
     std::vector<char> used(nv, 0);
     int applied = 0;
     for (const Pair& p : found) {
-      if (used[p.a] || used[p.b] || quarter[p.a] <= 0 || quarter[p.b] >= 0) continue;
+      if (used[p.a] || used[p.b] || !source(p.a) || !target(p.b, p.a)) continue;
       // Walking from b back to a: each edge moves 1/4 from its end nearer a to the other.
       int v = p.b;
       for (int e : p.path) {
@@ -403,7 +409,7 @@ int cancel_near_pairs(const TriMesh& mesh, double max_length, std::vector<int>& 
 }  // namespace
 
 CombedCut comb_and_cut(const TriMesh& mesh, const VecXd& theta, bool cancel_pairs,
-                       double cancel_length) {
+                       double cancel_length, double merge_length) {
   const int nf = mesh.num_faces();
   if (theta.size() != nf)
     throw InvalidInput("comb_and_cut: theta must have #F = " + std::to_string(nf) +
@@ -414,6 +420,9 @@ CombedCut comb_and_cut(const TriMesh& mesh, const VecXd& theta, bool cancel_pair
   if (!std::isfinite(cancel_length) || cancel_length < 0.0)
     throw InvalidInput("comb_and_cut: cancel_length must be finite and >= 0, got " +
                        std::to_string(cancel_length));
+  if (!std::isfinite(merge_length) || merge_length < 0.0)
+    throw InvalidInput("comb_and_cut: merge_length must be finite and >= 0, got " +
+                       std::to_string(merge_length));
   VecXi jump = VecXi::Zero(mesh.num_edges());
   int cancelled = 0;
   for (int pass = 0;; ++pass) {
@@ -424,7 +433,7 @@ CombedCut comb_and_cut(const TriMesh& mesh, const VecXd& theta, bool cancel_pair
     compute_indices(mesh, theta, jump, out);
     if (pass == 0 && cancel_pairs) {
       cancelled = cancel_adjacent_pairs(mesh, theta, out, jump);
-      if (cancel_length > 0.0) {
+      if (cancel_length > 0.0 || merge_length > 0.0) {
         std::vector<int> quarter(mesh.num_vertices());
         for (int v = 0; v < mesh.num_vertices(); ++v)
           quarter[v] = static_cast<int>(std::lround(4.0 * out.index(v)));
@@ -433,7 +442,8 @@ CombedCut comb_and_cut(const TriMesh& mesh, const VecXd& theta, bool cancel_pair
           quarter[mesh.EV(e, 1)] -= jump(e);
           quarter[mesh.EV(e, 0)] += jump(e);
         }
-        cancelled += cancel_near_pairs(mesh, cancel_length, quarter, jump);
+        cancelled += cancel_near_pairs(mesh, cancel_length, false, quarter, jump);
+        cancelled += cancel_near_pairs(mesh, merge_length, true, quarter, jump);
       }
       if (cancelled > 0) continue;
     }

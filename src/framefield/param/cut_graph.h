@@ -62,6 +62,6 @@ struct CombedCut {
 /// \throw SolverError if the indices of a closed component do not sum to its Euler
 ///   characteristic, or the combing is inconsistent with the cut (an internal check).
 CombedCut comb_and_cut(const TriMesh& mesh, const VecXd& theta, bool cancel_pairs = false,
-                       double cancel_length = 0.0);
+                       double cancel_length = 0.0, double merge_length = 0.0);
 
 }  // namespace framefield

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "framefield/core/error.h"
+#include "framefield/core/frame.h"
 #include "framefield/core/sparse_solver.h"
 #include "framefield/param/cut_graph.h"
 #include "framefield/param/integer_rounding.h"
@@ -285,6 +286,41 @@ double signed_uv_area(const MatXd& uv, int f) {
   return a.x() * b.y() - a.y() * b.x();
 }
 
+// Faces whose UV triangle is flipped or degenerate, and the fans of the interior vertices
+// whose UV triangles are all positive but wind around them by the wrong angle: a map is
+// locally injective at v only if its corner angles there sum to 2 pi (1 - index(v)). A
+// wrong sum (a regular vertex covered twice, a cone of 90 degrees where the field asks for
+// 450) folds the map with no negative triangle, and the extraction finds no quad there.
+std::vector<int> invalid_faces(const TriMesh& mesh, const CombedCut& cut, const MatXd& uv,
+                               const std::vector<int>& vf_start, const std::vector<int>& vf) {
+  const int nf = mesh.num_faces(), nv = mesh.num_vertices();
+  std::vector<char> bad(nf, 0);
+  VecXd angle = VecXd::Zero(nv);
+  for (int f = 0; f < nf; ++f) {
+    if (!(signed_uv_area(uv, f) > 0.0)) {
+      bad[f] = 1;
+      continue;
+    }
+    for (int k = 0; k < 3; ++k) {
+      const Vec2 a = uv.row(3 * f + (k + 1) % 3) - uv.row(3 * f + k);
+      const Vec2 b = uv.row(3 * f + (k + 2) % 3) - uv.row(3 * f + k);
+      angle(mesh.F(f, k)) += std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b));
+    }
+  }
+  for (int v = 0; v < nv; ++v) {
+    if (mesh.boundary_vertex(v) || vf_start[v] == vf_start[v + 1]) continue;
+    bool positive = true;
+    for (int j = vf_start[v]; j < vf_start[v + 1]; ++j) positive = positive && !bad[vf[j]];
+    // With every triangle of the fan positive, the sum is a whole number of turns off.
+    if (!positive || std::abs(angle(v) - 2.0 * kPi * (1.0 - cut.index(v))) < 0.5 * kPi) continue;
+    for (int j = vf_start[v]; j < vf_start[v + 1]; ++j) bad[vf[j]] = 2;
+  }
+  std::vector<int> out;
+  for (int f = 0; f < nf; ++f)
+    if (bad[f]) out.push_back(f);
+  return out;
+}
+
 // |h J_f - target|_F per face (J in cells per mesh unit, so h J = [d; N x d] is isometric).
 VecXd distortion(const TriMesh& mesh, const CombedCut& cut, const MatXd& uv, double h) {
   VecXd d(mesh.num_faces());
@@ -367,7 +403,8 @@ IntegerGridMap integer_grid_map(const TriMesh& mesh, const MatXd& cross_dir, dou
   }
   IntegerGridMap out;
   const CombedCut cut = comb_and_cut(mesh, theta, options.cancel_adjacent_singularities,
-                                      options.cancel_distance * h);
+                                      options.cancel_distance * h,
+                                      options.merge_distance * h);
   const SeamlessLayout layout = build_seamless_layout(mesh, cut);
   out.timings.cut = since(t_start);
   out.num_integer_variables = layout.num_integer;
@@ -421,9 +458,7 @@ IntegerGridMap integer_grid_map(const TriMesh& mesh, const MatXd& cross_dir, dou
     if (out.corner_uv.cwiseAbs().maxCoeff() >= kMaxCells)
       throw InvalidInput("integer_grid_map: the map spans more than 2^30 cells; h = " +
                          std::to_string(h) + " is too small");
-    flipped.clear();
-    for (int f = 0; f < nf; ++f)
-      if (!(signed_uv_area(out.corner_uv, f) > 0.0)) flipped.push_back(f);
+    flipped = invalid_faces(mesh, cut, out.corner_uv, vf_start, vf);
     // A local repair: a map folded on more than 2% of its faces is left to stiffening.
     if (!flipped.empty() && options.untangle &&
         flipped.size() <= std::max<size_t>(256, static_cast<size_t>(nf) / 50)) {
@@ -435,9 +470,7 @@ IntegerGridMap integer_grid_map(const TriMesh& mesh, const MatXd& cross_dir, dou
       for (int i = 0; i < sol.xc.size(); ++i)
         sol.xc(i) = std::round(sol.xc(i) / kQuantum) * kQuantum;
       out.corner_uv = corner_uvs(mesh, cut, layout, sol);
-      flipped.clear();
-      for (int f = 0; f < nf; ++f)
-        if (!(signed_uv_area(out.corner_uv, f) > 0.0)) flipped.push_back(f);
+      flipped = invalid_faces(mesh, cut, out.corner_uv, vf_start, vf);
       out.untangled_vertices += u.region_vertices;
       out.timings.untangle += since(t2);
     }

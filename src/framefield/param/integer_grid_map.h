@@ -92,6 +92,11 @@ struct IntegerGridOptions {
   /// integer points without folding the triangles between them, and the greedy rounding
   /// most often puts them on one. 0 disables it. Range [0, 100].
   double cancel_distance = 1.0;
+  /// With cancel_adjacent_singularities: two singular vertices of index -1/4 joined by a
+  /// path at most this many cells long become one of index -1/2 (cut_graph.h). Kept on
+  /// distinct integer points, such a pair most often makes the map wind the wrong way
+  /// around one of them. 0 disables it. Range [0, 100].
+  double merge_distance = 0.5;
   /// The repair path: after each solve that leaves flipped UV triangles, relax the
   /// continuous unknowns around them with the integers fixed, by a fold-free untangling
   /// (uv_untangle.h), before stiffening further. Only for local folds: a map with more than

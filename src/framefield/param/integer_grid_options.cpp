@@ -13,6 +13,7 @@ void IntegerGridOptions::validate() const {
   require_above_at_most(kOwner, "stiffening_threshold", stiffening_threshold, 0.0, 1e6);
   require_in(kOwner, "singular_fan_weight", singular_fan_weight, 1.0, 1e6);
   require_in(kOwner, "cancel_distance", cancel_distance, 0.0, 100.0);
+  require_in(kOwner, "merge_distance", merge_distance, 0.0, 100.0);
 }
 
 void UntangleOptions::validate() const {
