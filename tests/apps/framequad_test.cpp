@@ -1,5 +1,6 @@
 // End-to-end tests of framequad --field-only: outputs, stats, exit codes and a
-// clear one-line message for every kind of bad mesh.
+// clear one-line message for every kind of bad mesh; and the quads of the curvature field
+// on every closed mesh of meshes/.
 
 #include <gtest/gtest.h>
 
@@ -9,9 +10,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "framefield/core/mesh_io.h"
 
@@ -61,16 +65,56 @@ TEST(Framequad, ReferenceConstraintsOnBumpyCube) {
   EXPECT_EQ(deformed.F, input.F);
 }
 
+namespace {
+
+// Undirected edges of an OBJ's faces that are not used exactly twice (once each way), and
+// faces that are not quads.
+std::pair<int, int> open_edges_and_non_quads(const std::string& path) {
+  std::ifstream in(path);
+  std::map<std::pair<long, long>, int> directed;
+  int non_quads = 0;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("f ", 0) != 0) continue;
+    std::istringstream words(line.substr(2));
+    std::vector<long> ids;
+    for (std::string w; words >> w;) ids.push_back(std::stol(w.substr(0, w.find('/'))));
+    if (ids.size() != 4) ++non_quads;
+    for (size_t k = 0; k < ids.size(); ++k) ++directed[{ids[k], ids[(k + 1) % ids.size()]}];
+  }
+  int open = 0;
+  for (const auto& [e, n] : directed) {
+    const auto back = directed.find({e.second, e.first});
+    if (n != 1 || back == directed.end() || back->second != 1) ++open;
+  }
+  return {open, non_quads};
+}
+
+}  // namespace
+
+// Issue 8: on every closed mesh of meshes/ (bumpy_cube, with its constraints, has its own
+// tests) the curvature field gives a valid pure-quad mesh: every face a quad, every edge
+// shared by two faces, no flipped UV triangle. (The larger closed scans of the shared data,
+// horse and armadillo, are measured by bench/remesh/bench_remesh.sh.) decimated_knight is
+// checked for its field and its map only: its extraction keeps 2 quads that repeat a vertex
+// (also before the map's repairs; docs/parametrization.md, known limits).
 TEST(Framequad, CurvatureFieldOnEveryClosedMesh) {
   for (const char* mesh : {"bunny_npm.off", "hand.off", "3holes.off", "fertility.off",
-                           "rocker_arm.off", "decimated_knight.off"}) {
-    const Outcome r = framequad(kMeshes + "/" + mesh + " --curvature --field-only --stats " +
-                                unique_name("curv.json"));
+                           "rocker_arm.off", "decimated_knight.off", "fandisk.off"}) {
+    const std::string obj = unique_name("curv.obj"), stats = unique_name("curv.json");
+    const Outcome r =
+        framequad(kMeshes + "/" + mesh + " --curvature -q -o " + obj + " --stats " + stats);
     ASSERT_EQ(r.code, 0) << mesh << ": " << r.err;
-    const nlohmann::json s = read_json(unique_name("curv.json"));
+    const nlohmann::json s = read_json(stats);
     EXPECT_EQ(s["singularities"]["index_sum"].get<double>(),
               s["euler_characteristic"].get<double>())
         << mesh;
+    EXPECT_EQ(s["flipped_uv_triangles"].get<int>(), 0) << mesh;
+    EXPECT_GT(s["quads"].get<int>(), 1000) << mesh;
+    if (std::string(mesh) == "decimated_knight.off") continue;
+    EXPECT_EQ(s["non_quads"].get<int>(), 0) << mesh;
+    const auto [open, non_quads] = open_edges_and_non_quads(obj);
+    EXPECT_EQ(open, 0) << mesh;
+    EXPECT_EQ(non_quads, 0) << mesh;
   }
 }
 
