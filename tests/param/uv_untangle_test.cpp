@@ -52,6 +52,14 @@ VecXd dipole_field(const TriMesh& m, const Vec3& a, const Vec3& b) {
   return theta;
 }
 
+// The unit direction of angle theta(f) in each face basis, #F x 3.
+MatXd directions(const TriMesh& m, const VecXd& theta) {
+  MatXd dir(m.num_faces(), 3);
+  for (int f = 0; f < m.num_faces(); ++f)
+    dir.row(f) = face_direction(m, f, theta(f)).transpose();
+  return dir;
+}
+
 }  // namespace
 
 TEST(UvUntangle, AFoldedVertexOfAPlaneIsUnfoldedAndTheRestStays) {
@@ -118,9 +126,7 @@ TEST(UvUntangle, AnAdjacentPairOfOppositeSingularitiesCancels) {
 
   // The map of the cancelled field has no singular vertex and no flip; keeping the pair
   // is still a valid map when the pair lands on distinct points.
-  MatXd dir(m.num_faces(), 3);
-  for (int f = 0; f < m.num_faces(); ++f)
-    dir.row(f) = face_direction(m, f, theta(f)).transpose();
+  const MatXd dir = directions(m, theta);
   const IntegerGridMap map = integer_grid_map(m, dir, 1.0 / 6);
   EXPECT_EQ(map.cancelled_singularity_pairs, 1);
   EXPECT_TRUE(map.singular_vertices.empty());
@@ -153,9 +159,7 @@ TEST(UvUntangle, ANearPairOfOppositeSingularitiesCancelsAlongAPath) {
 
   // In the map: cancelled when the pair is closer than cancel_distance cells (h = 1/3:
   // 0.75 cells), kept when it is farther (h = 1/6: 1.5 cells); both maps are valid.
-  MatXd dir(m.num_faces(), 3);
-  for (int f = 0; f < m.num_faces(); ++f)
-    dir.row(f) = face_direction(m, f, theta(f)).transpose();
+  const MatXd dir = directions(m, theta);
   const IntegerGridMap coarse = integer_grid_map(m, dir, 1.0 / 3);
   EXPECT_EQ(coarse.cancelled_singularity_pairs, 1);
   EXPECT_TRUE(coarse.singular_vertices.empty());
