@@ -512,6 +512,12 @@ IntegerGridMap integer_grid_map(const TriMesh& mesh, const MatXd& cross_dir, dou
   for (int f = 0; f < nf; ++f) e += mesh.area(f) * dist(f) * dist(f);
   out.energy = e / mesh.total_area();
   out.max_distortion = dist.maxCoeff();
+  // A fan that still winds the wrong way after the repair is returned as it is (the
+  // extraction gives a polygon there, counted in its stats); only flipped or degenerate
+  // triangles fail the map.
+  flipped.erase(std::remove_if(flipped.begin(), flipped.end(),
+                               [&](int f) { return signed_uv_area(out.corner_uv, f) > 0.0; }),
+                flipped.end());
   out.flipped_faces = flipped;
   out.status = flipped.empty() ? "ok" : "flipped";
   out.timings.total = since(t_start);

@@ -38,10 +38,11 @@ struct IntegerGridMap {
   /// Ids of the interior vertices with index != 0, ascending. Each lies on an integer UV
   /// point in every face around it.
   std::vector<int> singular_vertices;
-  /// Faces whose UV triangle has signed area <= 0 (flipped or degenerate), and the faces
-  /// around an interior vertex whose UV corner angles do not sum to 2 pi (1 - index) (the
-  /// map winds around it the wrong way with no negative triangle), ascending.
-  /// Empty on success; only non-empty when IntegerGridOptions::allow_flips is set.
+  /// Faces whose UV triangle has signed area <= 0 (flipped or degenerate), ascending.
+  /// Empty on success; only non-empty when IntegerGridOptions::allow_flips is set. (The
+  /// faces around an interior vertex whose UV corner angles do not sum to 2 pi (1 - index),
+  /// where the map winds the wrong way with no negative triangle, are repaired like flipped
+  /// ones while stiffening rounds are left, but do not fail the map.)
   std::vector<int> flipped_faces;
 
   /// Diagnostics.
