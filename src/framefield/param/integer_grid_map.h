@@ -39,7 +39,10 @@ struct IntegerGridMap {
   /// point in every face around it.
   std::vector<int> singular_vertices;
   /// Faces whose UV triangle has signed area <= 0 (flipped or degenerate), ascending.
-  /// Empty on success; only non-empty when IntegerGridOptions::allow_flips is set.
+  /// Empty on success; only non-empty when IntegerGridOptions::allow_flips is set. (The
+  /// faces around an interior vertex whose UV corner angles do not sum to 2 pi (1 - index),
+  /// where the map winds the wrong way with no negative triangle, are repaired like flipped
+  /// ones while stiffening rounds are left, but do not fail the map.)
   std::vector<int> flipped_faces;
 
   /// Diagnostics.
@@ -90,6 +93,17 @@ struct IntegerGridOptions {
   /// their shared edge is ambiguous (cut_graph.h): both would be rounded to integer points,
   /// most often the same one, collapsing the triangles between them.
   bool cancel_adjacent_singularities = true;
+  /// With cancel_adjacent_singularities: also cancel singular vertices of opposite sign
+  /// joined by a path of edges at most this many cells (h) long, by moving 1/4 of index
+  /// along it (cut_graph.h). Closer than about a cell, the two cannot sit on distinct
+  /// integer points without folding the triangles between them, and the greedy rounding
+  /// most often puts them on one. 0 disables it. Range [0, 100].
+  double cancel_distance = 1.0;
+  /// With cancel_adjacent_singularities: two singular vertices of index -1/4 joined by a
+  /// path at most this many cells long become one of index -1/2 (cut_graph.h). Kept on
+  /// distinct integer points, such a pair most often makes the map wind the wrong way
+  /// around one of them. 0 disables it. Range [0, 100].
+  double merge_distance = 0.5;
   /// The repair path: after each solve that leaves flipped UV triangles, relax the
   /// continuous unknowns around them with the integers fixed, by a fold-free untangling
   /// (uv_untangle.h), before stiffening further. Only for local folds: a map with more than
