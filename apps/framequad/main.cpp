@@ -250,6 +250,11 @@ int run(const Args& a) {
   remesh.progress = &ff::app::StageLog::callback;
   remesh.progress_user = &log;
   const ff::RemeshSolution r = ff::remesh_surface(s, remesh);
+  if (!r.margin_fallback_error.empty() && !a.quiet)
+    std::fprintf(stderr,
+                 "framequad: note: with --cross-margin %g the map stayed invalid (%s); made "
+                 "again with every constrained face kept (--cross-margin 0)\n",
+                 remesh.cross_margin, r.margin_fallback_error.c_str());
   ff::RemeshStatsExtra extra;
   extra.uniform = a.remesh.uniform;
   double t = ff::app::StageLog::now();

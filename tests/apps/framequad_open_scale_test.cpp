@@ -162,6 +162,12 @@ TEST(FramequadRemeshScale, ARatioOfTenBetweenConstrainedRegionsGivesAValidMap) {
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = read_json(stats);
   EXPECT_EQ(j["flipped_uv_triangles"].get<int>(), 0);
+  // -c's margin of 4 cells, or 0 where the map could not be made valid with it (said on
+  // stderr and in the stats).
+  const double margin = j["cross_margin"].get<double>();
+  EXPECT_TRUE(margin == 4.0 || (margin == 0.0 && j.contains("cross_margin_fallback") &&
+                                r.err.find("--cross-margin 0") != std::string::npos))
+      << margin << "\n" << r.err;
   const int quads = j["quads"].get<int>();
   EXPECT_GT(quads, 1500);
   EXPECT_LE(j["non_quads"].get<int>(), quads / 100);
@@ -192,6 +198,7 @@ TEST(FramequadRemeshScale, ARatioOfAHundredFailsSayingWhy) {
   // The deformation cannot make frames 100x apart in size one cross field (paper Fig. 14):
   // thousands of UV triangles stay flipped; exit 3, one line naming the faces and the ratio.
   const std::string obj = unique_name("ratio100.obj");
+  fs::remove(obj);  // left by an earlier run that wrote one
   const Outcome r = framequad(kMeshes + "/bumpy_cube.off -c " + scaled_cube_constraints(100.0) +
                               " -o " + obj + " --stiffening-rounds 0");
   EXPECT_EQ(r.code, 3) << r.err;

@@ -90,6 +90,8 @@ void write_remesh_stats(const std::string& path, const SurfaceSolution& s,
   nlohmann::json j = surface_stats(s, report);
   j["uniform"] = extra.uniform;
   j["edge_length"] = r.edge_length;
+  j["cross_margin"] = r.cross_margin;
+  if (!r.margin_fallback_error.empty()) j["cross_margin_fallback"] = r.margin_fallback_error;
   j["quads"] = m.quads;
   j["non_quads"] = m.non_quads;
   j["quad_vertices"] = r.quads.num_vertices();

@@ -23,6 +23,10 @@ void report(const RemeshOptions& o, const char* stage, double fraction) {
   if (o.progress) o.progress(stage, fraction, o.progress_user);
 }
 
+// Above this ratio of constrained frame sizes a failed map is put down to the sizes, and the
+// margin's fallback is not tried.
+constexpr double kSupportedSizeRatio = 20.0;
+
 // Largest over smallest frame size (sqrt det W) among the constrained faces.
 double size_ratio(const FrameField& field, const std::vector<int>& faces) {
   double lo = 1e300, hi = 0.0;
@@ -56,37 +60,54 @@ RemeshSolution remesh_surface(const SurfaceSolution& s, const RemeshOptions& opt
                       ? options.edge_length
                       : edge_length_for_quad_count(
                             r.param_mesh, options.target_quads > 0.0 ? options.target_quads : 3000.0);
-  const std::vector<int> kept =
-      faces_beyond_margin(r.param_mesh, s.constraints.faces, options.cross_margin * r.edge_length);
-  if (options.uniform) {
-    r.cross = deformed_cross_field(r.param_mesh, s.field, kept, options.cross);
-  } else {
-    const DeformedField carried = deformed_frame_field(s.mesh, r.param_mesh, s.field);
-    r.cross = deformed_cross_field(r.param_mesh, carried.frames, kept, options.cross);
-  }
-  r.timings.cross = seconds_since(t0);
-  report(options, "cross", 1.0);
-
-  report(options, "parametrize", 0.0);
   IntegerGridOptions grid = options.grid;
   if (options.progress) {
     grid.progress = options.progress;
     grid.progress_user = options.progress_user;
   }
-  t0 = Clock::now();
-  try {
-    r.map = integer_grid_map(r.param_mesh, r.cross.direction, r.edge_length, grid);
-  } catch (const SolverError& e) {
-    // Say when the field's sizes are the likely cause: the deformation cannot turn frames
-    // whose sizes differ by much more than 10x into one cross field (paper Fig. 14).
-    const double ratio = size_ratio(s.field, s.constraints.faces);
-    if (ratio > 20.0)
-      throw SolverError(std::string(e.what()) + "; the constrained frames differ in size by " +
-                        std::to_string(static_cast<int>(std::lround(ratio))) +
-                        "x (ratios up to about 10 are supported)");
-    throw;
+  // The margin is a preference: where the map cannot be made valid with it (a seam of the
+  // smoothed crosses can put singularities where the map folds, e.g. bumpy_cube's frames
+  // made 10x apart with a margin of 3-4 cells), the crosses are made again with every
+  // constrained face kept, as the paper does, and that map is the result (not above the
+  // supported size ratio, where the sizes are the cause and the error says so).
+  r.cross_margin = options.cross_margin;
+  for (;;) {
+    const std::vector<int> kept =
+        faces_beyond_margin(r.param_mesh, s.constraints.faces, r.cross_margin * r.edge_length);
+    if (options.uniform) {
+      r.cross = deformed_cross_field(r.param_mesh, s.field, kept, options.cross);
+    } else {
+      const DeformedField carried = deformed_frame_field(s.mesh, r.param_mesh, s.field);
+      r.cross = deformed_cross_field(r.param_mesh, carried.frames, kept, options.cross);
+    }
+    r.timings.cross += seconds_since(t0);
+    report(options, "cross", 1.0);
+
+    report(options, "parametrize", 0.0);
+    t0 = Clock::now();
+    try {
+      r.map = integer_grid_map(r.param_mesh, r.cross.direction, r.edge_length, grid);
+      break;
+    } catch (const SolverError& e) {
+      r.timings.parametrize += seconds_since(t0);
+      // Say when the field's sizes are the likely cause: the deformation cannot turn frames
+      // whose sizes differ by much more than 10x into one cross field (paper Fig. 14).
+      const double ratio = size_ratio(s.field, s.constraints.faces);
+      if (r.cross_margin > 0.0 && ratio <= kSupportedSizeRatio) {
+        r.margin_fallback_error = e.what();
+        r.cross_margin = 0.0;
+        report(options, "cross", 0.0);
+        t0 = Clock::now();
+        continue;
+      }
+      if (ratio > kSupportedSizeRatio)
+        throw SolverError(std::string(e.what()) + "; the constrained frames differ in size by " +
+                          std::to_string(static_cast<int>(std::lround(ratio))) +
+                          "x (ratios up to about 10 are supported)");
+      throw;
+    }
   }
-  r.timings.parametrize = seconds_since(t0);
+  r.timings.parametrize += seconds_since(t0);
   report(options, "parametrize", 1.0);
 
   report(options, "extract", 0.0);

@@ -74,7 +74,11 @@ struct RemeshSolution {
   TriMesh param_mesh;
   DeformedCrossField cross;  ///< on param_mesh
   double edge_length = 0.0;  ///< h, in units of param_mesh
-  IntegerGridMap map;        ///< of param_mesh
+  /// The cross margin the map was made with: RemeshOptions::cross_margin, or 0 where the
+  /// map with that margin could not be made valid (then margin_fallback_error holds why).
+  double cross_margin = 0.0;
+  std::string margin_fallback_error;
+  IntegerGridMap map;  ///< of param_mesh
   /// The quads on the input surface: quads.V on the original mesh; quads.location (faces
   /// of both meshes, the same ids) and quads.uv as extracted.
   QuadMesh quads;
