@@ -6,11 +6,13 @@
 
 #include "framequad_runner.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -94,12 +96,11 @@ std::pair<int, int> open_edges_and_non_quads(const std::string& path) {
 // Issue 8: on every closed mesh of meshes/ (bumpy_cube, with its constraints, has its own
 // tests) the curvature field gives a valid pure-quad mesh: every face a quad, every edge
 // shared by two faces, no flipped UV triangle. (The larger closed scans of the shared data,
-// horse and armadillo, are measured by bench/remesh/bench_remesh.sh.) decimated_knight is
-// checked for its field and its map only: its extraction keeps 2 quads that repeat a vertex
-// (also before the map's repairs; docs/parametrization.md, known limits).
+// horse and armadillo, are measured by bench/remesh/bench_remesh.sh.) decimated_knight has its
+// own test below.
 TEST(Framequad, CurvatureFieldOnEveryClosedMesh) {
   for (const char* mesh : {"bunny_npm.off", "hand.off", "3holes.off", "fertility.off",
-                           "rocker_arm.off", "decimated_knight.off", "fandisk.off"}) {
+                           "rocker_arm.off", "fandisk.off"}) {
     const std::string obj = unique_name("curv.obj"), stats = unique_name("curv.json");
     const Outcome r =
         framequad(kMeshes + "/" + mesh + " --curvature -q -o " + obj + " --stats " + stats);
@@ -110,11 +111,42 @@ TEST(Framequad, CurvatureFieldOnEveryClosedMesh) {
         << mesh;
     EXPECT_EQ(s["flipped_uv_triangles"].get<int>(), 0) << mesh;
     EXPECT_GT(s["quads"].get<int>(), 1000) << mesh;
-    if (std::string(mesh) == "decimated_knight.off") continue;
     EXPECT_EQ(s["non_quads"].get<int>(), 0) << mesh;
     const auto [open, non_quads] = open_edges_and_non_quads(obj);
     EXPECT_EQ(open, 0) << mesh;
     EXPECT_EQ(non_quads, 0) << mesh;
+  }
+}
+
+// Issue 8: "never a broken OBJ". The 1000-face knight's extraction has given quads that
+// repeat a vertex (docs/parametrization.md, known limits): whatever the extraction does, the
+// run either writes a mesh whose every face has distinct vertices and whose every edge is
+// used at most once per direction, or ends with exit 3, one line saying why, and no file.
+TEST(Framequad, AnExtractionThatIsNotAMeshIsExitThreeNeverABrokenObj) {
+  const std::string obj = unique_name("knight.obj");
+  fs::remove(obj);
+  const Outcome r = framequad(kMeshes + "/decimated_knight.off --curvature -q -o " + obj);
+  if (r.code == 0) {
+    std::ifstream in(obj);
+    std::string line;
+    std::map<std::pair<long, long>, int> directed;
+    while (std::getline(in, line)) {
+      if (line.rfind("f ", 0) != 0) continue;
+      std::istringstream s(line.substr(2));
+      std::vector<long> f;
+      std::string token;
+      while (s >> token) f.push_back(std::stol(token));
+      std::set<long> distinct(f.begin(), f.end());
+      EXPECT_EQ(distinct.size(), f.size()) << line;
+      for (size_t i = 0; i < f.size(); ++i) ++directed[{f[i], f[(i + 1) % f.size()]}];
+    }
+    for (const auto& [edge, count] : directed)
+      EXPECT_EQ(count, 1) << "edge " << edge.first << "-" << edge.second;
+  } else {
+    EXPECT_EQ(r.code, 3) << r.err;
+    EXPECT_NE(r.err.find("quad extraction"), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(obj));
   }
 }
 

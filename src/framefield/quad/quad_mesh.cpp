@@ -132,10 +132,10 @@ QuadMeshCheck check_quad_mesh(const QuadMesh& q) {
   });
   for (char u : used) out.unreferenced_vertices += !u;
   if (out.first_problem.empty()) {
-    if (out.non_quads > 0)
-      out.first_problem = std::to_string(out.non_quads) + " faces are not quads";
-    else if (ec.degenerate > 0)
+    if (ec.degenerate > 0)
       out.first_problem = ec.first_degenerate;
+    else if (out.non_quads > 0)
+      out.first_problem = std::to_string(out.non_quads) + " faces are not quads";
     else if (out.unreferenced_vertices > 0)
       out.first_problem = std::to_string(out.unreferenced_vertices) + " vertices are in no face";
   }

@@ -122,6 +122,14 @@ RemeshSolution remesh_surface(const SurfaceSolution& s, const RemeshOptions& opt
   if (extraction.mesh.num_faces() == 0)
     throw SolverError("quad extraction: the map has no grid cell (edge length " +
                       std::to_string(r.edge_length) + " is too large for the surface)");
+  // Polygons are reported (non_quads); a face that repeats a vertex or an edge walked twice
+  // in one direction is not a mesh, and is never handed on as one.
+  const QuadMeshCheck check = check_quad_mesh(extraction.mesh);
+  if (check.degenerate_faces > 0 || check.non_manifold_edges > 0)
+    throw SolverError("quad extraction: the faces do not form a valid mesh (" +
+                      std::to_string(check.degenerate_faces) + " faces repeat a vertex, " +
+                      std::to_string(check.non_manifold_edges) +
+                      " edges are used twice in one direction; " + check.first_problem + ")");
   r.quads = std::move(extraction.mesh);
   r.extraction = extraction.stats;
   r.quads.V = map_to_mesh(r.quads, s.mesh.V, s.mesh.F);

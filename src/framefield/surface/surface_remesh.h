@@ -89,7 +89,8 @@ struct RemeshSolution {
 /// Quadrangulates the surface of `surface` (a solve_surface result).
 /// \throw InvalidInput on bad options, or a deformed mesh with a degenerate face ("deformed
 ///   mesh: face f"); SolverError if the parametrisation fails (the message names the
-///   flipped faces) or the extraction finds no quad.
+///   flipped faces), or the extraction finds no quad or gives faces that are not a mesh (a
+///   face that repeats a vertex, an edge used twice in one direction: check_quad_mesh).
 RemeshSolution remesh_surface(const SurfaceSolution& surface, const RemeshOptions& options = {});
 
 /// What the caller adds to the --stats of a remesh (seconds; 0 if not measured).
