@@ -70,16 +70,15 @@ RemeshSolution remesh_surface(const SurfaceSolution& s, const RemeshOptions& opt
   // made 10x apart with a margin of 3-4 cells), the crosses are made again with every
   // constrained face kept, as the paper does, and that map is the result (not above the
   // supported size ratio, where the sizes are the cause and the error says so).
+  // The frames the crosses are made from, carried once (a retry changes only the kept faces).
+  DeformedField carried;
+  if (!options.uniform) carried = deformed_frame_field(s.mesh, r.param_mesh, s.field);
+  const FrameField& frames = options.uniform ? s.field : carried.frames;
   r.cross_margin = options.cross_margin;
   for (;;) {
     const std::vector<int> kept =
         faces_beyond_margin(r.param_mesh, s.constraints.faces, r.cross_margin * r.edge_length);
-    if (options.uniform) {
-      r.cross = deformed_cross_field(r.param_mesh, s.field, kept, options.cross);
-    } else {
-      const DeformedField carried = deformed_frame_field(s.mesh, r.param_mesh, s.field);
-      r.cross = deformed_cross_field(r.param_mesh, carried.frames, kept, options.cross);
-    }
+    r.cross = deformed_cross_field(r.param_mesh, frames, kept, options.cross);
     r.timings.cross += seconds_since(t0);
     report(options, "cross", 1.0);
 
